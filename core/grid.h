@@ -1,0 +1,186 @@
+// Exact, path-independent 3D DDA in cell space (Amanatides & Woo 1987).
+//
+// A ray crosses axis-aligned planes x = k, y = k, z = k (k integer, in
+// trilinear-cell units). Each crossing is an Event (t, axis, k) with
+// t = (k - o[axis]) * invD[axis], computed from k alone, never accumulated.
+// Events are totally ordered by (t, axis, k along the step direction): the
+// continuous walk through every cell is the merge of the three axes' event
+// sequences in that order. Every coarser grid (macro cells, octree nodes,
+// mid-planes) uses the same integer planes and the same formula, so its
+// events are a subsequence of the cell walk's, in the same order. Hence:
+//   - a walk started at any event gives exactly the cells the continuous walk
+//     has from that event on (cellAt),
+//   - the macro-cell walk, every octree traversal and the plain cell walk see
+//     the same cells in the same order, bit for bit, and
+//   - the order of an octree node's children along the ray is exact: there
+//     is no epsilon, no skipped child and no cycle (thesis 5.4.2's "infinite
+//     cycle problem" cannot occur: every step takes a strictly later event).
+// Axis-parallel rays: a component that is 0.0 or -0.0, or so small that 1/d
+// is not finite, has no events (step 0); its cell is floor(o), the cell
+// [k, k+1) that holds o, so a ray lying in the plane x = k belongs to cell k.
+#pragma once
+
+#include "core/math.h"
+#include "core/ray.h"
+
+namespace oct {
+
+constexpr int kStartAxis = -1;  // the ray start: before every plane at its t
+
+template <typename T>
+struct Event {
+    T t;
+    int axis;  // 0..2, or kStartAxis
+    int k;     // the plane crossed, in trilinear-cell units
+};
+
+template <typename T>
+struct GridRay {
+    Vec3<T> o, d, invD;  // cell space; t is the world-space ray parameter
+    Int3 step;           // +1, -1, or 0 for axis-parallel
+    Int3 cells;          // trilinear cells per axis
+    Event<T> entry;      // first event inside the data box [0, cells]
+    Event<T> exit;       // the event that leaves it
+    bool hit;
+
+    OCT_HOSTDEV T planeT(int a, int k) const { return (T(k) - o[a]) * invD[a]; }
+    OCT_HOSTDEV Event<T> plane(int a, int k) const { return {planeT(a, k), a, k}; }
+
+    // The total order of events.
+    OCT_HOSTDEV bool before(const Event<T>& e, const Event<T>& f) const {
+        if (e.axis == f.axis && e.axis >= 0) return step[e.axis] > 0 ? e.k < f.k : e.k > f.k;
+        return e.t < f.t || (e.t == f.t && e.axis < f.axis);
+    }
+    OCT_HOSTDEV Event<T> later(const Event<T>& e, const Event<T>& f) const { return before(e, f) ? f : e; }
+    OCT_HOSTDEV Event<T> earlier(const Event<T>& e, const Event<T>& f) const { return before(f, e) ? f : e; }
+
+    // Has the walk crossed plane k of axis a by event e (e included)?
+    OCT_HOSTDEV bool crossed(int a, int k, const Event<T>& e) const {
+        if (step[a] == 0) return T(k) <= o[a];
+        Event<T> p{planeT(a, k), a, k};
+        return !before(e, p);
+    }
+
+    // The plane through which the walk enters the cell range [lo, hi] of
+    // axis a (lo/hi in cells), and the one through which it leaves it.
+    OCT_HOSTDEV int entryPlane(int a, int lo, int hi) const { return step[a] > 0 ? lo : hi + 1; }
+    OCT_HOSTDEV int exitPlane(int a, int lo, int hi) const { return step[a] > 0 ? hi + 1 : lo; }
+
+    // The event at which the walk enters the box of cells [lo, hi] (clipped
+    // by the data box): the latest of its entry planes and the data entry.
+    OCT_HOSTDEV Event<T> boxEntry(Int3 lo, Int3 hi) const {
+        Event<T> e = entry;
+        for (int a = 0; a < 3; ++a)
+            if (step[a] != 0) e = later(e, plane(a, entryPlane(a, lo[a], hi[a])));
+        return e;
+    }
+    // The event at which it leaves that box: the earliest exit plane, or the
+    // data exit.
+    OCT_HOSTDEV Event<T> boxExit(Int3 lo, Int3 hi) const {
+        Event<T> e = exit;
+        for (int a = 0; a < 3; ++a)
+            if (step[a] != 0) e = earlier(e, plane(a, exitPlane(a, lo[a], hi[a])));
+        return e;
+    }
+
+    // The cell index along axis a, in [lo, hi], that the continuous walk
+    // occupies right after event e, on a grid of `scale`-cell-wide cells
+    // (lo/hi in units of that grid). Exact: a floor() guess corrected against
+    // the plane events themselves, so rounding in o + t*d never decides.
+    OCT_HOSTDEV int cellAt(int a, const Event<T>& e, int lo, int hi, int scale) const {
+        if (step[a] == 0) return tclamp(int(std::floor(o[a] / T(scale))), lo, hi);
+        if (e.axis == a) {  // entered through a plane of this axis
+            int c = step[a] > 0 ? e.k / scale : (e.k + scale - 1) / scale - 1;
+            return tclamp(c, lo, hi);
+        }
+        T p = (o[a] + e.t * d[a]) / T(scale);
+        int c = (p > T(lo) && p < T(hi)) ? int(std::floor(p)) : (p >= T(hi) ? hi : lo);
+        if (step[a] > 0) {  // largest c whose lower plane is crossed
+            while (c > lo && !crossed(a, c * scale, e)) --c;
+            while (c < hi && crossed(a, (c + 1) * scale, e)) ++c;
+        } else {  // smallest c whose upper plane is crossed
+            while (c < hi && !crossed(a, (c + 1) * scale, e)) ++c;
+            while (c > lo && crossed(a, c * scale, e)) --c;
+        }
+        return c;
+    }
+};
+
+// Sets up the cell-space ray for a world-space ray: the data box spans
+// `cells` trilinear cells, world = cell * spacing - halfExtent. The ray
+// starts at t = tStart.
+template <typename T>
+OCT_HOSTDEV GridRay<T> makeGridRay(const Ray<T>& world, Vec3<T> spacing, Vec3<T> halfExtent, Int3 cells,
+                                   T tStart = T(0)) {
+    GridRay<T> g;
+    g.cells = cells;
+    g.hit = true;
+    bool anyStep = false;
+    for (int a = 0; a < 3; ++a) {
+        g.o[a] = (world.o[a] + halfExtent[a]) / spacing[a];
+        g.d[a] = world.d[a] / spacing[a];
+        T inv = T(1) / g.d[a];
+        // -0.0 and +0.0 alike (and 1/d overflow) mean parallel: pbrt-v4's
+        // majorant DDA rule. Never step on a non-finite inverse.
+        bool parallel = !(inv < std::numeric_limits<T>::infinity() && inv > -std::numeric_limits<T>::infinity());
+        g.step[a] = parallel ? 0 : (g.d[a] > T(0) ? 1 : -1);
+        g.invD[a] = parallel ? T(0) : inv;
+        anyStep = anyStep || !parallel;
+        if (parallel && !(g.o[a] >= T(0) && g.o[a] < T(cells[a]))) g.hit = false;
+    }
+    g.entry = {tStart, kStartAxis, 0};
+    g.exit = {std::numeric_limits<T>::infinity(), 3, 0};
+    if (!anyStep) {
+        g.hit = false;
+        return g;
+    }
+    for (int a = 0; a < 3; ++a)
+        if (g.step[a] != 0) {
+            g.entry = g.later(g.entry, g.plane(a, g.entryPlane(a, 0, cells[a] - 1)));
+            g.exit = g.earlier(g.exit, g.plane(a, g.exitPlane(a, 0, cells[a] - 1)));
+        }
+    g.hit = g.hit && g.before(g.entry, g.exit);
+    return g;
+}
+
+// Amanatides & Woo walk over a grid of `scale`-wide cells restricted to the
+// index box [lo, hi]. The next event of each axis is computed from the
+// current index, so restarting anywhere reproduces the continuous walk. A
+// coarse cell that sticks out of the data box ends at the data's plane, so
+// the walk never runs on outside the data.
+template <typename T>
+struct GridWalker {
+    Int3 cell, lo, hi;
+    int scale;
+    Event<T> current;  // the event through which `cell` was entered
+
+    OCT_HOSTDEV void start(const GridRay<T>& g, const Event<T>& e, Int3 lo_, Int3 hi_, int scale_) {
+        lo = lo_;
+        hi = hi_;
+        scale = scale_;
+        current = e;
+        for (int a = 0; a < 3; ++a) cell[a] = g.cellAt(a, e, lo[a], hi[a], scale);
+    }
+
+    OCT_HOSTDEV Event<T> nextEvent(const GridRay<T>& g) const {
+        Event<T> e{std::numeric_limits<T>::infinity(), 3, 0};
+        for (int a = 0; a < 3; ++a)
+            if (g.step[a] != 0)
+                e = g.earlier(e, g.plane(a, g.step[a] > 0 ? tmin((cell[a] + 1) * scale, g.cells[a]) : cell[a] * scale));
+        return e;
+    }
+
+    // Steps into the next cell; false when the walk leaves [lo, hi].
+    OCT_HOSTDEV bool advance(const GridRay<T>& g) {
+        Event<T> e = nextEvent(g);
+        if (e.axis > 2) return false;
+        int a = e.axis;
+        int c = cell[a] + g.step[a];
+        if (c < lo[a] || c > hi[a]) return false;
+        cell[a] = c;
+        current = e;
+        return true;
+    }
+};
+
+}  // namespace oct

@@ -1,0 +1,117 @@
+// Implicit full min/max octree with macro cells (thesis 3.2, 5.2, 5.3).
+//
+// The tree is a full octree over a cube of `side` cells, side = the smallest
+// power of two >= the largest volume dimension. Its leaves are macro cells of
+// `macroLevels` levels, i.e. cubes of M = 2^(macroLevels-1) trilinear cells
+// (5.2: "2^(macro cell levels - 1)"). Level 0 is the root; the leaves are
+// level depth-1. Node addresses are implicit (5.2.1): a linear index = level
+// offset (8^level - 1)/7 + level index (z*s + y)*s + x, optionally remapped
+// to a 2D texture of width k (the power of two >= ceil(sqrt(node count))).
+#pragma once
+
+#include "core/math.h"
+
+#include <cstdint>
+#include <limits>
+
+namespace oct {
+
+constexpr int kMinMacroLevels = 2;
+constexpr int kMaxMacroLevels = 5;
+constexpr int kMaxTreeDepth = 16;
+
+struct OctreeLayout {
+    int depth = 1;        // levels, root included; leaves are macro cells
+    int macroLevels = 3;  // L
+    int macroSize = 4;    // M = 2^(L-1) trilinear cells per leaf side
+    int side = 4;         // cells per tree side (power of two, >= M)
+    Int3 cells{0, 0, 0};  // trilinear cells with data per axis (voxels - 1)
+    Int3 leaves{0, 0, 0}; // leaves per axis that hold data: ceil(cells / M)
+    uint32_t width2D = 1; // k of 5.2.1
+
+    OCT_HOSTDEV static constexpr uint64_t levelOffset(int level) {
+        return ((uint64_t(1) << (3 * level)) - 1) / 7;
+    }
+    OCT_HOSTDEV uint64_t nodeCount() const { return levelOffset(depth); }
+    // Side of a level-`level` node in trilinear cells.
+    OCT_HOSTDEV int nodeSize(int level) const { return macroSize << (depth - 1 - level); }
+    OCT_HOSTDEV uint64_t linearIndex(int level, Int3 c) const {
+        uint64_t s = uint64_t(1) << level;
+        return levelOffset(level) + (uint64_t(c.z) * s + uint64_t(c.y)) * s + uint64_t(c.x);
+    }
+    struct Index2D {
+        uint32_t x, y;
+    };
+    OCT_HOSTDEV Index2D index2D(uint64_t linear) const {
+        // width2D is a power of two, so % and / are a mask and a shift (5.2.1).
+        return {uint32_t(linear & (width2D - 1)), uint32_t(linear / width2D)};
+    }
+    OCT_HOSTDEV uint64_t linearFrom2D(Index2D i) const { return uint64_t(i.y) * width2D + i.x; }
+    OCT_HOSTDEV bool isLeafLevel(int level) const { return level == depth - 1; }
+};
+
+// Bytes of the tree per 5.2: 2 values per node, `valueBytes` each.
+inline uint64_t octreeFootprintBytes(const OctreeLayout& l, uint64_t valueBytes) {
+    return 2 * l.nodeCount() * valueBytes;
+}
+
+// Returns false (and leaves `out` untouched) when the volume is unusable:
+// a dimension below 2, macroLevels outside [2,5], or a tree deeper than
+// kMaxTreeDepth.
+inline bool makeOctreeLayout(Int3 dims, int macroLevels, OctreeLayout& out) {
+    if (macroLevels < kMinMacroLevels || macroLevels > kMaxMacroLevels) return false;
+    if (dims.x < 2 || dims.y < 2 || dims.z < 2) return false;
+    OctreeLayout l;
+    l.macroLevels = macroLevels;
+    l.macroSize = 1 << (macroLevels - 1);
+    int largest = tmax(dims.x, tmax(dims.y, dims.z));
+    int side = 1;
+    while (side < largest) side <<= 1;
+    if (side < l.macroSize) side = l.macroSize;
+    l.side = side;
+    int depth = 1;
+    while ((l.macroSize << (depth - 1)) < side) ++depth;
+    if (depth > kMaxTreeDepth) return false;
+    l.depth = depth;
+    for (int a = 0; a < 3; ++a) {
+        l.cells[a] = dims[a] - 1;
+        l.leaves[a] = (l.cells[a] + l.macroSize - 1) / l.macroSize;
+    }
+    uint64_t n = l.nodeCount();
+    uint64_t k = 1;
+    while (k * k < n) k <<= 1;  // smallest power of two with k >= ceil(sqrt(n))
+    l.width2D = uint32_t(k);
+    out = l;
+    return true;
+}
+
+// One node: min and max of every voxel that any trilinear cell under the node
+// touches, boundary voxels included (5.3). Empty nodes (no data under them)
+// hold lo > hi, so no isovalue passes the test.
+template <typename V>
+struct MinMax {
+    V lo, hi;
+};
+
+template <typename V>
+struct OctreeView {
+    OctreeLayout layout;
+    const MinMax<V>* nodes = nullptr;  // linear index order
+
+    OCT_HOSTDEV MinMax<V> node(int level, Int3 c) const { return nodes[layout.linearIndex(level, c)]; }
+    // The one place a traversal reads the tree (thesis 5.4.2, "Searching for
+    // non-empty child").
+    OCT_HOSTDEV bool mayContain(int level, Int3 c, float iso) const {
+        MinMax<V> n = node(level, c);
+        return float(n.lo) <= iso && iso <= float(n.hi);
+    }
+};
+
+template <typename V>
+constexpr MinMax<V> emptyMinMax() {
+    return {std::numeric_limits<V>::has_infinity ? std::numeric_limits<V>::infinity() : std::numeric_limits<V>::max(),
+            std::numeric_limits<V>::has_infinity ? -std::numeric_limits<V>::infinity()
+                                                 : std::numeric_limits<V>::lowest()};
+}
+
+}  // namespace oct

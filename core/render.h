@@ -1,0 +1,180 @@
+// What every renderer shares: the scene, the per-ray state, the canonical
+// per-cell isosurface processing and the canonical cell walk inside a macro
+// cell. A traversal (variants/<name>/) decides only which macro cells a ray
+// enters and in which order; everything it does to a cell comes from here.
+//
+// Canonical per-cell processing: a cell's segment [tIn, tOut] is the
+// intersection of the ray with that cell's own planes (and the data box), and
+// its corner values are read from the volume; nothing depends on how the
+// traversal got there. Any two traversals that visit the same non-empty
+// cells in the same order therefore produce bit-identical pixels.
+#pragma once
+
+#include "core/camera.h"
+#include "core/grid.h"
+#include "core/isosurface.h"
+#include "core/octree.h"
+#include "core/shading.h"
+#include "core/volume.h"
+
+#include <cstdint>
+
+namespace oct {
+
+struct RenderParams {
+    float iso = 0.0f;
+    IsoTest isoTest = IsoTest::Exact;
+    float alpha = 1.0f;     // opacity of one isosurface crossing; 1 = opaque first hit
+    float ertAlpha = 0.95f; // early ray termination threshold (5.4.2's EARLY_RAY_TERMINATION_ALPHA)
+    ShadingParams shading;
+};
+
+// Per-ray counters: the research output of the traversal study.
+struct RayCounters {
+    uint32_t cellsStepped = 0;      // trilinear cells visited by the DDA
+    uint32_t isoTests = 0;          // cells whose corner range holds iso (the cubic is built)
+    uint32_t macroCellsVisited = 0; // macro cells whose min/max was tested
+    uint32_t macroCellsEntered = 0; // non-empty macro cells walked
+    uint32_t nodesEntered = 0;      // inner octree nodes entered (first time or from below)
+    uint32_t upMoves = 0;
+    uint32_t midPlaneTests = 0;     // ray/mid-plane intersections computed
+    uint32_t pushes = 0, pops = 0;
+    uint32_t maxStackDepth = 0;
+    uint32_t singleChildNodes = 0;  // inner nodes whose ray crosses only one child
+    uint32_t capHits = 0;           // iteration cap reached (a bug detector; must stay 0)
+
+    OCT_HOSTDEV void noteStackDepth(uint32_t d) { maxStackDepth = d > maxStackDepth ? d : maxStackDepth; }
+};
+
+template <typename V>
+struct Scene {
+    VolumeView<V> volume;
+    OctreeView<V> octree;
+    Camera camera;
+    RenderParams params;
+};
+
+// Observers see the macro cells a ray enters (equivalence tests record them;
+// renderers use the no-op).
+struct NullObserver {
+    OCT_HOSTDEV void macroCell(Int3) {}
+};
+
+template <typename T, typename V, typename Observer = NullObserver>
+struct RayContext {
+    const Scene<V>& scene;
+    Ray<T> ray;    // world space
+    GridRay<T> g;  // cell space
+    RGBA color{0, 0, 0, 0};
+    bool anyHit = false;
+    bool done = false;  // opaque hit or early ray termination
+    RayCounters n;
+    Observer* observer = nullptr;
+
+    OCT_HOSTDEV RayContext(const Scene<V>& s, const Ray<T>& r, Observer* obs = nullptr)
+        : scene(s), ray(r), observer(obs) {
+        Vec3<float> h = s.volume.halfExtent();
+        g = makeGridRay<T>(r, vcast<T>(s.volume.spacing), vcast<T>(h), s.volume.cells());
+    }
+
+    OCT_HOSTDEV const OctreeLayout& layout() const { return scene.octree.layout; }
+    OCT_HOSTDEV bool mayContain(int level, Int3 c) const { return scene.octree.mayContain(level, c, scene.params.iso); }
+
+    // Box of trilinear cells covered by a level-`level` node, clipped to data.
+    OCT_HOSTDEV void nodeCells(int level, Int3 c, Int3& lo, Int3& hi) const {
+        int s = layout().nodeSize(level);
+        for (int a = 0; a < 3; ++a) {
+            lo[a] = c[a] * s;
+            hi[a] = tmin(lo[a] + s, g.cells[a]) - 1;
+        }
+    }
+
+    // Canonical per-cell processing; false once the ray is finished.
+    OCT_HOSTDEV bool processCell(Int3 c) {
+        ++n.cellsStepped;
+        const RenderParams& p = scene.params;
+        CellCorners<T> k = scene.volume.template corners<T>(c);
+        T lo = k.v[0], hi = k.v[0];
+        for (int i = 1; i < 8; ++i) {
+            lo = tmin(lo, k.v[i]);
+            hi = tmax(hi, k.v[i]);
+        }
+        T iso = T(p.iso);
+        if (iso < lo || iso > hi) return true;  // the trilinear field stays inside its corner range
+        ++n.isoTests;
+        T tIn = g.entry.t, tOut = g.exit.t;
+        for (int a = 0; a < 3; ++a)
+            if (g.step[a] != 0) {
+                tIn = tmax(tIn, g.planeT(a, g.entryPlane(a, c[a], c[a])));
+                tOut = tmin(tOut, g.planeT(a, g.exitPlane(a, c[a], c[a])));
+            }
+        Vec3<T> cell{T(c.x), T(c.y), T(c.z)};
+        Vec3<T> p0, p1;
+        for (int a = 0; a < 3; ++a) {
+            p0[a] = tclamp(g.o[a] + tIn * g.d[a] - cell[a], T(0), T(1));
+            p1[a] = tclamp(g.o[a] + tOut * g.d[a] - cell[a], T(0), T(1));
+        }
+        Cubic<T> f = segmentCubic(k, p0, p1, iso);
+        T roots[3];
+        int count;
+        if (p.alpha >= 1.0f) {  // opaque: the first crossing ends the ray
+            IsoHit<T> h = isoTest(p.isoTest, f);
+            count = h.hit ? 1 : 0;
+            roots[0] = h.t;
+        } else {  // transparent: every crossing in the cell, front to back
+            count = p.isoTest == IsoTest::Exact ? exactIsoRoots(f, roots) : linearIsoRoots(f, roots);
+        }
+        for (int i = 0; i < count; ++i) {
+            Vec3<T> q = cell + p0 + (p1 - p0) * roots[i];
+            Vec3<T> grad = scene.volume.gradient(q);
+            compositeOver(color, shadeHeadlight(grad, ray.d, p.shading), p.alpha);
+            anyHit = true;
+            if (color.a >= p.ertAlpha) {
+                done = true;
+                return false;
+            }
+        }
+        return true;
+    }
+
+    // The canonical cell walk inside macro cell m, entered at event e: the
+    // very cells the continuous DDA visits there (core/grid.h). False once
+    // the ray is finished.
+    OCT_HOSTDEV bool walkMacroCell(Int3 m, const Event<T>& e) {
+        ++n.macroCellsEntered;
+        if (observer) observer->macroCell(m);
+        Int3 lo, hi;
+        nodeCells(layout().depth - 1, m, lo, hi);
+        GridWalker<T> w;
+        w.start(g, e, lo, hi, 1);
+        do {
+            if (!processCell(w.cell)) return false;
+        } while (w.advance(g));
+        return true;
+    }
+
+    // The same, for a traversal that reaches leaf m without an entry event.
+    OCT_HOSTDEV bool walkMacroCell(Int3 m) {
+        Int3 lo, hi;
+        nodeCells(layout().depth - 1, m, lo, hi);
+        return walkMacroCell(m, g.boxEntry(lo, hi));
+    }
+};
+
+template <typename T>
+struct PixelResult {
+    RGBA color;
+    bool hit;
+    RayCounters counters;
+};
+
+// Renders one pixel with traversal `Traversal` (a struct with a static
+// host/device `trace(ctx)`, see variants/).
+template <typename Traversal, typename T, typename V, typename Observer = NullObserver>
+OCT_HOSTDEV PixelResult<T> renderPixel(const Scene<V>& scene, int x, int y, Observer* obs = nullptr) {
+    RayContext<T, V, Observer> ctx(scene, scene.camera.template ray<T>(x, y), obs);
+    if (ctx.g.hit) Traversal::trace(ctx);
+    return {ctx.color, ctx.anyHit, ctx.n};
+}
+
+}  // namespace oct

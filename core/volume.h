@@ -1,0 +1,73 @@
+// Volume view: a non-owning, device-copyable window onto voxel data.
+// Voxel (i,j,k) sits at cell-space point (i,j,k); trilinear cell (i,j,k) spans
+// [i,i+1]x[j,j+1]x[k,k+1]. World space is cell space scaled by the voxel
+// spacing and centred on the origin, so anisotropic volumes keep their shape.
+#pragma once
+
+#include "core/math.h"
+#include "core/isosurface.h"
+
+#include <cstddef>
+
+namespace oct {
+
+template <typename V>
+struct VolumeView {
+    const V* data = nullptr;
+    Int3 dims{0, 0, 0};            // voxels per axis, each >= 2
+    Vec3<float> spacing{1, 1, 1};  // world units per voxel step
+
+    OCT_HOSTDEV Int3 cells() const { return {dims.x - 1, dims.y - 1, dims.z - 1}; }
+
+    OCT_HOSTDEV float at(int x, int y, int z) const {
+        return float(data[(std::size_t(z) * std::size_t(dims.y) + std::size_t(y)) * std::size_t(dims.x) +
+                          std::size_t(x)]);
+    }
+
+    // The 8 corner values of trilinear cell c, v[i + 2j + 4k] = rho_ijk.
+    template <typename T>
+    OCT_HOSTDEV CellCorners<T> corners(Int3 c) const {
+        CellCorners<T> r;
+        for (int k = 0; k < 2; ++k)
+            for (int j = 0; j < 2; ++j)
+                for (int i = 0; i < 2; ++i) r.v[i + 2 * j + 4 * k] = T(at(c.x + i, c.y + j, c.z + k));
+        return r;
+    }
+
+    // Trilinear reconstruction at cell-space point p (clamped to the data).
+    template <typename T>
+    OCT_HOSTDEV T sample(Vec3<T> p) const {
+        Int3 c;
+        Vec3<T> f;
+        for (int a = 0; a < 3; ++a) {
+            T q = tclamp(p[a], T(0), T(dims[a] - 1));
+            int i = int(q);
+            if (i > dims[a] - 2) i = dims[a] - 2;
+            c[a] = i;
+            f[a] = q - T(i);
+        }
+        return trilinear(corners<T>(c), f);
+    }
+
+    // Central-difference gradient of the trilinear field, in world units
+    // (thesis 5.4.2 shades with the volume gradient).
+    template <typename T>
+    OCT_HOSTDEV Vec3<T> gradient(Vec3<T> p) const {
+        Vec3<T> g;
+        for (int a = 0; a < 3; ++a) {
+            Vec3<T> lo = p, hi = p;
+            lo[a] -= T(0.5);
+            hi[a] += T(0.5);
+            g[a] = (sample(hi) - sample(lo)) / T(spacing[a]);
+        }
+        return g;
+    }
+
+    // Half the world-space extent of the data box; world = cell * spacing - half.
+    OCT_HOSTDEV Vec3<float> halfExtent() const {
+        return {0.5f * float(dims.x - 1) * spacing.x, 0.5f * float(dims.y - 1) * spacing.y,
+                0.5f * float(dims.z - 1) * spacing.z};
+    }
+};
+
+}  // namespace oct

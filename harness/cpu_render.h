@@ -1,0 +1,62 @@
+// Host side of a render: a loaded volume with its octree, and the
+// multithreaded CPU loop that runs any renderer's host/device code per pixel.
+#pragma once
+
+#include "core/render.h"
+#include "io/volume_io.h"
+#include "variants/variants.h"
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace oct {
+
+struct FrameSettings {
+    int width = 512, height = 512;
+    CameraParams camera;
+    RenderParams render;
+    int threads = 0;  // 0 = all hardware threads
+};
+
+// Counter totals over a frame; divide by rays for the per-ray averages.
+struct CounterTotals {
+    static constexpr int kCount = 11;
+    static constexpr std::array<const char*, kCount> kNames = {
+        "cells_stepped", "iso_tests", "macro_cells_visited", "macro_cells_entered", "nodes_entered", "up_moves",
+        "mid_plane_tests", "stack_pushes", "stack_pops", "max_stack_depth", "single_child_nodes"};
+    std::array<uint64_t, kCount> sum{};
+    uint64_t deepestStack = 0;  // the largest max_stack_depth of any ray
+    uint64_t capHits = 0;
+
+    void add(const RayCounters& c);
+    void merge(const CounterTotals& o);
+};
+
+struct Frame {
+    int width = 0, height = 0;
+    std::vector<float> rgba;  // width*height*4, row 0 at the top
+    uint64_t hitPixels = 0;
+    double milliseconds = 0;
+    CounterTotals counters;
+
+    uint64_t rays() const { return uint64_t(width) * uint64_t(height); }
+    uint64_t imageHash() const;  // FNV-1a 64 of the float RGBA bytes
+};
+
+// A volume prepared for rendering at one macro-cell size.
+class PreparedVolume {
+public:
+    virtual ~PreparedVolume() = default;
+    // Throws InputError when the volume cannot be rendered (see makeOctreeLayout).
+    static std::unique_ptr<PreparedVolume> create(std::shared_ptr<const HostVolume> volume, int macroLevels);
+
+    virtual const HostVolume& volume() const = 0;
+    virtual const OctreeLayout& layout() const = 0;
+    virtual Frame renderCpu(RendererKind kind, const FrameSettings& s) const = 0;
+    // Smallest and largest voxel value.
+    virtual std::array<double, 2> valueRange() const = 0;
+};
+
+}  // namespace oct

@@ -1,0 +1,283 @@
+// octbench: the command line. Subcommands info, render and run (the main job).
+#include "harness/cpu_render.h"
+#include "harness/scenes.h"
+#include "io/image_io.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+using namespace oct;
+using nlohmann::json;
+
+namespace {
+
+constexpr int kDefaultMacroLevels = 3;
+
+struct RenderOptions {
+    std::string volume;
+    float iso = 0.0f;
+    std::string renderer = "reference";
+    std::string size = "512x512";
+    float angle = 0.0f;
+    float elevation = 0.0f;
+    int macroLevels = kDefaultMacroLevels;
+    std::string isoTest = "exact";
+    float transparent = 0.0f;  // 0 = opaque
+    std::string device = "auto";
+    std::string out, stats;
+    int threads = 0;
+};
+
+void parseSize(const std::string& s, int& w, int& h) {
+    int n = 0;
+    if (std::sscanf(s.c_str(), "%dx%d%n", &w, &h, &n) != 2 || n != int(s.size()) || w < 1 || h < 1 || w > 16384 ||
+        h > 16384)
+        throw CLI::ValidationError("--size", "expected WxH with 1..16384 each, got '" + s + "'");
+}
+
+std::vector<RendererKind> parseRenderers(const std::string& s) {
+    if (s == "all") return {std::begin(kAllRenderers), std::end(kAllRenderers)};
+    for (RendererKind k : kAllRenderers)
+        if (s == rendererName(k)) return {k};
+    std::string names;
+    for (RendererKind k : kAllRenderers) names += std::string(names.empty() ? "" : ", ") + rendererName(k);
+    throw CLI::ValidationError("--renderer", "unknown renderer '" + s + "' (have: " + names + ", all)");
+}
+
+// "auto" and "cpu" render on the CPU; the GPU kernels are not part of this
+// build, so "gpu" is refused rather than silently falling back.
+std::string resolveDevice(const std::string& d) {
+    if (d == "gpu") throw CLI::ValidationError("--device", "gpu: this build has no CUDA renderers; use cpu or auto");
+    return "cpu";
+}
+
+std::string outPathFor(const std::string& out, const std::string& name, bool many) {
+    if (!many) return out;
+    auto dot = out.find_last_of('.');
+    return dot == std::string::npos ? out + "-" + name : out.substr(0, dot) + "-" + name + out.substr(dot);
+}
+
+json frameJson(const Frame& f, const char* renderer, const std::string& device, const FrameSettings& s,
+               int macroLevels) {
+    json j;
+    j["renderer"] = renderer;
+    j["device"] = device;
+    j["width"] = f.width;
+    j["height"] = f.height;
+    j["iso"] = s.render.iso;
+    j["iso_test"] = s.render.isoTest == IsoTest::Exact ? "exact" : "linear";
+    j["alpha"] = s.render.alpha;
+    j["angle"] = s.camera.angleDeg;
+    j["macro_levels"] = macroLevels;
+    j["milliseconds"] = f.milliseconds;
+    j["rays_per_second"] = f.milliseconds > 0 ? double(f.rays()) / (f.milliseconds * 1e-3) : 0.0;
+    j["hit_pixels"] = f.hitPixels;
+    char hash[17];
+    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(f.imageHash()));
+    j["image_hash"] = hash;
+    json c;
+    for (int i = 0; i < CounterTotals::kCount; ++i)
+        c[CounterTotals::kNames[i]] = double(f.counters.sum[i]) / double(f.rays());
+    c["deepest_stack"] = f.counters.deepestStack;
+    c["cap_hits"] = f.counters.capHits;
+    j["per_ray"] = c;
+    return j;
+}
+
+struct RenderOutcome {
+    json stats = json::array();
+    bool allIdentical = true;
+};
+
+// Renders with each renderer, prints one table row per renderer and checks
+// each image against the reference image (bit-identical float RGBA).
+RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKind>& kinds, const FrameSettings& s,
+                          const std::string& device, const std::string& out) {
+    RenderOutcome r;
+    std::printf("%-12s %10s %10s %12s %18s  %s\n", "renderer", "ms", "Mrays/s", "hit_pixels", "image_hash",
+                "identical_to_reference");
+    std::vector<Frame> frames;
+    Frame ref;
+    bool haveRef = false;
+    for (RendererKind k : kinds)
+        if (k == RendererKind::Reference) ref = pv.renderCpu(k, s), haveRef = true;
+    for (RendererKind k : kinds) {
+        Frame f = k == RendererKind::Reference ? ref : pv.renderCpu(k, s);
+        std::string same = "-";
+        if (haveRef) {
+            bool eq = f.rgba == ref.rgba;
+            same = eq ? "yes" : "NO";
+            r.allIdentical = r.allIdentical && eq;
+        }
+        std::printf("%-12s %10.2f %10.2f %12llu   %016llx  %s\n", rendererName(k), f.milliseconds,
+                    f.milliseconds > 0 ? double(f.rays()) / (f.milliseconds * 1e3) : 0.0,
+                    static_cast<unsigned long long>(f.hitPixels), static_cast<unsigned long long>(f.imageHash()),
+                    same.c_str());
+        std::fflush(stdout);
+        if (f.counters.capHits) {
+            std::printf("  %s: %llu rays reached the iteration cap\n", rendererName(k),
+                        static_cast<unsigned long long>(f.counters.capHits));
+            r.allIdentical = false;
+        }
+        r.stats.push_back(frameJson(f, rendererName(k), device, s, pv.layout().macroLevels));
+        if (!out.empty()) writeImage(outPathFor(out, rendererName(k), kinds.size() > 1), f.width, f.height, f.rgba.data());
+    }
+    return r;
+}
+
+void writeJson(const std::string& path, const json& j) {
+    std::string tmp = path + ".tmp";
+    {
+        std::ofstream o(tmp);
+        if (!o) throw std::runtime_error(path + ": cannot write");
+        o << j.dump(2) << '\n';
+        if (!o) throw std::runtime_error(path + ": write failed");
+    }
+    if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error(path + ": cannot rename " + tmp);
+}
+
+int cmdInfo(const std::string& path) {
+    auto v = std::make_shared<HostVolume>(loadVolumeOrBuiltin(path));
+    std::printf("volume      %s\n", v->source.c_str());
+    std::printf("dims        %lld x %lld x %lld (%s, %zu bytes)\n", (long long)v->dims[0], (long long)v->dims[1],
+                (long long)v->dims[2], voxelTypeName(v->type), v->byteSize());
+    std::printf("spacing     %g %g %g\n", v->spacing[0], v->spacing[1], v->spacing[2]);
+    auto pv = PreparedVolume::create(v, kMinMacroLevels);
+    auto range = pv->valueRange();
+    std::printf("values      %g .. %g\n", range[0], range[1]);
+    std::printf("%-13s %6s %6s %6s %14s %16s\n", "macro_levels", "cell", "side", "depth", "nodes", "octree_bytes");
+    for (int L = kMinMacroLevels; L <= kMaxMacroLevels; ++L) {
+        OctreeLayout l;
+        Int3 dims{int(v->dims[0]), int(v->dims[1]), int(v->dims[2])};
+        if (!makeOctreeLayout(dims, L, l)) continue;
+        std::printf("%-13d %6d %6d %6d %14llu %16llu\n", L, l.macroSize, l.side, l.depth,
+                    static_cast<unsigned long long>(l.nodeCount()),
+                    static_cast<unsigned long long>(octreeFootprintBytes(l, voxelBytes(v->type))));
+    }
+    return 0;
+}
+
+FrameSettings settingsFrom(const RenderOptions& o) {
+    FrameSettings s;
+    parseSize(o.size, s.width, s.height);
+    s.camera.angleDeg = o.angle;
+    s.camera.elevationDeg = o.elevation;
+    s.render.iso = o.iso;
+    if (o.isoTest != "exact" && o.isoTest != "linear")
+        throw CLI::ValidationError("--iso-test", "expected exact or linear, got '" + o.isoTest + "'");
+    s.render.isoTest = o.isoTest == "exact" ? IsoTest::Exact : IsoTest::Linear;
+    if (o.transparent < 0.0f || o.transparent > 1.0f)
+        throw CLI::ValidationError("--transparent", "alpha must be in (0, 1]");
+    s.render.alpha = o.transparent > 0.0f ? o.transparent : 1.0f;
+    s.threads = o.threads;
+    return s;
+}
+
+int cmdRender(const RenderOptions& o) {
+    FrameSettings s = settingsFrom(o);
+    std::vector<RendererKind> kinds = parseRenderers(o.renderer);
+    std::string device = resolveDevice(o.device);
+    if (!o.out.empty()) {
+        imageFormatFromPath(o.out);  // reject an unknown extension before rendering
+        if (!imageOutputAvailable()) throw std::runtime_error("--out: this build has no image output (OpenImageIO off)");
+    }
+    auto v = std::make_shared<HostVolume>(loadVolumeOrBuiltin(o.volume));
+    auto pv = PreparedVolume::create(v, o.macroLevels);
+    const OctreeLayout& l = pv->layout();
+    std::printf("%s: %lldx%lldx%lld %s, iso %g (%s%s), %dx%d, angle %g, %d-level macro cells (depth %d), device %s\n",
+                v->source.c_str(), (long long)v->dims[0], (long long)v->dims[1], (long long)v->dims[2],
+                voxelTypeName(v->type), s.render.iso, o.isoTest.c_str(),
+                s.render.alpha < 1.0f ? (", alpha " + std::to_string(s.render.alpha)).c_str() : ", opaque", s.width,
+                s.height, s.camera.angleDeg, l.macroLevels, l.depth, device.c_str());
+    RenderOutcome r = renderTable(*pv, kinds, s, device, o.out);
+    if (!o.stats.empty()) {
+        json j;
+        j["volume"] = v->source;
+        j["renderers"] = r.stats;
+        writeJson(o.stats, j);
+    }
+    if (kinds.size() > 1) {
+        std::printf(r.allIdentical ? "all %zu images identical\n" : "IMAGES DIFFER among %zu renderers\n", kinds.size());
+        if (!r.allIdentical) return 3;
+    }
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"octbench: octree traversal variants for isosurface ray casting (Pavlik 2009)"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", "octbench 0.1");
+
+    auto* info = app.add_subcommand("info", "Print a volume's dims, type, value range, spacing and octree sizes");
+    std::string infoPath;
+    info->add_option("VOLUME", infoPath, "NRRD (.nrrd/.nhdr), raw + JSON sidecar (.json/.raw), or builtin:marschner-lobb[:N]")
+        ->required();
+
+    RenderOptions ro;
+    auto* render = app.add_subcommand("render", "Render a volume with one or all renderers");
+    render->add_option("VOLUME", ro.volume, "volume file or builtin:marschner-lobb[:N]")->required();
+    render->add_option("--iso", ro.iso, "isovalue, in the volume's units")->required();
+    render->add_option("--renderer", ro.renderer, "renderer name, or all")->capture_default_str();
+    render->add_option("--size", ro.size, "image size WxH")->capture_default_str();
+    render->add_option("--angle", ro.angle, "orbit angle about y, degrees")->capture_default_str();
+    render->add_option("--elevation", ro.elevation, "eye elevation above the orbit plane, degrees")
+        ->check(CLI::Range(-89.0f, 89.0f))
+        ->capture_default_str();
+    render->add_option("--macro-levels", ro.macroLevels, "macro-cell levels L (cells of 2^(L-1))")
+        ->check(CLI::Range(kMinMacroLevels, kMaxMacroLevels))
+        ->capture_default_str();
+    render->add_option("--iso-test", ro.isoTest, "exact | linear")->capture_default_str();
+    render->add_option("--transparent", ro.transparent, "opacity per isosurface crossing (omit for opaque)");
+    render->add_option("--device", ro.device, "cpu | gpu | auto")->check(CLI::IsMember({"cpu", "gpu", "auto"}))
+        ->capture_default_str();
+    render->add_option("--out", ro.out, "image path (.png 8-bit or .exr float); with --renderer all, -NAME is appended");
+    render->add_option("--stats", ro.stats, "write per-renderer statistics as JSON");
+    render->add_option("--threads", ro.threads, "CPU threads (0 = all)")->capture_default_str();
+
+    RenderOptions run;
+    run.volume = std::string(kBuiltinPrefix) + "marschner-lobb";
+    run.iso = kMarschnerLobbIso;
+    run.renderer = "all";
+    run.elevation = 25.0f;
+    auto* runCmd = app.add_subcommand(
+        "run", "Main job: render the embedded Marschner-Lobb scene with every renderer and compare the images");
+    runCmd->add_option("--size", run.size, "image size WxH")->capture_default_str();
+    runCmd->add_option("--angle", run.angle, "orbit angle about y, degrees")->capture_default_str();
+    runCmd->add_option("--elevation", run.elevation, "eye elevation above the orbit plane, degrees")
+        ->check(CLI::Range(-89.0f, 89.0f))
+        ->capture_default_str();
+    runCmd->add_option("--macro-levels", run.macroLevels, "macro-cell levels L")
+        ->check(CLI::Range(kMinMacroLevels, kMaxMacroLevels))
+        ->capture_default_str();
+    runCmd->add_option("--device", run.device, "cpu | gpu | auto")->check(CLI::IsMember({"cpu", "gpu", "auto"}))
+        ->capture_default_str();
+    runCmd->add_option("--out", run.out, "also write each renderer's image (.png or .exr)");
+    runCmd->add_option("--stats", run.stats, "write per-renderer statistics as JSON");
+    runCmd->add_option("--threads", run.threads, "CPU threads (0 = all)")->capture_default_str();
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    }
+    try {
+        if (*info) return cmdInfo(infoPath);
+        if (*render) return cmdRender(ro);
+        if (*runCmd) return cmdRender(run);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "octbench: error: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}

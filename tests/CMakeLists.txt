@@ -1,0 +1,22 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Tests that read ../shared/data find it through this path; when it is absent
+# (a fresh clone elsewhere) they say so and skip.
+get_filename_component(OCTBENCH_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+
+function(octbench_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE octbench_io octbench_core GTest::gtest GTest::gtest_main Threads::Threads)
+  target_compile_options(${name} PRIVATE ${OCTBENCH_WARNINGS})
+  target_compile_definitions(${name} PRIVATE
+    OCTBENCH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    OCTBENCH_SHARED_DATA="${OCTBENCH_SHARED_DATA}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+foreach(t io_test isosurface_test)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp)
+    octbench_add_test(${t} ${t}.cpp)
+  endif()
+endforeach()

@@ -1,0 +1,23 @@
+// Plain DDA (the thesis' original WisS algorithm, 5.4): every trilinear cell
+// along the ray is processed. The baseline all speed-ups are measured against.
+#pragma once
+
+#include "core/render.h"
+
+namespace oct {
+
+struct DdaTraversal {
+    static constexpr const char* kName = "dda";
+
+    template <typename Ctx>
+    OCT_HOSTDEV static void trace(Ctx& ctx) {
+        GridWalker<decltype(ctx.g.o.x)> w;
+        Int3 hi{ctx.g.cells.x - 1, ctx.g.cells.y - 1, ctx.g.cells.z - 1};
+        w.start(ctx.g, ctx.g.entry, Int3{0, 0, 0}, hi, 1);
+        do {
+            if (!ctx.processCell(w.cell)) return;
+        } while (w.advance(ctx.g));
+    }
+};
+
+}  // namespace oct

@@ -1,0 +1,27 @@
+// Reference renderer: a DDA over the macro-cell grid visits every macro cell
+// along the ray, skips those whose [min, max] excludes the isovalue, and
+// walks the others cell by cell. It touches only the octree's leaves, so it
+// is the oracle every octree traversal must match macro cell for macro cell.
+#pragma once
+
+#include "core/render.h"
+
+namespace oct {
+
+struct ReferenceTraversal {
+    static constexpr const char* kName = "reference";
+
+    template <typename Ctx>
+    OCT_HOSTDEV static void trace(Ctx& ctx) {
+        const OctreeLayout& l = ctx.layout();
+        const int leaf = l.depth - 1;
+        GridWalker<decltype(ctx.g.o.x)> w;
+        w.start(ctx.g, ctx.g.entry, Int3{0, 0, 0}, Int3{l.leaves.x - 1, l.leaves.y - 1, l.leaves.z - 1}, l.macroSize);
+        do {
+            ++ctx.n.macroCellsVisited;
+            if (ctx.mayContain(leaf, w.cell) && !ctx.walkMacroCell(w.cell, w.current)) return;
+        } while (w.advance(ctx.g));
+    }
+};
+
+}  // namespace oct
