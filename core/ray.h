@@ -25,23 +25,21 @@ struct BoxHit {
     T t0, t1;
 };
 
-// Slab test of r against [lo, hi] restricted to t in [tMin, tMax]. A zero
-// direction component (0.0 or -0.0) gives an infinite inverse; a NaN from
-// 0*inf (origin on the slab plane) never updates t0/t1 because each update
-// is written as a comparison that is false for NaN. tFar is widened by
-// 1 + 2*gamma(3) so that a rounding error never turns a hit into a miss.
+// Slab test of r against [lo, hi] restricted to t in [tMin, tMax]. The near
+// and far planes are chosen by the sign bit of the inverse direction
+// (Williams et al. 2005), so -0.0 gives -inf and picks its planes like a
+// negative direction, and a swap never sees a NaN. A NaN from 0*inf (origin
+// on a slab plane, parallel ray) never updates t0/t1 because each update is
+// a comparison that is false for NaN. tFar is widened by 1 + 2*gamma(3) so
+// that rounding never turns a hit into a miss (pbrt-v4).
 template <typename T>
 OCT_HOSTDEV BoxHit<T> intersectBox(const Ray<T>& r, Vec3<T> lo, Vec3<T> hi, T tMin, T tMax) {
     T t0 = tMin, t1 = tMax;
     for (int a = 0; a < 3; ++a) {
         T inv = T(1) / r.d[a];
-        T tNear = (lo[a] - r.o[a]) * inv;
-        T tFar = (hi[a] - r.o[a]) * inv;
-        if (tNear > tFar) {
-            T s = tNear;
-            tNear = tFar;
-            tFar = s;
-        }
+        bool neg = std::signbit(inv);
+        T tNear = ((neg ? hi[a] : lo[a]) - r.o[a]) * inv;
+        T tFar = ((neg ? lo[a] : hi[a]) - r.o[a]) * inv;
         tFar *= T(1) + T(2) * gammaBound<T>(3);
         t0 = tNear > t0 ? tNear : t0;
         t1 = tFar < t1 ? tFar : t1;

@@ -46,10 +46,12 @@ struct RayCounters {
     OCT_HOSTDEV void noteStackDepth(uint32_t d) { maxStackDepth = d > maxStackDepth ? d : maxStackDepth; }
 };
 
-template <typename V>
+// Vol and Tree are accessors: VolumeView/OctreeView over plain memory on the
+// CPU, or their texture-backed twins on the GPU (same member functions).
+template <typename Vol, typename Tree>
 struct Scene {
-    VolumeView<V> volume;
-    OctreeView<V> octree;
+    Vol volume;
+    Tree octree;
     Camera camera;
     RenderParams params;
 };
@@ -60,9 +62,9 @@ struct NullObserver {
     OCT_HOSTDEV void macroCell(Int3) {}
 };
 
-template <typename T, typename V, typename Observer = NullObserver>
+template <typename T, typename SceneT, typename Observer = NullObserver>
 struct RayContext {
-    const Scene<V>& scene;
+    const SceneT& scene;
     Ray<T> ray;    // world space
     GridRay<T> g;  // cell space
     RGBA color{0, 0, 0, 0};
@@ -71,7 +73,7 @@ struct RayContext {
     RayCounters n;
     Observer* observer = nullptr;
 
-    OCT_HOSTDEV RayContext(const Scene<V>& s, const Ray<T>& r, Observer* obs = nullptr)
+    OCT_HOSTDEV RayContext(const SceneT& s, const Ray<T>& r, Observer* obs = nullptr)
         : scene(s), ray(r), observer(obs) {
         Vec3<float> h = s.volume.halfExtent();
         g = makeGridRay<T>(r, vcast<T>(s.volume.spacing), vcast<T>(h), s.volume.cells());
@@ -170,9 +172,15 @@ struct PixelResult {
 
 // Renders one pixel with traversal `Traversal` (a struct with a static
 // host/device `trace(ctx)`, see variants/).
-template <typename Traversal, typename T, typename V, typename Observer = NullObserver>
-OCT_HOSTDEV PixelResult<T> renderPixel(const Scene<V>& scene, int x, int y, Observer* obs = nullptr) {
-    RayContext<T, V, Observer> ctx(scene, scene.camera.template ray<T>(x, y), obs);
+template <typename Traversal, typename T, typename SceneT, typename Observer = NullObserver>
+OCT_HOSTDEV PixelResult<T> renderPixel(const SceneT& scene, int x, int y, Observer* obs = nullptr) {
+    Ray<T> r = scene.camera.template ray<T>(x, y);
+    // Rays that miss the data box end here (5.4.2, "Initialization"); the
+    // widened slab test only ever errs towards a hit, which the exact grid
+    // setup then settles.
+    Vec3<T> h = vcast<T>(scene.volume.halfExtent());
+    if (!intersectBox(r, -h, h, T(0), std::numeric_limits<T>::infinity()).hit) return {RGBA{0, 0, 0, 0}, false, {}};
+    RayContext<T, SceneT, Observer> ctx(scene, r, obs);
     if (ctx.g.hit) Traversal::trace(ctx);
     return {ctx.color, ctx.anyHit, ctx.n};
 }

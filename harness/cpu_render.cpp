@@ -53,7 +53,7 @@ public:
     }
 
     Frame renderCpu(RendererKind kind, const FrameSettings& s) const override {
-        Scene<V> scene;
+        Scene<VolumeView<V>, OctreeView<V>> scene;
         scene.volume = mView;
         scene.octree = mTree.view();
         scene.camera = orbitCamera(mView.halfExtent(), s.camera, s.width, s.height);

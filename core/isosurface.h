@@ -1,0 +1,287 @@
+// Ray/isosurface tests inside one trilinear cell, written once for host and
+// device. The field along a segment through the cell is a cubic (Parker et
+// al., "Interactive ray tracing for isosurface rendering", 1998); the exact
+// test splits the segment at the cubic's extrema so each piece is monotone
+// and refines the first bracketing piece (Marmitt, Kleer, Wald, Friedrich,
+// Slusallek, "Fast and accurate ray-voxel intersection techniques for
+// iso-surface ray tracing", VMV 2004). The linear test is Marmitt's
+// "Neubauer" variant: it looks only at the segment's end values.
+//
+// Rules (the tests in tests/isosurface_test.cpp pin each one down):
+// - Intervals are closed: an end value exactly equal to iso (f == 0 at s = 0,
+//   s = sBegin or s = 1) is a hit there. A crossing exactly on a shared face
+//   can thus be reported by both cells (s = 1 here, s = 0 in the next); a
+//   caller that counts crossings must drop one. Near-zero end values get no
+//   tolerance: a grazing touch just outside the cell belongs to the cell
+//   that holds the extremum.
+// - A root at an interior extremum is reported once (a tangent, double root)
+//   when f there is exactly 0, or when |f| <= 16 eps (|d3|+|d2|+|d1|+|d0|)
+//   and neither neighbouring piece has a root of its own: the evaluation
+//   error of f is about that size, so the ray is taken to touch the surface.
+// - A cubic that is identically zero (segment lies in the surface, e.g. a
+//   constant cell equal to iso) has one root: the first point, sBegin.
+// - Refinement is regula falsi with the Illinois modification (Dowell &
+//   Jarratt 1971): plain repeated linear interpolation keeps one end fixed
+//   on convex pieces and converges linearly; halving the retained end's
+//   value restores superlinear convergence, so a bracket-width stop
+//   (|b - a| < 1e-6 float, 1e-12 double) is reached in a few steps. The cap
+//   (32 / 64) only bounds pathological inputs. The two end values always
+//   have strictly opposite signs, so f1 - f0 never cancels.
+// Everything is a pure function of its arguments (no state, the iteration
+// count depends only on the inputs), so equal inputs give bit-identical
+// outputs on one platform. Host and device may differ in the last bits
+// because nvcc contracts a*b+c into FMA.
+#pragma once
+
+#include "core/hostdev.h"
+#include "core/math.h"
+
+#include <cmath>
+#include <cstdint>
+
+namespace oct {
+
+enum class IsoTest : uint8_t { Exact, Linear };
+
+// v[i + 2*j + 4*k] = rho_ijk, i along x.
+template <typename T>
+struct CellCorners {
+    T v[8];
+};
+
+// t in [0,1] along the segment p0 -> p1 (meaningless when !hit).
+template <typename T>
+struct IsoHit {
+    bool hit;
+    T t;
+};
+
+// f(s) = d3 s^3 + d2 s^2 + d1 s + d0 (iso already subtracted from d0).
+template <typename T>
+struct Cubic {
+    T d3, d2, d1, d0;
+    OCT_HOSTDEV OCT_INLINE T operator()(T s) const { return ((d3 * s + d2) * s + d1) * s + d0; }
+};
+
+// Precision-dependent constants; functions rather than numeric_limits so
+// device code needs no --expt-relaxed-constexpr.
+template <typename T>
+struct IsoTraits;
+template <>
+struct IsoTraits<float> {
+    OCT_HOSTDEV static constexpr float eps() { return 1.1920929e-7f; }
+    OCT_HOSTDEV static constexpr float refineTol() { return 1e-6f; }
+    OCT_HOSTDEV static constexpr int maxRefine() { return 32; }
+};
+template <>
+struct IsoTraits<double> {
+    OCT_HOSTDEV static constexpr double eps() { return 2.220446049250313e-16; }
+    OCT_HOSTDEV static constexpr double refineTol() { return 1e-12; }
+    OCT_HOSTDEV static constexpr int maxRefine() { return 64; }
+};
+
+namespace detail {
+
+// (1-t)a + tb rather than a + t(b-a): exact at both ends, so trilinear()
+// returns the corner values at the corners.
+template <typename T>
+OCT_HOSTDEV OCT_INLINE T isoLerp(T a, T b, T t) { return (T(1) - t) * a + t * b; }
+
+template <typename T>
+OCT_HOSTDEV OCT_INLINE T bilerp(T v00, T v10, T v01, T v11, T u, T w) {
+    return isoLerp(isoLerp(v00, v10, u), isoLerp(v01, v11, u), w);
+}
+
+template <typename T>
+OCT_HOSTDEV OCT_INLINE bool oppositeSigns(T a, T b) { return (a < T(0) && b > T(0)) || (a > T(0) && b < T(0)); }
+
+template <typename T>
+OCT_HOSTDEV OCT_INLINE int signOf(T a) { return (a > T(0)) - (a < T(0)); }
+
+// Root of f in (a, b) given f(a) = fa, f(b) = fb of strictly opposite signs.
+// Regula falsi + Illinois; see the header comment for why.
+template <typename T>
+OCT_HOSTDEV OCT_INLINE T refineRoot(const Cubic<T>& f, T a, T b, T fa, T fb) {
+    T s = a + (b - a) * T(0.5);
+    int kept = 0;  // +1: last step moved b (a kept), -1: last step moved a
+    for (int it = 0; it < IsoTraits<T>::maxRefine(); ++it) {
+        T den = fa - fb;  // |fa| + |fb| > 0 by the sign invariant
+        T r = den != T(0) ? fa / den : T(0.5);
+        s = tclamp(a + (b - a) * r, a, b);
+        T fs = f(s);
+        if (fs == T(0)) return s;
+        if ((fs < T(0)) == (fa < T(0))) {
+            a = s;
+            fa = fs;
+            if (kept == -1) fb *= T(0.5);
+            kept = -1;
+        } else {
+            b = s;
+            fb = fs;
+            if (kept == 1) fa *= T(0.5);
+            kept = 1;
+        }
+        if (b - a < IsoTraits<T>::refineTol()) break;
+    }
+    return s;
+}
+
+// Extrema of f strictly inside (lo, 1), increasing; returns how many (0-2).
+// Roots of f' = A s^2 + B s + C by the cancellation-free form q = -(B +
+// sign(B) sqrt(disc))/2, roots q/A and C/q (Numerical Recipes 5.6). Each
+// quotient is formed only when its magnitude is < 1, so nothing is ever
+// divided by ~0: as d3 -> 0 the root q/A leaves [0,1] and C/q tends to the
+// quadratic's -C/B; with d3 = d2 = 0 (f linear) disc = 0 and there are none.
+template <typename T>
+OCT_HOSTDEV OCT_INLINE int cubicExtrema(const Cubic<T>& f, T lo, T e[2]) {
+    T A = T(3) * f.d3, B = T(2) * f.d2, C = f.d1;
+    T disc = B * B - T(4) * A * C;  // = 4 (d2^2 - 3 d1 d3), Marmitt step 2
+    if (!(disc > T(0))) return 0;   // monotone (or an inflection with f' = 0)
+    T sq = std::sqrt(disc);
+    T q = T(-0.5) * (B < T(0) ? B - sq : B + sq);
+    int n = 0;
+    if (std::fabs(q) < std::fabs(A)) {
+        T r = q / A;
+        if (r > lo && r < T(1)) e[n++] = r;
+    }
+    if (std::fabs(C) < std::fabs(q)) {
+        T r = C / q;
+        if (r > lo && r < T(1)) e[n++] = r;
+    }
+    if (n == 2) {
+        if (e[1] < e[0]) {
+            T tmp = e[0];
+            e[0] = e[1];
+            e[1] = tmp;
+        } else if (e[1] == e[0]) {
+            n = 1;
+        }
+    }
+    return n;
+}
+
+// Up to maxRoots roots of f on [lo, 1], increasing, by the rules above.
+template <typename T>
+OCT_HOSTDEV OCT_INLINE int exactRootsFrom(const Cubic<T>& f, T lo, T* roots, int maxRoots) {
+    if (!(lo <= T(1))) return 0;  // also rejects NaN
+    lo = tmax(lo, T(0));
+    if (f.d3 == T(0) && f.d2 == T(0) && f.d1 == T(0)) {
+        if (f.d0 != T(0)) return 0;
+        roots[0] = lo;
+        return 1;
+    }
+    T b[4], F[4];
+    int n = 0;
+    b[n++] = lo;
+    n += cubicExtrema(f, lo, b + 1);
+    if (lo < T(1)) b[n++] = T(1);
+    for (int k = 0; k < n; ++k) F[k] = f(b[k]);
+    T tol = T(16) * IsoTraits<T>::eps() *
+            (std::fabs(f.d3) + std::fabs(f.d2) + std::fabs(f.d1) + std::fabs(f.d0));
+    int count = 0;
+    for (int k = 0; k < n; ++k) {
+        bool zero = F[k] == T(0);
+        if (!zero && k > 0 && k < n - 1 && std::fabs(F[k]) <= tol) {
+            int sk = signOf(F[k]);
+            zero = signOf(F[k - 1]) == sk && signOf(F[k + 1]) == sk;  // touch, no crossing
+        }
+        if (zero) {
+            roots[count++] = b[k];
+            if (count == maxRoots) return count;
+        }
+        if (k + 1 < n && oppositeSigns(F[k], F[k + 1])) {
+            roots[count++] = refineRoot(f, b[k], b[k + 1], F[k], F[k + 1]);
+            if (count == maxRoots) return count;
+        }
+    }
+    return count;
+}
+
+}  // namespace detail
+
+// Trilinear interpolation at p in cell-local coordinates [0,1]^3.
+template <typename T>
+OCT_HOSTDEV OCT_INLINE T trilinear(const CellCorners<T>& c, Vec3<T> p) {
+    const T* v = c.v;
+    return detail::isoLerp(detail::bilerp(v[0], v[1], v[2], v[3], p.x, p.y),
+                           detail::bilerp(v[4], v[5], v[6], v[7], p.x, p.y), p.z);
+}
+
+// The cubic of the trilinear interpolant along p(s) = p0 + s (p1 - p0),
+// p0/p1 in cell-local coordinates (Marmitt step 1: local, well-scaled
+// coefficients). Written as the Taylor expansion at p0 -- value, gradient,
+// Hessian, third derivative -- with each term a lerp of corner differences,
+// which is the Parker et al. 1998 expansion regrouped so that d0 is exactly
+// trilinear(p0) - iso and no term grows with distance from corner 000.
+template <typename T>
+OCT_HOSTDEV OCT_INLINE Cubic<T> segmentCubic(const CellCorners<T>& c, Vec3<T> p0, Vec3<T> p1, T iso) {
+    const T* v = c.v;
+    Vec3<T> a = p0, b = p1 - p0;
+    // Gradient at a: bilinear interpolation of the edge differences.
+    T gx = detail::bilerp(v[1] - v[0], v[3] - v[2], v[5] - v[4], v[7] - v[6], a.y, a.z);
+    T gy = detail::bilerp(v[2] - v[0], v[3] - v[1], v[6] - v[4], v[7] - v[5], a.x, a.z);
+    T gz = detail::bilerp(v[4] - v[0], v[5] - v[1], v[6] - v[2], v[7] - v[3], a.x, a.y);
+    // Mixed second derivatives at a: lerps of the face cross differences.
+    T cxy0 = (v[3] - v[2]) - (v[1] - v[0]), cxy1 = (v[7] - v[6]) - (v[5] - v[4]);
+    T cxz0 = (v[5] - v[4]) - (v[1] - v[0]), cxz1 = (v[7] - v[6]) - (v[3] - v[2]);
+    T cyz0 = (v[6] - v[4]) - (v[2] - v[0]), cyz1 = (v[7] - v[5]) - (v[3] - v[1]);
+    T hxy = detail::isoLerp(cxy0, cxy1, a.z);
+    T hxz = detail::isoLerp(cxz0, cxz1, a.y);
+    T hyz = detail::isoLerp(cyz0, cyz1, a.x);
+    T cxyz = cxy1 - cxy0;
+    Cubic<T> f;
+    f.d3 = cxyz * (b.x * b.y * b.z);
+    f.d2 = hxy * b.x * b.y + hxz * b.x * b.z + hyz * b.y * b.z;
+    f.d1 = gx * b.x + gy * b.y + gz * b.z;
+    f.d0 = trilinear(c, a) - iso;
+    return f;
+}
+
+// First root in [sBegin, 1]. sBegin > 0 lets transparent compositing ask for
+// the next crossing; the interval is closed, so pass a value past the last
+// root (or use exactIsoRoots) to avoid finding a root exactly at sBegin twice.
+template <typename T>
+OCT_HOSTDEV OCT_INLINE IsoHit<T> exactIsoTest(const Cubic<T>& f, T sBegin = T(0)) {
+    T s = T(0);
+    bool hit = detail::exactRootsFrom(f, sBegin, &s, 1) == 1;
+    return {hit, s};
+}
+
+// Every root in [0,1], increasing (at most 3 for a non-zero cubic).
+template <typename T>
+OCT_HOSTDEV OCT_INLINE int exactIsoRoots(const Cubic<T>& f, T roots[3]) {
+    return detail::exactRootsFrom(f, T(0), roots, 3);
+}
+
+// Neubauer (Marmitt et al. 2004): sign test on f(sBegin), f(1) only, then the
+// same refinement. Misses two crossings inside one cell by design.
+template <typename T>
+OCT_HOSTDEV OCT_INLINE IsoHit<T> linearIsoTest(const Cubic<T>& f, T sBegin = T(0)) {
+    if (!(sBegin <= T(1))) return {false, T(0)};
+    T lo = tmax(sBegin, T(0));
+    T f0 = f(lo), f1 = f(T(1));
+    if (f0 == T(0)) return {true, lo};
+    if (f1 == T(0)) return {true, T(1)};
+    if (!detail::oppositeSigns(f0, f1)) return {false, T(0)};
+    return {true, detail::refineRoot(f, lo, T(1), f0, f1)};
+}
+
+// 0 or 1 root; same signature as exactIsoRoots so callers can switch kinds.
+template <typename T>
+OCT_HOSTDEV OCT_INLINE int linearIsoRoots(const Cubic<T>& f, T roots[3]) {
+    IsoHit<T> h = linearIsoTest(f, T(0));
+    if (h.hit) roots[0] = h.t;
+    return h.hit ? 1 : 0;
+}
+
+template <typename T>
+OCT_HOSTDEV OCT_INLINE IsoHit<T> isoTest(IsoTest kind, const Cubic<T>& f, T sBegin = T(0)) {
+    return kind == IsoTest::Exact ? exactIsoTest(f, sBegin) : linearIsoTest(f, sBegin);
+}
+
+template <typename T>
+OCT_HOSTDEV OCT_INLINE int isoRoots(IsoTest kind, const Cubic<T>& f, T roots[3]) {
+    return kind == IsoTest::Exact ? exactIsoRoots(f, roots) : linearIsoRoots(f, roots);
+}
+
+}  // namespace oct

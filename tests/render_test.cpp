@@ -1,0 +1,115 @@
+// Every renderer gives the same image as the reference, bit for bit.
+#include "harness/cpu_render.h"
+#include "harness/datasets.h"
+#include "harness/scenes.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <random>
+
+using namespace oct;
+
+namespace {
+
+FrameSettings smallFrame(float iso, float angle, float alpha = 1.0f, IsoTest test = IsoTest::Exact) {
+    FrameSettings s;
+    s.width = 72;
+    s.height = 64;
+    s.camera.angleDeg = angle;
+    s.camera.elevationDeg = 17.0f;
+    s.render.iso = iso;
+    s.render.alpha = alpha;
+    s.render.isoTest = test;
+    return s;
+}
+
+// Renders with every renderer and expects each image to equal the
+// reference's exactly; returns the reference's hit pixels.
+uint64_t expectAllIdentical(const PreparedVolume& pv, const FrameSettings& s, const std::string& what) {
+    Frame ref = pv.renderCpu(RendererKind::Reference, s);
+    for (RendererKind k : kAllRenderers) {
+        Frame f = pv.renderCpu(k, s);
+        EXPECT_EQ(f.hitPixels, ref.hitPixels) << what << " " << rendererName(k);
+        EXPECT_TRUE(f.rgba == ref.rgba) << what << ": " << rendererName(k) << " differs from reference";
+        EXPECT_EQ(f.counters.capHits, 0u) << what << " " << rendererName(k);
+    }
+    return ref.hitPixels;
+}
+
+std::shared_ptr<HostVolume> randomVolume(Int3 dims, uint32_t seed, bool smooth) {
+    auto v = std::make_shared<HostVolume>();
+    v->dims[0] = dims.x, v->dims[1] = dims.y, v->dims[2] = dims.z;
+    v->type = VoxelType::U8;
+    v->spacing[0] = 1.0, v->spacing[1] = 0.7, v->spacing[2] = 1.9;
+    v->source = "random";
+    v->data.resize(v->byteSize());
+    std::mt19937 rng(seed);
+    for (int z = 0; z < dims.z; ++z)
+        for (int y = 0; y < dims.y; ++y)
+            for (int x = 0; x < dims.x; ++x) {
+                float r = std::sqrt(float((x - dims.x / 2) * (x - dims.x / 2) + (y - dims.y / 3) * (y - dims.y / 3) +
+                                          (z - dims.z / 2) * (z - dims.z / 2)));
+                int val = smooth ? int(255 - 12 * r) + int(rng() % 40) : int(rng() % 256);
+                v->data[(std::size_t(z) * dims.y + y) * dims.x + x] = uint8_t(std::clamp(val, 0, 255));
+            }
+    return v;
+}
+
+}  // namespace
+
+TEST(Render, EmbeddedSceneAllRenderersIdentical) {
+    auto v = std::make_shared<HostVolume>(makeMarschnerLobb(41));
+    for (int L = kMinMacroLevels; L <= kMaxMacroLevels; ++L) {
+        auto pv = PreparedVolume::create(v, L);
+        for (float angle : {0.0f, 33.0f, 90.0f, 211.0f})
+            EXPECT_GT(expectAllIdentical(*pv, smallFrame(kMarschnerLobbIso, angle), "ML L=" + std::to_string(L)), 0u);
+    }
+}
+
+TEST(Render, TransparentAndLinearModesIdentical) {
+    auto v = std::make_shared<HostVolume>(makeMarschnerLobb(41));
+    auto pv = PreparedVolume::create(v, 2);
+    EXPECT_GT(expectAllIdentical(*pv, smallFrame(0.5f, 20.0f, 0.3f), "transparent"), 0u);
+    EXPECT_GT(expectAllIdentical(*pv, smallFrame(0.5f, 20.0f, 1.0f, IsoTest::Linear), "linear"), 0u);
+    EXPECT_GT(expectAllIdentical(*pv, smallFrame(0.5f, 20.0f, 0.4f, IsoTest::Linear), "transparent linear"), 0u);
+}
+
+TEST(Render, RandomVolumesNonPowerOfTwoDims) {
+    int n = 0;
+    for (Int3 dims : {Int3{19, 7, 33}, Int3{40, 41, 9}, Int3{2, 2, 2}, Int3{65, 3, 17}})
+        for (bool smooth : {true, false}) {
+            auto v = randomVolume(dims, 100u + n++, smooth);
+            for (int L = kMinMacroLevels; L <= kMaxMacroLevels; ++L) {
+                auto pv = PreparedVolume::create(v, L);
+                for (float angle : {0.0f, 45.0f, 137.0f})
+                    expectAllIdentical(*pv, smallFrame(smooth ? 150.0f : 128.0f, angle, smooth ? 1.0f : 0.5f),
+                                       "random " + std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
+                                           std::to_string(dims.z) + " L=" + std::to_string(L));
+            }
+        }
+}
+
+TEST(Render, TestDataBucky) {
+    auto v = std::make_shared<HostVolume>(loadVolume(std::string(OCTBENCH_TEST_DATA) + "/bucky.nrrd"));
+    for (int L = kMinMacroLevels; L <= kMaxMacroLevels; ++L) {
+        auto pv = PreparedVolume::create(v, L);
+        EXPECT_GT(expectAllIdentical(*pv, smallFrame(128, 30), "bucky L=" + std::to_string(L)), 0u);
+    }
+}
+
+TEST(Render, SharedDataAllRenderersIdentical) {
+    const std::string dir = OCTBENCH_SHARED_DATA;
+    if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << dir << " not found: skipping the real-volume tests";
+    std::string last;
+    std::shared_ptr<HostVolume> v;
+    for (const DatasetIso& d : sharedDatasets()) {
+        if (last != d.file) v = std::make_shared<HostVolume>(loadVolume(dir + "/" + d.file)), last = d.file;
+        auto pv = PreparedVolume::create(v, 3);
+        for (float angle : {0.0f, 120.0f})
+            EXPECT_GT(expectAllIdentical(*pv, smallFrame(d.iso, angle), std::string(d.file) + " iso " +
+                                                                          std::to_string(d.iso)),
+                      0u)
+                << d.file << ": empty image at the suggested isovalue";
+    }
+}
