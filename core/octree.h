@@ -18,7 +18,10 @@ namespace oct {
 
 constexpr int kMinMacroLevels = 2;
 constexpr int kMaxMacroLevels = 5;
-constexpr int kMaxTreeDepth = 16;
+// 3.2.1: 1024 voxels per axis with 2-level macro cells give at most 10
+// levels, the depth every stack is sized for; larger volumes need larger
+// macro cells. Node coordinates then fit 9 bits per axis (core/traversal.h).
+constexpr int kMaxTreeDepth = 10;
 
 struct OctreeLayout {
     int depth = 1;        // levels, root included; leaves are macro cells

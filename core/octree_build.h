@@ -66,12 +66,16 @@ private:
         });
     }
 
+    // Only nodes over data are visited: the rest stay empty, so sparse deep
+    // trees (a 1024-wide volume with 2-level macro cells) build in O(data).
     void buildLevel(int level) {
         const OctreeLayout& l = mLayout;
-        const int s = 1 << level;
-        parallelFor(s, [&](int z) {
-            for (int y = 0; y < s; ++y)
-                for (int x = 0; x < s; ++x) {
+        const int shift = l.depth - 1 - level;
+        Int3 extent;
+        for (int a = 0; a < 3; ++a) extent[a] = (l.leaves[a] + (1 << shift) - 1) >> shift;
+        parallelFor(extent.z, [&](int z) {
+            for (int y = 0; y < extent.y; ++y)
+                for (int x = 0; x < extent.x; ++x) {
                     MinMax<V> r = emptyMinMax<V>();
                     for (int child = 0; child < 8; ++child) {
                         Int3 c{2 * x + (child & 1), 2 * y + ((child >> 1) & 1), 2 * z + (child >> 2)};

@@ -64,6 +64,7 @@ struct NullObserver {
 
 template <typename T, typename SceneT, typename Observer = NullObserver>
 struct RayContext {
+    using Scalar = T;
     const SceneT& scene;
     Ray<T> ray;    // world space
     GridRay<T> g;  // cell space

@@ -8,10 +8,11 @@ namespace oct {
 
 struct DdaTraversal {
     static constexpr const char* kName = "dda";
+    OCT_HOSTDEV static constexpr uint32_t stackBytes(int /*depth*/) { return 0; }
 
     template <typename Ctx>
     OCT_HOSTDEV static void trace(Ctx& ctx) {
-        GridWalker<decltype(ctx.g.o.x)> w;
+        GridWalker<typename Ctx::Scalar> w;
         Int3 hi{ctx.g.cells.x - 1, ctx.g.cells.y - 1, ctx.g.cells.z - 1};
         w.start(ctx.g, ctx.g.entry, Int3{0, 0, 0}, hi, 1);
         do {

@@ -10,12 +10,13 @@ namespace oct {
 
 struct ReferenceTraversal {
     static constexpr const char* kName = "reference";
+    OCT_HOSTDEV static constexpr uint32_t stackBytes(int /*depth*/) { return 0; }
 
     template <typename Ctx>
     OCT_HOSTDEV static void trace(Ctx& ctx) {
         const OctreeLayout& l = ctx.layout();
         const int leaf = l.depth - 1;
-        GridWalker<decltype(ctx.g.o.x)> w;
+        GridWalker<typename Ctx::Scalar> w;
         w.start(ctx.g, ctx.g.entry, Int3{0, 0, 0}, Int3{l.leaves.x - 1, l.leaves.y - 1, l.leaves.z - 1}, l.macroSize);
         do {
             ++ctx.n.macroCellsVisited;

@@ -1,0 +1,144 @@
+// What the octree traversals share (thesis 4, 5.4.2): node boxes, their
+// entry and exit events, mid-plane crossings, the child under an event, node
+// records, and the main-loop iteration cap. A variant (variants/<name>/)
+// adds only its stack record and how it moves down and up.
+//
+// All decisions use the exact event order of core/grid.h: a node's children
+// are visited in the order the continuous cell walk enters them, so every
+// variant enters the same macro cells as the reference renderer.
+#pragma once
+
+#include "core/render.h"
+
+namespace oct {
+
+// Node coordinates packed into 32 bits: 9 bits per axis and 5 bits of level
+// (kMaxTreeDepth = 10 means levels 0..9, coordinates < 512). The thesis'
+// stack records use "32-bit coordinates for nodes" (3.2.1).
+struct PackedNode {
+    uint32_t bits;
+
+    OCT_HOSTDEV static PackedNode pack(int level, Int3 c) {
+        return {uint32_t(c.x) | (uint32_t(c.y) << 9) | (uint32_t(c.z) << 18) | (uint32_t(level) << 27)};
+    }
+    OCT_HOSTDEV int level() const { return int(bits >> 27); }
+    OCT_HOSTDEV Int3 coords() const { return {int(bits & 511u), int((bits >> 9) & 511u), int((bits >> 18) & 511u)}; }
+};
+static_assert(kMaxTreeDepth <= 10, "PackedNode holds 9-bit coordinates");
+
+// The node the traversal stands on.
+struct NodeRef {
+    int level;
+    Int3 c;
+};
+
+OCT_HOSTDEV OCT_INLINE Int3 parentOf(Int3 c, int levels = 1) { return {c.x >> levels, c.y >> levels, c.z >> levels}; }
+
+// Loop bound for a traversal: every iteration enters a node, walks a leaf or
+// moves up, and a ray meets at most 3*(side/M)+1 leaves, each with at most
+// `depth` ancestors. Reaching the cap is a bug: counted and reported.
+OCT_HOSTDEV OCT_INLINE uint32_t iterationCap(const OctreeLayout& l) {
+    return uint32_t(4 * l.depth) * uint32_t(3 * (l.side / l.macroSize) + 4) + 64;
+}
+
+template <typename Ctx>
+struct NodeGeometry {
+    using T = typename Ctx::Scalar;
+    Int3 lo, hi;  // trilinear cells covered, clipped to the data
+    Int3 mid;     // the mid-plane of each axis
+    Event<T> entry, exit;
+
+    OCT_HOSTDEV NodeGeometry(const Ctx& ctx, int level, Int3 c) {
+        ctx.nodeCells(level, c, lo, hi);
+        int half = ctx.layout().nodeSize(level) / 2;
+        for (int a = 0; a < 3; ++a) mid[a] = c[a] * 2 * half + half;
+        entry = ctx.g.boxEntry(lo, hi);
+        exit = ctx.g.boxExit(lo, hi);
+    }
+};
+
+// The child of node (level, c) that the walk is in right after event e
+// (GetNodeFromT of 5.4.2, made exact: the mid-plane test is the event order,
+// not a point half-way between two t values).
+template <typename Ctx, typename T>
+OCT_HOSTDEV Int3 childAt(Ctx& ctx, const NodeGeometry<Ctx>& n, Int3 c, const Event<T>& e) {
+    Int3 child;
+    for (int a = 0; a < 3; ++a) {
+        ++ctx.n.midPlaneTests;
+        bool crossed = ctx.g.crossed(a, n.mid[a], e);
+        // A negative direction starts in the upper half and crosses the
+        // mid-plane downwards; a parallel axis is in the half holding o.
+        bool upper = ctx.g.step[a] < 0 ? !crossed : crossed;
+        child[a] = 2 * c[a] + (upper ? 1 : 0);
+    }
+    return child;
+}
+
+// The mid-planes the ray crosses strictly inside the node, in ray order:
+// the children after the first are the first with these axes' bits flipped
+// one by one (3.2.1: "sorted intersections ... determine which bit changes").
+template <typename Ctx>
+OCT_HOSTDEV int midPlaneCrossings(Ctx& ctx, const NodeGeometry<Ctx>& n, int axes[3]) {
+    using T = typename Ctx::Scalar;
+    Event<T> ev[3];
+    int count = 0;
+    for (int a = 0; a < 3; ++a) {
+        if (ctx.g.step[a] == 0) continue;
+        ++ctx.n.midPlaneTests;
+        Event<T> e = ctx.g.plane(a, n.mid[a]);
+        if (ctx.g.before(n.entry, e) && ctx.g.before(e, n.exit)) {
+            int i = count++;  // insertion sort of at most three events
+            while (i > 0 && ctx.g.before(e, ev[i - 1])) {
+                ev[i] = ev[i - 1];
+                axes[i] = axes[i - 1];
+                --i;
+            }
+            ev[i] = e;
+            axes[i] = a;
+        }
+    }
+    return count;
+}
+
+// Called when a traversal descends into an inner node for the first time:
+// counts the nodes whose ray crosses only one child (4.4 estimates <= 20% on
+// average, up to 40% for some configurations).
+template <typename Ctx>
+OCT_HOSTDEV void noteChildCrossings(Ctx& ctx, int crossings) {
+    if (crossings == 0) ++ctx.n.singleChildNodes;
+}
+
+}  // namespace oct
+
+namespace oct {
+
+// MoveToFirstNonEmptyChild (5.4.2, "Searching for non-empty child"), shared
+// by the variants that locate children by event: starting from `child`,
+// skip empty children along the ray. On success the traversal stands on the
+// first non-empty child; otherwise e is the node's exit and false returns.
+template <typename Ctx>
+OCT_HOSTDEV bool descendToFirstNonEmptyChild(Ctx& ctx, const NodeGeometry<Ctx>& n, NodeRef& node, Int3 child,
+                                             Event<typename Ctx::Scalar>& e) {
+    const int childLevel = node.level + 1;
+    const bool leaf = ctx.layout().isLeafLevel(childLevel);
+    for (;;) {
+        if (leaf) ++ctx.n.macroCellsVisited;
+        if (ctx.mayContain(childLevel, child)) {
+            node = {childLevel, child};
+            return true;
+        }
+        Int3 lo, hi;
+        ctx.nodeCells(childLevel, child, lo, hi);
+        e = ctx.g.boxExit(lo, hi);
+        if (!ctx.g.before(e, n.exit)) return false;
+        child = childAt(ctx, n, node.c, e);
+    }
+}
+
+// The child reached from `child` by crossing axis a's mid-plane.
+OCT_HOSTDEV OCT_INLINE Int3 flipChild(Int3 child, int a) {
+    child[a] ^= 1;
+    return child;
+}
+
+}  // namespace oct

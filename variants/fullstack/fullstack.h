@@ -1,0 +1,65 @@
+// Full index stack traversal (thesis 3.2.1): the classical approach. At each
+// inner node the children the ray crosses are found from the sorted
+// mid-plane crossings; all but the first are pushed with their full
+// coordinates, and the first is processed next. When nothing is left, the
+// next node is popped; an empty stack ends the ray.
+#pragma once
+
+#include "core/traversal.h"
+
+namespace oct {
+
+struct FullStackTraversal {
+    static constexpr const char* kName = "fullstack";
+    // Up to three to-be-processed children per inner level, 32 bits each:
+    // 9 x 3 x 32 bit = 108 B at 10 levels (3.2.1).
+    static constexpr int kChildrenPerLevel = 3;
+    OCT_HOSTDEV static constexpr uint32_t stackBytes(int depth) {
+        return uint32_t(depth - 1) * kChildrenPerLevel * sizeof(PackedNode);
+    }
+
+    template <typename Ctx>
+    OCT_HOSTDEV static void trace(Ctx& ctx) {
+        const OctreeLayout& l = ctx.layout();
+        PackedNode stack[(kMaxTreeDepth - 1) * kChildrenPerLevel];
+        int top = 0;
+        NodeRef node{0, {0, 0, 0}};
+        bool haveNode = true;  // a node to process from the previous cycle
+        const uint32_t cap = iterationCap(l);
+        for (uint32_t it = 0;; ++it) {
+            if (it == cap) {
+                ++ctx.n.capHits;
+                return;
+            }
+            if (!haveNode) {
+                if (top == 0) return;
+                PackedNode p = stack[--top];
+                ++ctx.n.pops;
+                node = {p.level(), p.coords()};
+            }
+            haveNode = false;
+            const bool leaf = l.isLeafLevel(node.level);
+            if (leaf) ++ctx.n.macroCellsVisited;
+            if (!ctx.mayContain(node.level, node.c)) continue;
+            if (leaf) {
+                if (!ctx.walkMacroCell(node.c)) return;
+                continue;
+            }
+            ++ctx.n.nodesEntered;
+            NodeGeometry<Ctx> n(ctx, node.level, node.c);
+            int axes[3];
+            int crossings = midPlaneCrossings(ctx, n, axes);
+            noteChildCrossings(ctx, crossings);
+            Int3 children[4];
+            children[0] = childAt(ctx, n, node.c, n.entry);
+            for (int i = 0; i < crossings; ++i) children[i + 1] = flipChild(children[i], axes[i]);
+            for (int i = crossings; i >= 1; --i) stack[top++] = PackedNode::pack(node.level + 1, children[i]);
+            ctx.n.pushes += uint32_t(crossings);
+            ctx.n.noteStackDepth(uint32_t(top));
+            node = {node.level + 1, children[0]};
+            haveNode = true;
+        }
+    }
+};
+
+}  // namespace oct
