@@ -37,6 +37,11 @@ uint64_t Frame::imageHash() const {
 
 namespace {
 
+struct RecordingObserver {
+    std::vector<Int3>* cells;
+    void macroCell(Int3 c) { cells->push_back(c); }
+};
+
 template <typename V>
 class PreparedVolumeT final : public PreparedVolume {
 public:
@@ -45,6 +50,7 @@ public:
 
     const HostVolume& volume() const override { return *mVolume; }
     const OctreeLayout& layout() const override { return mTree.layout(); }
+    const void* octreeNodes() const override { return mTree.nodes().data(); }
 
     std::array<double, 2> valueRange() const override {
         const V* d = mView.data;
@@ -52,12 +58,20 @@ public:
         return {double(*lo), double(*hi)};
     }
 
+    PixelResult<float> traceRay(RendererKind kind, const Ray<float>& ray, const RenderParams& p,
+                                std::vector<Int3>* macroCells) const override {
+        SceneT scene{mView, mTree.view(), Camera{}, p};
+        RecordingObserver obs{macroCells};
+        return withTraversal(kind, [&](auto traversal) {
+            using Tr = decltype(traversal);
+            RayContext<float, SceneT, RecordingObserver> ctx(scene, ray, macroCells ? &obs : nullptr);
+            if (ctx.g.hit) Tr::trace(ctx);
+            return PixelResult<float>{ctx.color, ctx.anyHit, ctx.n};
+        });
+    }
+
     Frame renderCpu(RendererKind kind, const FrameSettings& s) const override {
-        Scene<VolumeView<V>, OctreeView<V>> scene;
-        scene.volume = mView;
-        scene.octree = mTree.view();
-        scene.camera = orbitCamera(mView.halfExtent(), s.camera, s.width, s.height);
-        scene.params = s.render;
+        SceneT scene{mView, mTree.view(), orbitCamera(mView.halfExtent(), s.camera, s.width, s.height), s.render};
         Frame f;
         f.width = s.width;
         f.height = s.height;
@@ -96,6 +110,8 @@ public:
     }
 
 private:
+    using SceneT = Scene<VolumeView<V>, OctreeView<V>>;
+
     static VolumeView<V> makeView(const HostVolume& v) {
         VolumeView<V> view;
         view.data = reinterpret_cast<const V*>(v.data.data());

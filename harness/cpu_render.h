@@ -55,6 +55,13 @@ public:
     virtual const HostVolume& volume() const = 0;
     virtual const OctreeLayout& layout() const = 0;
     virtual Frame renderCpu(RendererKind kind, const FrameSettings& s) const = 0;
+    // Traces one world-space ray; when macroCells is given, appends the
+    // non-empty macro cells the ray enters, in order.
+    virtual PixelResult<float> traceRay(RendererKind kind, const Ray<float>& ray, const RenderParams& p,
+                                        std::vector<Int3>* macroCells) const = 0;
+    // The octree's MinMax<V> nodes in linear index order, layout().nodeCount()
+    // of 2 * voxelBytes each: what the GPU side uploads (harness/gpu/).
+    virtual const void* octreeNodes() const = 0;
     // Smallest and largest voxel value.
     virtual std::array<double, 2> valueRange() const = 0;
 };

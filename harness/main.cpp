@@ -1,12 +1,16 @@
 // octbench: the command line. Subcommands info, render and run (the main job).
 #include "harness/cpu_render.h"
 #include "harness/scenes.h"
+#include "harness/verify.h"
 #include "io/image_io.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <unistd.h>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -210,6 +214,79 @@ int cmdRender(const RenderOptions& o) {
     return 0;
 }
 
+struct VerifyCliOptions {
+    std::string volume;
+    float iso = 0.0f;
+    uint64_t rays = 1000000;
+    uint64_t seed = 1;
+    std::string macroLevels = "all";
+    std::string renderer = "all";
+    std::string isoTest = "exact";
+    float alpha = 0.001f;
+    int threads = 0;
+};
+
+// Ray-by-ray equivalence with the reference (harness/verify.h); exit 4 on
+// any mismatch or cap hit.
+int cmdVerify(const VerifyCliOptions& o) {
+    auto v = std::make_shared<HostVolume>(loadVolumeOrBuiltin(o.volume));
+    std::vector<int> levels;
+    if (o.macroLevels == "all") {
+        for (int L = kMinMacroLevels; L <= kMaxMacroLevels; ++L) levels.push_back(L);
+    } else {
+        char* end = nullptr;
+        long L = std::strtol(o.macroLevels.c_str(), &end, 10);
+        if (*end || L < kMinMacroLevels || L > kMaxMacroLevels)
+            throw CLI::ValidationError("--macro-levels", "expected 2..5 or all, got '" + o.macroLevels + "'");
+        levels.push_back(int(L));
+    }
+    std::vector<RendererKind> kinds;
+    if (o.renderer != "all") kinds = parseRenderers(o.renderer);
+    if (o.isoTest != "exact" && o.isoTest != "linear")
+        throw CLI::ValidationError("--iso-test", "expected exact or linear, got '" + o.isoTest + "'");
+    if (!(o.alpha > 0.0f && o.alpha <= 1.0f)) throw CLI::ValidationError("--alpha", "must be in (0, 1]");
+    bool clean = true;
+    for (int L : levels) {
+        auto pv = PreparedVolume::create(v, L);
+        VerifyOptions vo;
+        vo.rays = o.rays;
+        vo.seed = o.seed;
+        vo.kinds = kinds;
+        vo.threads = o.threads;
+        vo.params.iso = o.iso;
+        vo.params.alpha = o.alpha;
+        vo.params.isoTest = o.isoTest == "exact" ? IsoTest::Exact : IsoTest::Linear;
+        uint64_t step = std::max<uint64_t>(o.rays / 20, 1);
+        uint64_t shown = 0;
+        const bool tty = isatty(fileno(stderr));
+        vo.progress = [&](uint64_t done, uint64_t total) {
+            if (tty && (done >= shown + step || done == total)) {
+                shown = done;
+                std::fprintf(stderr, "\r  L=%d: %llu / %llu rays", L, (unsigned long long)done, (unsigned long long)total);
+                if (done == total) std::fprintf(stderr, "\n");
+            }
+        };
+        auto t0 = std::chrono::steady_clock::now();
+        VerifyReport r = verifyRays(*pv, vo);
+        double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::printf("%s, iso %g, %d-level macro cells (depth %d): %llu rays (%llu hit, %.2f macro cells entered per ray), "
+                    "%.1f s\n",
+                    v->source.c_str(), o.iso, L, pv->layout().depth, (unsigned long long)r.rays,
+                    (unsigned long long)r.hitRays, double(r.macroCellsEntered) / double(std::max<uint64_t>(r.rays, 1)),
+                    wall);
+        std::printf("  %-12s %14s %14s %10s %16s\n", "renderer", "seq_mismatch", "color_mismatch", "cap_hits",
+                    "Mrays/s/thread");
+        for (const VariantReport& vr : r.variants)
+            std::printf("  %-12s %14llu %14llu %10llu %16.3f\n", rendererName(vr.kind),
+                        (unsigned long long)vr.sequenceMismatches, (unsigned long long)vr.colorMismatches,
+                        (unsigned long long)vr.capHits, vr.seconds > 0 ? double(r.rays) / vr.seconds * 1e-6 : 0.0);
+        for (const std::string& e : r.examples) std::printf("  %s\n", e.c_str());
+        clean = clean && r.clean();
+    }
+    std::printf(clean ? "verify: all renderers match the reference\n" : "verify: MISMATCHES FOUND\n");
+    return clean ? 0 : 4;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -264,6 +341,24 @@ int main(int argc, char** argv) {
     runCmd->add_option("--stats", run.stats, "write per-renderer statistics as JSON");
     runCmd->add_option("--threads", run.threads, "CPU threads (0 = all)")->capture_default_str();
 
+    VerifyCliOptions vo;
+    auto* verify = app.add_subcommand(
+        "verify", "Check ray by ray that every renderer enters the reference's macro cells and gives its colour");
+    verify->add_option("VOLUME", vo.volume, "volume file or builtin:marschner-lobb[:N]")->required();
+    verify->add_option("--iso", vo.iso, "isovalue")->required();
+    verify->add_option("--rays", vo.rays, "rays per macro-cell size (families cycle: random, axis-parallel, "
+                                          "nearly-parallel, lattice points, inside, face and far origins, grazing)")
+        ->capture_default_str();
+    verify->add_option("--seed", vo.seed, "ray sequence seed")->capture_default_str();
+    verify->add_option("--macro-levels", vo.macroLevels, "2..5 or all")->capture_default_str();
+    verify->add_option("--renderer", vo.renderer, "renderer to compare with the reference, or all")->capture_default_str();
+    verify->add_option("--iso-test", vo.isoTest, "exact | linear")->capture_default_str();
+    verify->add_option("--alpha", vo.alpha,
+                       "opacity per crossing; the small default lets rays run through the whole volume so the "
+                       "full macro-cell sequence is compared (1 = opaque first hit)")
+        ->capture_default_str();
+    verify->add_option("--threads", vo.threads, "CPU threads (0 = all)")->capture_default_str();
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -273,6 +368,7 @@ int main(int argc, char** argv) {
         if (*info) return cmdInfo(infoPath);
         if (*render) return cmdRender(ro);
         if (*runCmd) return cmdRender(run);
+        if (*verify) return cmdVerify(vo);
     } catch (const CLI::ParseError& e) {
         return app.exit(e);
     } catch (const std::exception& e) {

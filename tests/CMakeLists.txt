@@ -22,3 +22,9 @@ foreach(t io_test isosurface_test octree_test grid_test)
 endforeach()
 octbench_add_test(render_test render_test.cpp)
 target_link_libraries(render_test PRIVATE octbench_harness)
+
+# GPU against CPU (skips without a GPU); only where the CUDA side is built.
+if(OCTBENCH_HAVE_CUDA)
+  octbench_add_test(gpu_render_test gpu_render_test.cpp)
+  target_link_libraries(gpu_render_test PRIVATE octbench_gpu octbench_harness)
+endif()

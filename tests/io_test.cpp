@@ -558,6 +558,8 @@ TEST_F(IoTest, WriteAndReadBackPngAndExr) {
             }
         }
     }
+    EXPECT_THROW(writeImage((dir / "empty.png").string(), 0, h, rgba.data()), std::runtime_error);
+    EXPECT_THROW(writeImage((dir / "null.exr").string(), w, h, nullptr), std::runtime_error);
     // Errors name the path and stay one std::runtime_error.
     try {
         writeImage((dir / "no" / "such" / "dir.png").string(), w, h, rgba.data());

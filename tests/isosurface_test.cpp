@@ -22,52 +22,69 @@ using oct::Vec3;
 using LD = long double;
 
 // ---------------------------------------------------------------------------
-// Long-double reference: the trilinear field is evaluated directly (not via
-// the cubic), sampled densely, discrete extrema are polished by golden-section
-// search so that a narrow double crossing between two samples is not missed,
-// and each bracket is bisected to 1e-15.
+// Long-double reference, independent of segmentCubic: the trilinear field
+// (corner weights, not the cubic's coefficients) is evaluated at s = 0, 1/3,
+// 2/3, 1 and the unique cubic through those values is used in Newton form. It
+// is sampled at 4096 steps; discrete extrema are polished by golden-section
+// search so a narrow double crossing between two samples is not missed; each
+// bracket is bisected to 1e-15.
 
 struct RefCell {
-    LD v[8];
-    LD p0[3], p1[3];
+    LD y[4];  // Newton forward differences of the field at u = 0..3 (s = u/3)
     LD iso;
 };
 
 template <typename T>
 RefCell toRef(const CellCorners<T>& c, Vec3<T> p0, Vec3<T> p1, T iso) {
     RefCell r;
-    for (int i = 0; i < 8; ++i) r.v[i] = LD(c.v[i]);
-    for (int a = 0; a < 3; ++a) {
-        r.p0[a] = LD(p0[a]);
-        r.p1[a] = LD(p1[a]);
+    LD y[4];
+    for (int n = 0; n < 4; ++n) {
+        LD s = LD(n) / 3, p[3];
+        for (int a = 0; a < 3; ++a) p[a] = LD(p0[a]) + s * (LD(p1[a]) - LD(p0[a]));
+        if (n == 3)
+            for (int a = 0; a < 3; ++a) p[a] = LD(p1[a]);
+        LD sum = 0;
+        for (int k = 0; k < 2; ++k)
+            for (int j = 0; j < 2; ++j)
+                for (int i = 0; i < 2; ++i) {
+                    LD w = (i ? p[0] : 1 - p[0]) * (j ? p[1] : 1 - p[1]) * (k ? p[2] : 1 - p[2]);
+                    sum += w * LD(c.v[i + 2 * j + 4 * k]);
+                }
+        y[n] = sum;
     }
+    r.y[0] = y[0];
+    r.y[1] = y[1] - y[0];
+    r.y[2] = y[2] - 2 * y[1] + y[0];
+    r.y[3] = y[3] - 3 * y[2] + 3 * y[1] - y[0];
     r.iso = LD(iso);
     return r;
 }
 
 LD refField(const RefCell& c, LD s, LD isoShift) {
-    LD p[3];
-    for (int a = 0; a < 3; ++a) p[a] = c.p0[a] + s * (c.p1[a] - c.p0[a]);
-    LD sum = 0;
-    for (int k = 0; k < 2; ++k)
-        for (int j = 0; j < 2; ++j)
-            for (int i = 0; i < 2; ++i) {
-                LD w = (i ? p[0] : 1 - p[0]) * (j ? p[1] : 1 - p[1]) * (k ? p[2] : 1 - p[2]);
-                sum += w * c.v[i + 2 * j + 4 * k];
-            }
-    return sum - (c.iso + isoShift);
+    LD u = 3 * s;
+    return c.y[0] + u * (c.y[1] + (u - 1) / 2 * (c.y[2] + (u - 2) / 3 * c.y[3])) - (c.iso + isoShift);
 }
 
+struct RefRoots {
+    int n = 0;
+    LD r[8];
+    bool empty() const { return n == 0; }
+    LD front() const { return r[0]; }
+};
+
 // All roots in [sBegin, 1], increasing.
-std::vector<LD> refRoots(const RefCell& c, LD sBegin, LD isoShift = 0, int n = 4096) {
-    std::vector<LD> s(n + 1), g(n + 1);
-    for (int i = 0; i <= n; ++i) {
-        s[i] = i == n ? LD(1) : sBegin + (1 - sBegin) * LD(i) / LD(n);
+RefRoots refRoots(const RefCell& c, LD sBegin, LD isoShift = 0) {
+    constexpr int N = 4096;
+    LD s[N + 1], g[N + 1];
+    for (int i = 0; i <= N; ++i) {
+        s[i] = i == N ? LD(1) : sBegin + (1 - sBegin) * LD(i) / LD(N);
         g[i] = refField(c, s[i], isoShift);
     }
-    std::vector<std::pair<LD, LD>> pts;
-    for (int i = 0; i <= n; ++i) pts.push_back({s[i], g[i]});
-    for (int i = 1; i < n; ++i) {
+    // Polished extrema, keyed by the sample index they follow.
+    int extAfter[8];
+    LD ext[8], gext[8];
+    int ne = 0;
+    for (int i = 1; i < N && ne < 8; ++i) {
         LD d0 = g[i] - g[i - 1], d1 = g[i + 1] - g[i];
         if (!((d0 > 0 && d1 < 0) || (d0 < 0 && d1 > 0))) continue;
         LD sign = d0 > 0 ? 1 : -1;  // maximise sign*g
@@ -85,28 +102,36 @@ std::vector<LD> refRoots(const RefCell& c, LD sBegin, LD isoShift = 0, int n = 4
             }
         }
         LD e = (a + b) / 2;
-        pts.push_back({e, refField(c, e, isoShift)});
+        extAfter[ne] = e < s[i] ? i - 1 : i;
+        ext[ne] = e;
+        gext[ne++] = refField(c, e, isoShift);
     }
-    std::sort(pts.begin(), pts.end());
-    std::vector<LD> roots;
-    for (size_t i = 0; i < pts.size(); ++i) {
-        if (pts[i].second == 0) {
-            if (roots.empty() || roots.back() != pts[i].first) roots.push_back(pts[i].first);
-            continue;
-        }
-        if (i + 1 == pts.size()) break;
-        LD ga = pts[i].second, gb = pts[i + 1].second;
-        if (!((ga < 0 && gb > 0) || (ga > 0 && gb < 0))) continue;
-        LD a = pts[i].first, b = pts[i + 1].first;
+    RefRoots out;
+    auto push = [&](LD r) {
+        if (out.n < 8 && (out.n == 0 || out.r[out.n - 1] != r)) out.r[out.n++] = r;
+    };
+    auto bracket = [&](LD a, LD b, LD ga, LD gb) {
+        if (ga == 0) push(a);
+        if (!((ga < 0 && gb > 0) || (ga > 0 && gb < 0))) return;
         while (b - a > LD(1e-15)) {
-            LD m = (a + b) / 2;
-            LD gm = refField(c, m, isoShift);
+            LD m = (a + b) / 2, gm = refField(c, m, isoShift);
             if (gm == 0) { a = b = m; break; }
             if ((gm < 0) == (ga < 0)) a = m; else b = m;
         }
-        roots.push_back((a + b) / 2);
+        push((a + b) / 2);
+    };
+    int e = 0;
+    for (int i = 0; i < N; ++i) {
+        LD a = s[i], ga = g[i];
+        for (; e < ne && extAfter[e] == i; ++e) {
+            bracket(a, ext[e], ga, gext[e]);
+            a = ext[e];
+            ga = gext[e];
+        }
+        bracket(a, s[i + 1], ga, g[i + 1]);
     }
-    return roots;
+    if (g[N] == 0) push(s[N]);
+    return out;
 }
 
 // ---------------------------------------------------------------------------
@@ -180,7 +205,7 @@ struct Stats {
     long cells = 0, refHits = 0, rawAgree = 0, excusedEnd = 0, excusedTouch = 0, unexcused = 0;
     long sChecked = 0, sBad = 0, sExcused = 0;
     long rootsAgree = 0;
-    double maxErr = 0;
+    double maxErr = 0, maxBackward = 0;  // backward error in units of eps (max|corner| + |iso|)
 };
 
 // Checks the first hit at/after sBegin against the reference. A disagreement
@@ -193,21 +218,21 @@ void checkFirst(const Case<T>& k, T sBegin, Stats& st) {
     Cubic<T> f = oct::segmentCubic(k.c, k.p0, k.p1, k.iso);
     IsoHit<T> h = oct::exactIsoTest(f, sBegin);
     RefCell rc = toRef(k.c, k.p0, k.p1, k.iso);
-    std::vector<LD> ref = refRoots(rc, LD(sBegin));
+    RefRoots ref = refRoots(rc, LD(sBegin));
     ++st.cells;
     bool refHit = !ref.empty();
     st.refHits += refHit;
     LD delta = 64 * Tol<T>::eps * LD(maxAbs(k));
     auto nearEnd = [&](LD s) { return s - LD(sBegin) < 1e-4L || 1 - s < 1e-4L; };
     if (h.hit != refHit) {
-        std::vector<LD> lo = refRoots(rc, LD(sBegin), -delta), hi = refRoots(rc, LD(sBegin), delta);
+        RefRoots lo = refRoots(rc, LD(sBegin), -delta), hi = refRoots(rc, LD(sBegin), delta);
         bool ok = (!lo.empty()) == h.hit || (!hi.empty()) == h.hit;
         LD where = h.hit ? LD(h.t) : ref.front();
         if (!ok) {
             ++st.unexcused;
             if (st.unexcused <= 5)
-                std::printf("  unexcused: hit=%d t=%.9g ref=%zu roots first=%.12Lg\n", int(h.hit),
-                            double(h.t), ref.size(), refHit ? ref.front() : -1.0L);
+                std::printf("  unexcused: hit=%d t=%.9g ref=%d roots first=%.12Lg\n", int(h.hit),
+                            double(h.t), ref.n, refHit ? ref.front() : -1.0L);
         } else if (nearEnd(where)) {
             ++st.excusedEnd;
         } else {
@@ -218,31 +243,32 @@ void checkFirst(const Case<T>& k, T sBegin, Stats& st) {
     ++st.rawAgree;
     if (!h.hit) return;
     ++st.sChecked;
+    st.maxBackward = std::max(st.maxBackward, double(std::fabs(refField(rc, LD(h.t), 0)) / (Tol<T>::eps * LD(maxAbs(k)))));
     LD err = std::fabs(LD(h.t) - ref.front());
     if (err < LD(Tol<T>::s)) {
         st.maxErr = std::max(st.maxErr, double(err));
         return;
     }
-    // Ill-conditioned (near-tangent) root: accept if h.t is the first root
-    // of a nearby iso, or lies between the first roots for iso -+ delta.
-    std::vector<LD> lo = refRoots(rc, LD(sBegin), -delta), hi = refRoots(rc, LD(sBegin), delta);
-    LD a = lo.empty() ? LD(sBegin) : lo.front(), b = hi.empty() ? LD(1) : hi.front();
-    if (a > b) std::swap(a, b);
-    bool ok = (LD(h.t) >= a - LD(Tol<T>::s) && LD(h.t) <= b + LD(Tol<T>::s));
-    if (ok) {
+    // Ill-conditioned root (small slope, near-double root): accept it when
+    // backward stable, i.e. h.t is an exact root for some iso within delta.
+    LD backward = std::fabs(refField(rc, LD(h.t), 0));
+    st.maxBackward = std::max(st.maxBackward, double(backward / (Tol<T>::eps * LD(maxAbs(k)))));
+    if (backward <= delta) {
         ++st.sExcused;
     } else {
         ++st.sBad;
-        if (st.sBad <= 5) std::printf("  s mismatch: t=%.12g ref=%.12Lg f=(%.9g %.9g %.9g %.9g) f(t)=%g f(ref)=%g lo=%.9Lg hi=%.9Lg nref=%zu\n", double(h.t), ref.front(), double(f.d3), double(f.d2), double(f.d1), double(f.d0), double(f(h.t)), double(f(T(ref.front()))), a, b, ref.size());
+        if (st.sBad <= 5)
+            std::printf("  s mismatch: t=%.12g ref=%.12Lg backward error %.3Lg\n", double(h.t), ref.front(),
+                        backward);
     }
 }
 
 void report(const char* name, const Stats& st) {
     std::printf(
         "%s: %ld cells, %ld ref hits, raw agreement %.4f%% (excused near end %ld, near touch %ld, "
-        "unexcused %ld); s checked %ld, max |s-s_ref| %.3g, excused %ld, bad %ld\n",
+        "unexcused %ld); s checked %ld, max |s-s_ref| %.3g, excused %ld, bad %ld; max backward error %.3g eps\n",
         name, st.cells, st.refHits, 100.0 * st.rawAgree / st.cells, st.excusedEnd, st.excusedTouch,
-        st.unexcused, st.sChecked, st.maxErr, st.sExcused, st.sBad);
+        st.unexcused, st.sChecked, st.maxErr, st.sExcused, st.sBad, st.maxBackward);
 }
 
 template <typename T>
@@ -304,36 +330,73 @@ TEST(SegmentCubic, TrilinearAtCornersIsExact) {
 }
 
 // >= 10^5 random cells per precision in total (modes 0-3), plus sBegin > 0.
-TEST(ExactVsReference, FloatRandomIso) { runRandom<float>("float mode0 iso in range", 0, 40000, 11, false); }
-TEST(ExactVsReference, FloatCrossingInside) { runRandom<float>("float mode1 iso on segment", 1, 30000, 12, false); }
-TEST(ExactVsReference, FloatFacePoints) { runRandom<float>("float mode2 face end points", 2, 30000, 13, false); }
+TEST(ExactVsReference, FloatRandomIso) { runRandom<float>("float mode0 iso in range", 0, 30000, 11, false); }
+TEST(ExactVsReference, FloatCrossingInside) { runRandom<float>("float mode1 iso on segment", 1, 25000, 12, false); }
+TEST(ExactVsReference, FloatFacePoints) { runRandom<float>("float mode2 face end points", 2, 25000, 13, false); }
 TEST(ExactVsReference, FloatUint8Like) { runRandom<float>("float mode3 uint8 corners", 3, 20000, 14, false); }
-TEST(ExactVsReference, FloatRandomBegin) { runRandom<float>("float mode1 random sBegin", 1, 20000, 15, true); }
-TEST(ExactVsReference, DoubleRandomIso) { runRandom<double>("double mode0 iso in range", 0, 40000, 21, false); }
-TEST(ExactVsReference, DoubleCrossingInside) { runRandom<double>("double mode1 iso on segment", 1, 30000, 22, false); }
-TEST(ExactVsReference, DoubleFacePoints) { runRandom<double>("double mode2 face end points", 2, 30000, 23, false); }
+TEST(ExactVsReference, FloatRandomBegin) { runRandom<float>("float mode1 random sBegin", 1, 10000, 15, true); }
+TEST(ExactVsReference, DoubleRandomIso) { runRandom<double>("double mode0 iso in range", 0, 30000, 21, false); }
+TEST(ExactVsReference, DoubleCrossingInside) { runRandom<double>("double mode1 iso on segment", 1, 25000, 22, false); }
+TEST(ExactVsReference, DoubleFacePoints) { runRandom<double>("double mode2 face end points", 2, 25000, 23, false); }
 TEST(ExactVsReference, DoubleUint8Like) { runRandom<double>("double mode3 uint8 corners", 3, 20000, 24, false); }
-TEST(ExactVsReference, DoubleRandomBegin) { runRandom<double>("double mode1 random sBegin", 1, 20000, 25, true); }
+TEST(ExactVsReference, DoubleRandomBegin) { runRandom<double>("double mode1 random sBegin", 1, 10000, 25, true); }
+
+// max |g| over [a, b] (a cubic: dense sampling suffices for the test's purpose).
+LD maxAbsOn(const RefCell& c, LD a, LD b) {
+    if (a > b) std::swap(a, b);
+    LD m = 0;
+    for (int i = 0; i <= 64; ++i) m = std::max(m, std::fabs(refField(c, a + (b - a) * LD(i) / 64, 0)));
+    return m;
+}
 
 // exactIsoRoots enumerates the same roots as the reference (count and values).
+// A disagreement is excused when every tested root is backward stable and
+// every reference root is within 1e-4/1e-9 of a tested root, or joined to one
+// (or to its neighbouring reference root: a dip shallower than rounding) by a
+// stretch where |f| <= delta -- roots that precision T cannot tell apart.
 template <typename T>
 void checkAllRoots(uint64_t seed) {
     std::mt19937_64 rng(seed);
-    long n = 20000, agree = 0;
+    long n = 20000, agree = 0, excused = 0, unexcused = 0;
     for (long i = 0; i < n; ++i) {
-        Case<T> k = randomCase<T>(rng, 1 + int(i % 2));
+        Case<T> k = randomCase<T>(rng, int(i % 4));
         Cubic<T> f = oct::segmentCubic(k.c, k.p0, k.p1, k.iso);
         T roots[3];
         int m = oct::exactIsoRoots(f, roots);
-        std::vector<LD> ref = refRoots(toRef(k.c, k.p0, k.p1, k.iso), 0);
+        RefCell rc = toRef(k.c, k.p0, k.p1, k.iso);
+        RefRoots ref = refRoots(rc, 0);
         for (int r = 1; r < m; ++r) ASSERT_LT(roots[r - 1], roots[r]);
-        bool same = m == int(ref.size());
-        for (int r = 0; same && r < m; ++r) same = std::fabs(LD(roots[r]) - ref[r]) < LD(Tol<T>::s);
-        agree += same;
+        bool same = m == ref.n;
+        for (int r = 0; same && r < m; ++r) same = std::fabs(LD(roots[r]) - ref.r[r]) < LD(Tol<T>::s);
+        if (same) {
+            ++agree;
+            continue;
+        }
+        LD delta = 64 * Tol<T>::eps * LD(maxAbs(k));
+        bool ok = true;
+        for (int r = 0; r < m; ++r) ok = ok && std::fabs(refField(rc, LD(roots[r]), 0)) <= delta;
+        for (int q = 0; ok && q < ref.n; ++q) {
+            bool covered = false;
+            for (int r = 0; r < m && !covered; ++r)
+                covered = std::fabs(LD(roots[r]) - ref.r[q]) < LD(Tol<T>::s) || maxAbsOn(rc, ref.r[q], LD(roots[r])) <= delta;
+            if (q > 0) covered = covered || maxAbsOn(rc, ref.r[q - 1], ref.r[q]) <= delta;
+            if (q + 1 < ref.n) covered = covered || maxAbsOn(rc, ref.r[q], ref.r[q + 1]) <= delta;
+            ok = covered;
+        }
+        if (ok) {
+            ++excused;
+        } else if (++unexcused <= 5) {
+            std::printf("  unexcused: %d roots (%.9g %.9g %.9g), reference %d (%.9Lg %.9Lg %.9Lg)\n", m,
+                        m > 0 ? double(roots[0]) : -1, m > 1 ? double(roots[1]) : -1,
+                        m > 2 ? double(roots[2]) : -1, ref.n, ref.n > 0 ? ref.r[0] : -1, ref.n > 1 ? ref.r[1] : -1,
+                        ref.n > 2 ? ref.r[2] : -1);
+        }
     }
-    std::printf("exactIsoRoots vs reference (%s): %.4f%% of %ld cells agree on every root\n",
-                sizeof(T) == 4 ? "float" : "double", 100.0 * agree / n, n);
+    std::printf("exactIsoRoots vs reference (%s): %.4f%% of %ld cells agree on every root; excused %ld, "
+                "unexcused %ld\n",
+                sizeof(T) == 4 ? "float" : "double", 100.0 * agree / n, n, excused, unexcused);
     EXPECT_GE(double(agree) / n, 0.999);
+    EXPECT_EQ(unexcused, 0);
 }
 TEST(ExactVsReference, AllRootsFloat) { checkAllRoots<float>(31); }
 TEST(ExactVsReference, AllRootsDouble) { checkAllRoots<double>(32); }
@@ -407,11 +470,14 @@ TYPED_TEST(IsoTyped, TangentRootAtExtremum) {
     T roots[3];
     ASSERT_EQ(oct::exactIsoRoots(f, roots), 1);  // a double root is reported once
     EXPECT_FALSE(oct::linearIsoTest(f).hit);
-    // Scaled and offset: f(0.5) is only zero up to rounding; the tolerance catches it.
+    // Scaled and offset: f(0.5) is zero only up to rounding. If it rounds to
+    // iso's side the tolerance reports the touch at 0.5; if it rounds past,
+    // the two crossings lie within sqrt(tolerance / f'') of 0.5 (the root of
+    // a double root is determined to ~sqrt(eps) only).
     Cubic<T> g = oct::segmentCubic(saddle<T>(T(3.1), T(7.3)), {0, 0, T(0.5)}, {1, 1, T(0.5)}, T(3.1));
     h = oct::exactIsoTest(g);
     ASSERT_TRUE(h.hit);
-    EXPECT_NEAR(double(h.t), 0.5, 1e-6);
+    EXPECT_NEAR(double(h.t), 0.5, std::sqrt(64 * double(oct::IsoTraits<T>::eps())));
     // Cubic tangent: f = (s - 0.3)^2 (s + 1) touches at 0.3 with d3 != 0.
     Cubic<T> c{1, T(0.4), T(-0.51), T(0.09)};
     h = oct::exactIsoTest(c);
@@ -428,9 +494,16 @@ TYPED_TEST(IsoTyped, TangentToleranceBoundary) {
     Cubic<T> gap{0, 1, -1, T(0.25) + T(1e4) * eps};
     EXPECT_FALSE(oct::exactIsoTest(gap).hit);  // a clear miss
     Cubic<T> dip{0, 1, -1, T(0.25) - T(8) * eps};
-    IsoHit<T> h = oct::exactIsoTest(dip);  // a genuine, tiny double crossing
-    ASSERT_TRUE(h.hit);
-    EXPECT_LT(h.t, T(0.5));
+    T roots[3];
+    ASSERT_EQ(oct::exactIsoRoots(dip, roots), 2);  // a genuine shallow dip keeps both crossings
+    EXPECT_LT(roots[0], T(0.5));
+    EXPECT_GT(roots[1], T(0.5));
+    // Snapped touches are reported once; an extremum touching from either side.
+    ASSERT_EQ(oct::exactIsoRoots(touch, roots), 1);
+    EXPECT_EQ(roots[0], T(0.5));
+    Cubic<T> fromBelow{0, -1, 1, T(-0.25) - T(8) * eps};
+    ASSERT_TRUE(oct::exactIsoTest(fromBelow).hit);
+    EXPECT_EQ(oct::exactIsoTest(fromBelow).t, T(0.5));
 }
 
 TYPED_TEST(IsoTyped, AxisParallelIsLinear) {

@@ -11,7 +11,6 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 #include <vector>
 
 namespace oct {
@@ -151,22 +150,5 @@ struct FpsResult {
 };
 FpsResult measureFps(RendererKind kind, const DeviceScene& scene, const FrameSettings& s, const LaunchConfig& launch,
                      const FpsSettings& fps = {});
-
-// Stack bytes per ray for a traversal that exposes
-// `static constexpr ... stackBytes(int depth)`, else 0.
-template <typename Tr, typename = void>
-struct HasStackBytes : std::false_type {};
-template <typename Tr>
-struct HasStackBytes<Tr, std::void_t<decltype(Tr::stackBytes(1))>> : std::true_type {};
-template <typename Tr>
-constexpr uint64_t stackBytesOf(int depth) {
-    if constexpr (HasStackBytes<Tr>::value)
-        return uint64_t(Tr::stackBytes(depth));
-    else
-        return 0;
-}
-inline uint64_t stackBytes(RendererKind k, int depth) {
-    return withTraversal(k, [&](auto t) { return stackBytesOf<decltype(t)>(depth); });
-}
 
 }  // namespace oct

@@ -1,0 +1,265 @@
+// Host side of GPU rendering: device queries, one timed frame, the thesis'
+// FPS protocol (6.1) and kernel attributes. Only the runtime API is used
+// here; the kernels live in the variants' .cu files.
+#include "harness/gpu/gpu_render.h"
+
+#include "harness/gpu/cuda_check.h"
+#include "harness/gpu/device_scene.h"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace oct {
+
+namespace {
+
+using gpu::kCounterSlots;
+
+template <typename T>
+struct DeviceBuffer {
+    T* p = nullptr;
+    explicit DeviceBuffer(std::size_t n) { OCT_CUDA_CHECK(cudaMalloc(&p, n * sizeof(T))); }
+    ~DeviceBuffer() { cudaFree(p); }
+    DeviceBuffer(const DeviceBuffer&) = delete;
+    DeviceBuffer& operator=(const DeviceBuffer&) = delete;
+};
+
+struct CudaEvent {
+    cudaEvent_t e = nullptr;
+    CudaEvent() { OCT_CUDA_CHECK(cudaEventCreate(&e)); }
+    ~CudaEvent() { cudaEventDestroy(e); }
+    CudaEvent(const CudaEvent&) = delete;
+    CudaEvent& operator=(const CudaEvent&) = delete;
+};
+
+float elapsedMs(const CudaEvent& a, const CudaEvent& b) {
+    float ms = 0;
+    OCT_CUDA_CHECK(cudaEventElapsedTime(&ms, a.e, b.e));
+    return ms;
+}
+
+// Counters do not depend on the launch shape, so the counting kernel (no
+// register cap) always runs in 16x16 blocks, which it can always launch.
+constexpr LaunchConfig kCountingLaunch{16, 16, 0};
+
+// The CPU's camera for the same settings, bit for bit: orbitCamera on the
+// same half extent (PreparedVolume::renderCpu).
+Camera cameraAt(const DeviceScene::Impl& s, const FrameSettings& fs, float angleDeg) {
+    VolumeView<uint8_t> box;
+    box.dims = s.dims;
+    box.spacing = s.spacing;
+    CameraParams c = fs.camera;
+    c.angleDeg = angleDeg;
+    return orbitCamera(box.halfExtent(), c, fs.width, fs.height);
+}
+
+const void* kernelFunction(RendererKind k, const DeviceScene::Impl& s, int maxRegisters, bool count) {
+    return withTraversal(
+        k, [&](auto t) { return gpu::RendererKernels<decltype(t)>::function(s, maxRegisters, count); });
+}
+
+void checkLaunch(RendererKind k, const LaunchConfig& l, const KernelInfo& info, const FrameSettings& fs) {
+    if (fs.width < 1 || fs.height < 1 || fs.height > 65535 * l.blockY)
+        throw GpuError("image size " + std::to_string(fs.width) + "x" + std::to_string(fs.height) + " not supported");
+    if (l.blockX < 1 || l.blockY < 1 || l.threads() > info.maxThreadsPerBlock)
+        throw GpuError(std::string(rendererName(k)) + ": block " + std::to_string(l.blockX) + "x" +
+                       std::to_string(l.blockY) + " not launchable: the kernel (reg cap " +
+                       std::to_string(l.maxRegisters) + ", " + std::to_string(info.registers) +
+                       " registers) allows 1.." + std::to_string(info.maxThreadsPerBlock) + " threads per block");
+}
+
+void launchFrame(RendererKind k, const DeviceScene::Impl& s, const Camera& cam, const RenderParams& p,
+                 const LaunchConfig& l, float4* out, unsigned long long* counters) {
+    dim3 block(unsigned(l.blockX), unsigned(l.blockY));
+    dim3 grid(unsigned((cam.width + l.blockX - 1) / l.blockX), unsigned((cam.height + l.blockY - 1) / l.blockY));
+    withTraversal(k, [&](auto t) {
+        gpu::RendererKernels<decltype(t)>::launch(s, cam, p, grid, block, l.maxRegisters, out, counters);
+    });
+}
+
+void readCounters(const unsigned long long* dev, cudaStream_t stream, CounterTotals& c, uint64_t& hits) {
+    unsigned long long h[kCounterSlots];
+    OCT_CUDA_CHECK(cudaMemcpyAsync(h, dev, sizeof h, cudaMemcpyDeviceToHost, stream));
+    OCT_CUDA_CHECK(cudaStreamSynchronize(stream));
+    for (int i = 0; i < CounterTotals::kCount; ++i) c.sum[i] = h[i];
+    c.capHits = h[gpu::kCapHitsSlot];
+    c.deepestStack = h[gpu::kMaxStackSlot];
+    hits = h[gpu::kHitsSlot];
+}
+
+}  // namespace
+
+bool gpuAvailable(std::string* why) {
+    int n = 0;
+    cudaError_t e = cudaGetDeviceCount(&n);
+    if (e == cudaSuccess && n == 0) e = cudaErrorNoDevice;
+    if (e == cudaSuccess) e = cudaFree(nullptr);  // creates the context: catches driver mismatches
+    if (e != cudaSuccess) {
+        if (why) *why = std::string("no usable CUDA device: ") + cudaGetErrorName(e) + " (" + cudaGetErrorString(e) + ")";
+        cudaGetLastError();  // clear a non-sticky error
+        return false;
+    }
+    return true;
+}
+
+DeviceInfo deviceInfo() {
+    DeviceInfo d;
+    OCT_CUDA_CHECK(cudaGetDevice(&d.index));
+    cudaDeviceProp p{};
+    OCT_CUDA_CHECK(cudaGetDeviceProperties(&p, d.index));
+    d.name = p.name;
+    d.ccMajor = p.major;
+    d.ccMinor = p.minor;
+    d.smCount = p.multiProcessorCount;
+    int khz = 0;
+    OCT_CUDA_CHECK(cudaDeviceGetAttribute(&khz, cudaDevAttrClockRate, d.index));
+    d.smClockMHz = khz / 1000;
+    OCT_CUDA_CHECK(cudaDeviceGetAttribute(&khz, cudaDevAttrMemoryClockRate, d.index));
+    d.memClockMHz = khz / 1000;
+    d.memBusBits = p.memoryBusWidth;
+    std::size_t freeB = 0, totalB = 0;
+    OCT_CUDA_CHECK(cudaMemGetInfo(&freeB, &totalB));
+    d.totalBytes = totalB;
+    d.freeBytes = freeB;
+    d.l2Bytes = p.l2CacheSize;
+    OCT_CUDA_CHECK(cudaDriverGetVersion(&d.driverVersion));
+    OCT_CUDA_CHECK(cudaRuntimeGetVersion(&d.runtimeVersion));
+    d.maxThreadsPerSm = p.maxThreadsPerMultiProcessor;
+    d.regsPerSm = p.regsPerMultiprocessor;
+    for (int i = 0; i < 2; ++i) d.maxTexture2D[i] = p.maxTexture2D[i];
+    for (int i = 0; i < 3; ++i) d.maxTexture3D[i] = p.maxTexture3D[i];
+    char bus[32] = {};
+    OCT_CUDA_CHECK(cudaDeviceGetPCIBusId(bus, sizeof bus, d.index));
+    d.pciBusId = bus;
+    return d;
+}
+
+std::string launchLabel(const LaunchConfig& c) {
+    return std::to_string(c.threads()) + "thr/" + std::to_string(c.blockX) + "x" + std::to_string(c.blockY) + "/reg" +
+           std::to_string(c.maxRegisters);
+}
+
+bool parseBlockShape(const std::string& s, LaunchConfig& c) {
+    int x = 0, y = 0, n = 0;
+    if (std::sscanf(s.c_str(), "%dx%d%n", &x, &y, &n) != 2 || n != int(s.size()) || x < 1 || y < 1 || x * y > 1024)
+        return false;
+    c.blockX = x;
+    c.blockY = y;
+    return true;
+}
+
+KernelInfo kernelInfo(RendererKind kind, const DeviceScene& scene, const LaunchConfig& launch, bool counting) {
+    const DeviceScene::Impl& s = scene.impl();
+    const void* fn = kernelFunction(kind, s, launch.maxRegisters, counting);
+    cudaFuncAttributes a{};
+    OCT_CUDA_CHECK(cudaFuncGetAttributes(&a, fn));
+    KernelInfo k;
+    k.registers = a.numRegs;
+    k.localBytes = a.localSizeBytes;
+    k.staticSharedBytes = a.sharedSizeBytes;
+    k.constBytes = a.constSizeBytes;
+    k.maxThreadsPerBlock = a.maxThreadsPerBlock;
+    k.ptxVersion = a.ptxVersion;
+    k.binaryVersion = a.binaryVersion;
+    cudaDeviceProp p{};
+    OCT_CUDA_CHECK(cudaGetDeviceProperties(&p, s.device));
+    k.maxWarpsPerSm = p.maxThreadsPerMultiProcessor / p.warpSize;
+    const int threads = launch.threads();
+    if (threads >= 1 && threads <= a.maxThreadsPerBlock) {
+        OCT_CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&k.activeBlocksPerSm, fn, threads, 0));
+        k.activeWarpsPerSm = k.activeBlocksPerSm * ((threads + p.warpSize - 1) / p.warpSize);
+        k.occupancy = double(k.activeWarpsPerSm) / double(k.maxWarpsPerSm);
+    }
+    return k;
+}
+
+GpuFrame renderGpu(RendererKind kind, const DeviceScene& scene, const FrameSettings& fs, const LaunchConfig& launch,
+                   bool counters) {
+    const DeviceScene::Impl& s = scene.impl();
+    OCT_CUDA_CHECK(cudaSetDevice(s.device));
+    GpuFrame f;
+    f.placement = s.placement;
+    f.launch = launch;
+    f.kernel = kernelInfo(kind, scene, launch);
+    checkLaunch(kind, launch, f.kernel, fs);
+    f.width = fs.width;
+    f.height = fs.height;
+    const Camera cam = cameraAt(s, fs, fs.camera.angleDeg);
+    const std::size_t pixels = std::size_t(fs.width) * std::size_t(fs.height);
+    DeviceBuffer<float4> out(pixels);
+    DeviceBuffer<unsigned long long> totals(kCounterSlots);
+    CudaEvent start, stop;
+    if (counters) {
+        OCT_CUDA_CHECK(cudaMemsetAsync(totals.p, 0, kCounterSlots * sizeof(unsigned long long), s.stream));
+        launchFrame(kind, s, cam, fs.render, kCountingLaunch, out.p, totals.p);
+    }
+    launchFrame(kind, s, cam, fs.render, launch, out.p, nullptr);  // warm-up: caches, clocks
+    OCT_CUDA_CHECK(cudaEventRecord(start.e, s.stream));
+    launchFrame(kind, s, cam, fs.render, launch, out.p, nullptr);
+    OCT_CUDA_CHECK(cudaEventRecord(stop.e, s.stream));
+    f.rgba.resize(pixels * 4);
+    OCT_CUDA_CHECK(cudaMemcpyAsync(f.rgba.data(), out.p, pixels * sizeof(float4), cudaMemcpyDeviceToHost, s.stream));
+    OCT_CUDA_CHECK(cudaStreamSynchronize(s.stream));
+    f.milliseconds = elapsedMs(start, stop);
+    for (std::size_t i = 0; i < pixels; ++i) f.hitPixels += f.rgba[4 * i + 3] > 0.0f ? 1 : 0;
+    if (counters) {
+        uint64_t hits = 0;
+        readCounters(totals.p, s.stream, f.counters, hits);
+        if (hits != f.hitPixels)
+            throw GpuError(std::string(rendererName(kind)) + ": counting kernel saw " + std::to_string(hits) +
+                           " hit pixels, the image has " + std::to_string(f.hitPixels));
+    }
+    return f;
+}
+
+FpsResult measureFps(RendererKind kind, const DeviceScene& scene, const FrameSettings& fs, const LaunchConfig& launch,
+                     const FpsSettings& fps) {
+    const DeviceScene::Impl& s = scene.impl();
+    OCT_CUDA_CHECK(cudaSetDevice(s.device));
+    if (fps.frames < 1) throw GpuError("measureFps: frames must be >= 1");
+    checkLaunch(kind, launch, kernelInfo(kind, scene, launch), fs);
+    const float angle0 = fs.camera.angleDeg;
+    auto angle = [&](int i) { return angle0 + float(i) * fps.stepDeg; };
+    DeviceBuffer<float4> out(std::size_t(fs.width) * std::size_t(fs.height));
+
+    FpsResult r;
+    r.frames = fps.frames;
+    r.raysPerFrame = uint64_t(fs.width) * uint64_t(fs.height);
+    for (int i = 0; i < fps.warmupFrames; ++i) launchFrame(kind, s, cameraAt(s, fs, angle(i)), fs.render, launch, out.p, nullptr);
+    std::vector<CudaEvent> start(fps.frames), stop(fps.frames);
+    // All frames are queued back to back; the host computes the next camera
+    // while the GPU renders, and each frame's own events time only it.
+    for (int i = 0; i < fps.frames; ++i) {
+        const Camera cam = cameraAt(s, fs, angle(i));
+        OCT_CUDA_CHECK(cudaEventRecord(start[i].e, s.stream));
+        launchFrame(kind, s, cam, fs.render, launch, out.p, nullptr);
+        OCT_CUDA_CHECK(cudaEventRecord(stop[i].e, s.stream));
+    }
+    OCT_CUDA_CHECK(cudaStreamSynchronize(s.stream));
+    r.frameMs.resize(fps.frames);
+    for (int i = 0; i < fps.frames; ++i) r.frameMs[i] = elapsedMs(start[i], stop[i]);
+    r.wallMs = elapsedMs(start.front(), stop.back());
+    for (float ms : r.frameMs) r.totalMs += ms;
+    std::vector<float> sorted = r.frameMs;
+    std::sort(sorted.begin(), sorted.end());
+    const std::size_t n = sorted.size();
+    r.medianMs = n % 2 ? sorted[n / 2] : 0.5 * (double(sorted[n / 2 - 1]) + double(sorted[n / 2]));
+    if (r.totalMs > 0) {
+        r.avgFps = double(r.frames) * 1e3 / r.totalMs;
+        r.mraysPerSec = double(r.frames) * double(r.raysPerFrame) / (r.totalMs * 1e3);
+    }
+    if (sorted.front() > 0) r.maxFps = 1e3 / sorted.front();
+    if (sorted.back() > 0) r.minFps = 1e3 / sorted.back();
+
+    if (fps.countingPass) {
+        DeviceBuffer<unsigned long long> totals(kCounterSlots);
+        OCT_CUDA_CHECK(cudaMemsetAsync(totals.p, 0, kCounterSlots * sizeof(unsigned long long), s.stream));
+        for (int i = 0; i < fps.frames; ++i)
+            launchFrame(kind, s, cameraAt(s, fs, angle(i)), fs.render, kCountingLaunch, out.p, totals.p);
+        readCounters(totals.p, s.stream, r.counters, r.hitPixels);  // synchronises
+        r.haveCounters = true;
+    }
+    return r;
+}
+
+}  // namespace oct

@@ -1,0 +1,167 @@
+// The render kernel: a thin wrapper around oct::renderPixel, the very
+// function the CPU loop runs (STYLE.md, NanoVDB's ex_raytrace_iso_surface),
+// and the per-renderer launch entry. A renderer's .cu file is one line:
+//
+//   // variants/fullstack/fullstack.cu
+//   #include "harness/gpu/kernels.cuh"
+//   #include "variants/fullstack/fullstack.h"
+//   OCTBENCH_GPU_RENDERER(FullstackTraversal)
+//
+// plus the file in harness/CMakeLists.txt's OCTBENCH_GPU_RENDERERS list.
+// Each renderer compiles 4 voxel types x 4 placements x (kRegisterCaps + 1
+// counting) kernels.
+#pragma once
+
+#include "harness/gpu/accessors.cuh"
+#include "harness/gpu/cuda_check.h"
+#include "harness/gpu/device_scene.h"
+
+#include "core/render.h"
+
+#include <iterator>
+#include <string>
+#include <utility>
+
+namespace oct::gpu {
+
+// __maxnreg__ caps registers per kernel without tying the cap to a block size
+// (__launch_bounds__(T, B) would also forbid blocks above T threads, and
+// block shape is a run-time axis of its own, 6.1.3). 255 is sm_90's per-thread
+// maximum, i.e. no cap; the thesis set the cap per build (6.1.2).
+constexpr int kNoRegisterCap = 255;
+
+// Adds this thread's counters into the 64-bit totals: a warp reduction
+// (every thread of the block takes part, those outside the image with zeros),
+// shared-memory totals per block, then one global atomic per slot and block.
+// A warp's 32-bit sum cannot wrap: a ray's counters stay far below 2^27.
+__device__ inline void accumulateCounters(const RayCounters& n, bool hit, unsigned long long* totals) {
+    __shared__ unsigned long long block[kCounterSlots];
+    const int tid = threadIdx.y * blockDim.x + threadIdx.x;
+    const int threads = blockDim.x * blockDim.y;
+    if (tid < kCounterSlots) block[tid] = 0;
+    __syncthreads();
+    const int lanes = min(32, threads - (tid & ~31));  // the last warp may be partial
+    const unsigned mask = lanes == 32 ? 0xffffffffu : (1u << lanes) - 1u;
+    const unsigned v[kSumSlots] = {n.cellsStepped, n.isoTests, n.macroCellsVisited, n.macroCellsEntered,
+                                   n.nodesEntered, n.upMoves,  n.midPlaneTests,     n.pushes,
+                                   n.pops,         n.maxStackDepth, n.singleChildNodes, n.capHits,
+                                   hit ? 1u : 0u};
+    static_assert(CounterTotals::kCount == 11, "keep v[] in CounterTotals::kNames order");
+    const bool leader = (tid & 31) == 0;
+#pragma unroll
+    for (int i = 0; i < kSumSlots; ++i) {
+        unsigned s = __reduce_add_sync(mask, v[i]);
+        if (leader && s) atomicAdd(&block[i], (unsigned long long)s);
+    }
+    unsigned deepest = __reduce_max_sync(mask, n.maxStackDepth);
+    if (leader && deepest) atomicMax(&block[kMaxStackSlot], (unsigned long long)deepest);
+    __syncthreads();
+    if (tid < kCounterSlots && block[tid]) {
+        if (tid == kMaxStackSlot)
+            atomicMax(&totals[tid], block[tid]);
+        else
+            atomicAdd(&totals[tid], block[tid]);
+    }
+}
+
+// One thread per pixel, pixel (x, y) from the block's position and the
+// run-time block shape; threads past the image edge only join the counting.
+template <typename Traversal, typename SceneT, int MaxRegisters, bool Count>
+__global__ void __maxnreg__(MaxRegisters)
+    renderKernel(const SceneT scene, float4* __restrict__ out, unsigned long long* __restrict__ counters) {
+    const int x = int(blockIdx.x * blockDim.x + threadIdx.x);
+    const int y = int(blockIdx.y * blockDim.y + threadIdx.y);
+    const int w = scene.camera.width;
+    RayCounters n{};
+    bool hit = false;
+    if (x < w && y < scene.camera.height) {
+        PixelResult<float> r = renderPixel<Traversal, float>(scene, x, y);
+        out[std::size_t(y) * std::size_t(w) + std::size_t(x)] = make_float4(r.color.r, r.color.g, r.color.b, r.color.a);
+        if constexpr (Count) n = r.counters, hit = r.hit;
+    }
+    if constexpr (Count) accumulateCounters(n, hit, counters);
+}
+
+// Calls f(accessor) with the volume accessor of s's voxel type and placement,
+// then the tree accessor: the two template axes of the kernels.
+template <typename V, typename F>
+void withAccessors(const DeviceScene::Impl& s, F&& f) {
+    auto withTree = [&](auto vol) {
+        if (s.placement.tree == TreePlacement::Texture2D)
+            f(vol, TexOctreeView<V>{s.layout, s.nodesTex});
+        else
+            f(vol, OctreeView<V>{s.layout, static_cast<const MinMax<V>*>(s.nodesLinear)});
+    };
+    if (s.placement.volume == VolumePlacement::Texture3D) {
+        withTree(TexVolumeView<V>{s.volumeTex, s.dims, s.spacing});
+    } else {
+        VolumeView<V> v;
+        v.data = static_cast<const V*>(s.volumeGlobal);
+        v.dims = s.dims;
+        v.spacing = s.spacing;
+        withTree(v);
+    }
+}
+
+template <typename F>
+void withScene(const DeviceScene::Impl& s, F&& f) {
+    auto g = [&](auto tag) {
+        using V = decltype(tag);
+        withAccessors<V>(s, [&](auto vol, auto tree) { f(Scene<decltype(vol), decltype(tree)>{vol, tree, {}, {}}); });
+    };
+    switch (s.type) {
+        case VoxelType::U8: return g(uint8_t{});
+        case VoxelType::I16: return g(int16_t{});
+        case VoxelType::U16: return g(uint16_t{});
+        case VoxelType::F32: return g(float{});
+    }
+    throw GpuError("unknown voxel type");
+}
+
+template <typename Traversal, typename SceneT, std::size_t... I>
+const void* kernelFor(int maxRegisters, bool count, std::index_sequence<I...>) {
+    if (count) return reinterpret_cast<const void*>(&renderKernel<Traversal, SceneT, kNoRegisterCap, true>);
+    const void* fn = nullptr;
+    ((maxRegisters == kRegisterCaps[I]
+          ? (fn = reinterpret_cast<const void*>(
+                 &renderKernel<Traversal, SceneT, kRegisterCaps[I] ? kRegisterCaps[I] : kNoRegisterCap, false>))
+          : nullptr),
+     ...);
+    if (!fn) {
+        std::string have;
+        for (int c : kRegisterCaps) have += (have.empty() ? "" : ", ") + std::to_string(c);
+        throw GpuError("register cap " + std::to_string(maxRegisters) + " is not compiled (have " + have + ")");
+    }
+    return fn;
+}
+
+template <typename Traversal, typename SceneT>
+const void* kernelFor(int maxRegisters, bool count) {
+    return kernelFor<Traversal, SceneT>(maxRegisters, count, std::make_index_sequence<std::size(kRegisterCaps)>{});
+}
+
+template <typename Traversal>
+const void* RendererKernels<Traversal>::function(const DeviceScene::Impl& s, int maxRegisters, bool count) {
+    const void* fn = nullptr;
+    withScene(s, [&](auto scene) { fn = kernelFor<Traversal, decltype(scene)>(maxRegisters, count); });
+    return fn;
+}
+
+template <typename Traversal>
+void RendererKernels<Traversal>::launch(const DeviceScene::Impl& s, const Camera& cam, const RenderParams& p,
+                                        dim3 grid, dim3 block, int maxRegisters, float4* out,
+                                        unsigned long long* counters) {
+    withScene(s, [&](auto scene) {
+        scene.camera = cam;
+        scene.params = p;
+        const void* fn = kernelFor<Traversal, decltype(scene)>(maxRegisters, counters != nullptr);
+        void* args[] = {&scene, &out, &counters};
+        OCT_CUDA_CHECK(cudaLaunchKernel(fn, grid, block, args, 0, s.stream));
+    });
+}
+
+}  // namespace oct::gpu
+
+// Instantiates every kernel of renderer `Traversal` (a struct in namespace
+// oct) and its launch entry; one line per variant .cu file.
+#define OCTBENCH_GPU_RENDERER(Traversal) template struct oct::gpu::RendererKernels<oct::Traversal>;

@@ -1,0 +1,118 @@
+// GPU renders agree with the CPU's: every renderer, every placement, the
+// issue's criterion (hit/miss on >= 99.99% of pixels, colour within 1/255).
+// Skips where no GPU is present, so the CPU-only build machine passes.
+#include "harness/datasets.h"
+#include "harness/gpu/gpu_render.h"
+#include "harness/gpu/image_diff.h"
+#include "harness/scenes.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+using namespace oct;
+
+namespace {
+
+const Placement kPlacements[] = {{VolumePlacement::Texture3D, TreePlacement::Texture2D},
+                                 {VolumePlacement::Texture3D, TreePlacement::Linear},
+                                 {VolumePlacement::Global, TreePlacement::Texture2D},
+                                 {VolumePlacement::Global, TreePlacement::Linear}};
+
+#define OCT_REQUIRE_GPU()                               \
+    do {                                                \
+        std::string why;                                \
+        if (!gpuAvailable(&why)) GTEST_SKIP() << why;   \
+    } while (0)
+
+FrameSettings frame(float iso, float angle) {
+    FrameSettings s;
+    s.width = 203;  // not a multiple of any block side: edge blocks are partial
+    s.height = 157;
+    s.camera.angleDeg = angle;
+    s.camera.elevationDeg = 17.0f;
+    s.render.iso = iso;
+    return s;
+}
+
+void expectAgrees(const PreparedVolume& pv, const FrameSettings& s, const std::string& what) {
+    for (RendererKind k : kAllRenderers) {
+        const Frame cpu = pv.renderCpu(k, s);
+        for (Placement p : kPlacements) {
+            DeviceScene scene(pv, p);
+            const GpuFrame gpu = renderGpu(k, scene, s, LaunchConfig{8, 4, 0});
+            const ImageDiff d = compareImages(cpu, gpu);
+            const std::string tag = what + " " + rendererName(k) + " " + placementLabel(p);
+            EXPECT_TRUE(d.passes()) << tag << ": hit agreement " << d.hitAgreement() << ", " << d.colourMismatches
+                                    << " colour mismatches, max colour difference " << d.maxColourDiff;
+            EXPECT_EQ(gpu.counters.capHits, 0u) << tag;
+            // Counters see the same cells up to the few rays whose hit/miss differs.
+            const double cells = double(cpu.counters.sum[0]), gcells = double(gpu.counters.sum[0]);
+            EXPECT_NEAR(gcells, cells, 1e-3 * cells + 64) << tag << ": cells_stepped";
+        }
+    }
+}
+
+}  // namespace
+
+TEST(GpuRender, MarschnerLobbMatchesCpu) {
+    OCT_REQUIRE_GPU();
+    auto v = std::make_shared<HostVolume>(makeMarschnerLobb(41));
+    auto pv = PreparedVolume::create(v, 2);
+    for (float angle : {0.0f, 33.0f, 90.0f}) expectAgrees(*pv, frame(kMarschnerLobbIso, angle), "marschner-lobb");
+}
+
+TEST(GpuRender, SharedDatasetsMatchCpu) {
+    OCT_REQUIRE_GPU();
+    const std::string dir = OCTBENCH_SHARED_DATA;
+    if (!std::filesystem::exists(dir + "/bucky.nrrd")) GTEST_SKIP() << dir << " has no bucky.nrrd";
+    for (const char* file : {"bucky.nrrd", "headsq.nrrd"})
+        for (const DatasetIso& d : sharedDatasets())
+            if (std::string(d.file) == file) {
+                auto v = std::make_shared<HostVolume>(loadVolume(dir + "/" + file));
+                auto pv = PreparedVolume::create(v, 3);
+                expectAgrees(*pv, frame(d.iso, 20.0f), file);
+            }
+}
+
+// The partial last warp and blocks past the image edge: counters must not
+// depend on the launch shape, and odd shapes must give the same image.
+TEST(GpuRender, BlockShapesGiveOneImage) {
+    OCT_REQUIRE_GPU();
+    auto v = std::make_shared<HostVolume>(makeMarschnerLobb(33));
+    auto pv = PreparedVolume::create(v, 3);
+    DeviceScene scene(*pv);
+    const FrameSettings s = frame(kMarschnerLobbIso, 10.0f);
+    const GpuFrame ref = renderGpu(RendererKind::Reference, scene, s, LaunchConfig{16, 16, 0});
+    for (LaunchConfig c : {LaunchConfig{32, 1, 0}, LaunchConfig{7, 5, 0}, LaunchConfig{32, 32, 0},
+                           LaunchConfig{1, 64, 0}, LaunchConfig{16, 16, 64}}) {
+        const GpuFrame f = renderGpu(RendererKind::Reference, scene, s, c);
+        EXPECT_TRUE(f.rgba == ref.rgba) << launchLabel(c);
+        EXPECT_EQ(f.counters.sum, ref.counters.sum) << launchLabel(c);
+        EXPECT_EQ(f.hitPixels, ref.hitPixels) << launchLabel(c);
+    }
+}
+
+TEST(GpuRender, FpsProtocolCountsEveryFrame) {
+    OCT_REQUIRE_GPU();
+    auto v = std::make_shared<HostVolume>(makeMarschnerLobb(33));
+    auto pv = PreparedVolume::create(v, 3);
+    DeviceScene scene(*pv);
+    FrameSettings s = frame(kMarschnerLobbIso, 0.0f);
+    FpsSettings fps;
+    fps.frames = 12;
+    fps.warmupFrames = 2;
+    const FpsResult r = measureFps(RendererKind::Reference, scene, s, LaunchConfig{}, fps);
+    ASSERT_EQ(r.frameMs.size(), 12u);
+    EXPECT_GT(r.avgFps, 0.0);
+    EXPECT_LE(r.minFps, r.avgFps);
+    EXPECT_GE(r.maxFps, r.avgFps);
+    EXPECT_TRUE(r.haveCounters);
+    // The orbit's hit pixels equal the sum of its frames' hit pixels.
+    uint64_t hits = 0;
+    for (int i = 0; i < fps.frames; ++i) {
+        s.camera.angleDeg = float(i);
+        hits += renderGpu(RendererKind::Reference, scene, s).hitPixels;
+    }
+    EXPECT_EQ(r.hitPixels, hits);
+}
