@@ -20,8 +20,10 @@ foreach(t io_test isosurface_test octree_test grid_test)
     octbench_add_test(${t} ${t}.cpp)
   endif()
 endforeach()
-octbench_add_test(render_test render_test.cpp)
-target_link_libraries(render_test PRIVATE octbench_harness)
+foreach(t render_test variants_test)
+  octbench_add_test(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE octbench_harness)
+endforeach()
 
 # GPU against CPU (skips without a GPU); only where the CUDA side is built.
 if(OCTBENCH_HAVE_CUDA)

@@ -1,0 +1,106 @@
+// The equivalence proof of the four octree traversals (issue 3): ray by ray,
+// each enters exactly the non-empty macro cells the reference enters, in the
+// same order, and gives the same colour; no ray reaches the iteration cap.
+#include "harness/datasets.h"
+#include "harness/scenes.h"
+#include "harness/verify.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <random>
+
+using namespace oct;
+
+namespace {
+
+void expectEquivalent(const std::shared_ptr<HostVolume>& v, int L, float iso, uint64_t rays, float alpha,
+                      const std::string& what) {
+    auto pv = PreparedVolume::create(v, L);
+    VerifyOptions o;
+    o.rays = rays;
+    o.seed = 42 + uint64_t(L);
+    o.params.iso = iso;
+    o.params.alpha = alpha;
+    VerifyReport r = verifyRays(*pv, o);
+    for (const VariantReport& vr : r.variants) {
+        EXPECT_EQ(vr.sequenceMismatches, 0u) << what << " L=" << L << " " << rendererName(vr.kind);
+        EXPECT_EQ(vr.colorMismatches, 0u) << what << " L=" << L << " " << rendererName(vr.kind);
+        EXPECT_EQ(vr.capHits, 0u) << what << " L=" << L << " " << rendererName(vr.kind);
+    }
+    for (const std::string& e : r.examples) ADD_FAILURE() << what << " L=" << L << ": " << e;
+    // The rays must exercise the traversal, not just miss the volume.
+    EXPECT_GT(r.macroCellsEntered, rays / 4) << what << " L=" << L;
+}
+
+std::shared_ptr<HostVolume> blobVolume(Int3 dims, uint32_t seed, float density) {
+    auto v = std::make_shared<HostVolume>();
+    v->dims[0] = dims.x, v->dims[1] = dims.y, v->dims[2] = dims.z;
+    v->type = VoxelType::U8;
+    v->spacing[0] = 1.0, v->spacing[1] = 1.3, v->spacing[2] = 0.6;
+    v->source = "blobs";
+    v->data.assign(v->byteSize(), 0);
+    std::mt19937 rng(seed);
+    // Sparse random blobs: lots of empty macro cells next to full ones.
+    int blobs = std::max(1, int(density * dims.x * dims.y * dims.z / 64));
+    for (int b = 0; b < blobs; ++b) {
+        Int3 c{int(rng() % dims.x), int(rng() % dims.y), int(rng() % dims.z)};
+        int r = 1 + int(rng() % 3);
+        for (int z = std::max(0, c.z - r); z <= std::min(dims.z - 1, c.z + r); ++z)
+            for (int y = std::max(0, c.y - r); y <= std::min(dims.y - 1, c.y + r); ++y)
+                for (int x = std::max(0, c.x - r); x <= std::min(dims.x - 1, c.x + r); ++x)
+                    v->data[(std::size_t(z) * dims.y + y) * dims.x + x] = uint8_t(100 + rng() % 156);
+    }
+    return v;
+}
+
+}  // namespace
+
+TEST(Variants, StackBytesAreTheThesisFigures) {
+    // 3.2.1 at 10 levels: 108 B, 45 B, 5 B and none.
+    EXPECT_EQ(stackBytes(RendererKind::FullStack, 10), 108u);
+    EXPECT_EQ(stackBytes(RendererKind::ParentStore, 10), 45u);
+    EXPECT_EQ(stackBytes(RendererKind::SkipStore, 10), 5u);
+    EXPECT_EQ(stackBytes(RendererKind::Stackless, 10), 0u);
+    EXPECT_EQ(stackBytes(RendererKind::FullStack, 5), 48u);
+    EXPECT_EQ(stackBytes(RendererKind::SkipStore, 5), 2u);
+}
+
+TEST(Variants, BuckyEveryMacroSize100kRays) {
+    auto v = std::make_shared<HostVolume>(loadVolume(std::string(OCTBENCH_TEST_DATA) + "/bucky.nrrd"));
+    for (int L = kMinMacroLevels; L <= kMaxMacroLevels; ++L) expectEquivalent(v, L, 128, 30000, 0.001f, "bucky");
+    expectEquivalent(v, 2, 128, 20000, 1.0f, "bucky opaque");
+}
+
+TEST(Variants, RandomSparseVolumesNonPowerOfTwo) {
+    uint32_t seed = 7;
+    for (Int3 dims : {Int3{37, 21, 50}, Int3{64, 65, 9}, Int3{3, 90, 17}})
+        for (int L = kMinMacroLevels; L <= kMaxMacroLevels; ++L)
+            expectEquivalent(blobVolume(dims, seed++, 0.15f), L, 120, 6000, 0.001f, "blobs");
+}
+
+TEST(Variants, EmbeddedScene) {
+    auto v = std::make_shared<HostVolume>(makeMarschnerLobb(41));
+    for (int L = kMinMacroLevels; L <= kMaxMacroLevels; ++L)
+        expectEquivalent(v, L, kMarschnerLobbIso, 8000, 0.001f, "marschner-lobb");
+}
+
+TEST(Variants, DeepestTree1024WideSparseVolume) {
+    // Side 1024 with 2-level macro cells: the full 10-level tree of 3.2.1.
+    auto v = blobVolume({1024, 24, 20}, 99, 0.05f);
+    auto pv = PreparedVolume::create(v, 2);
+    ASSERT_EQ(pv->layout().depth, kMaxTreeDepth);
+    expectEquivalent(v, 2, 120, 20000, 0.001f, "deep");
+    expectEquivalent(v, 3, 120, 10000, 0.001f, "deep");
+}
+
+TEST(Variants, SharedDataEveryVolume) {
+    const std::string dir = OCTBENCH_SHARED_DATA;
+    if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << dir << " not found: skipping the real-volume tests";
+    std::string last;
+    std::shared_ptr<HostVolume> v;
+    for (const DatasetIso& d : sharedDatasets()) {
+        if (last != d.file) v = std::make_shared<HostVolume>(loadVolume(dir + "/" + d.file)), last = d.file;
+        expectEquivalent(v, 2 + int(last.size() % 4), d.iso, 4000, 0.001f, d.file);
+    }
+}
