@@ -16,8 +16,14 @@
 //   that holds the extremum.
 // - A root at an interior extremum is reported once (a tangent, double root)
 //   when f there is exactly 0, or when |f| <= 16 eps (|d3|+|d2|+|d1|+|d0|)
-//   and neither neighbouring piece has a root of its own: the evaluation
-//   error of f is about that size, so the ray is taken to touch the surface.
+//   -- about the evaluation error of f -- and no root lies beside it (both
+//   neighbouring breakpoints have its strict sign): the ray grazes the
+//   surface and rounding may have put f on the wrong side. The tolerance
+//   only adds such touches; it never moves or removes a crossing the signs
+//   show, so a shallow dip below iso still gives its two crossings (keeping
+//   the inside/outside parity), and a true tangent whose f(extremum) rounds
+//   to the far side gives two roots within ~sqrt(tolerance / f'') of it, as
+//   far as its precision allows.
 // - A cubic that is identically zero (segment lies in the surface, e.g. a
 //   constant cell equal to iso) has one root: the first point, sBegin.
 // - Refinement is regula falsi with the Illinois modification (Dowell &
@@ -94,9 +100,8 @@ OCT_HOSTDEV OCT_INLINE T bilerp(T v00, T v10, T v01, T v11, T u, T w) {
 
 template <typename T>
 OCT_HOSTDEV OCT_INLINE bool oppositeSigns(T a, T b) { return (a < T(0) && b > T(0)) || (a > T(0) && b < T(0)); }
-
 template <typename T>
-OCT_HOSTDEV OCT_INLINE int signOf(T a) { return (a > T(0)) - (a < T(0)); }
+OCT_HOSTDEV OCT_INLINE bool sameSign(T a, T b) { return (a < T(0) && b < T(0)) || (a > T(0) && b > T(0)); }
 
 // Root of f in (a, b) given f(a) = fa, f(b) = fb of strictly opposite signs.
 // Regula falsi + Illinois; see the header comment for why.
@@ -181,10 +186,8 @@ OCT_HOSTDEV OCT_INLINE int exactRootsFrom(const Cubic<T>& f, T lo, T* roots, int
     int count = 0;
     for (int k = 0; k < n; ++k) {
         bool zero = F[k] == T(0);
-        if (!zero && k > 0 && k < n - 1 && std::fabs(F[k]) <= tol) {
-            int sk = signOf(F[k]);
-            zero = signOf(F[k - 1]) == sk && signOf(F[k + 1]) == sk;  // touch, no crossing
-        }
+        if (!zero && k > 0 && k + 1 < n && std::fabs(F[k]) <= tol)  // grazing touch, see the header
+            zero = sameSign(F[k - 1], F[k]) && sameSign(F[k], F[k + 1]);  // no root beside it
         if (zero) {
             roots[count++] = b[k];
             if (count == maxRoots) return count;

@@ -128,6 +128,9 @@ struct RayContext {
             count = p.isoTest == IsoTest::Exact ? exactIsoRoots(f, roots) : linearIsoRoots(f, roots);
         }
         for (int i = 0; i < count; ++i) {
+            // A crossing exactly on the face shared with the previous cell
+            // was composited there (at s = 1; intervals are closed).
+            if (roots[i] == T(0) && tIn != g.entry.t && p.alpha < 1.0f) continue;
             Vec3<T> q = cell + p0 + (p1 - p0) * roots[i];
             Vec3<T> grad = scene.volume.gradient(q);
             compositeOver(color, shadeHeadlight(grad, ray.d, p.shading), p.alpha);
