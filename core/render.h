@@ -40,7 +40,8 @@ struct RayCounters {
     uint32_t midPlaneTests = 0;     // ray/mid-plane intersections computed
     uint32_t pushes = 0, pops = 0;
     uint32_t maxStackDepth = 0;
-    uint32_t singleChildNodes = 0;  // inner nodes whose ray crosses only one child
+    uint32_t firstEntries = 0;      // inner nodes entered for the first time (from above)
+    uint32_t singleChildNodes = 0;  // ... of which the ray crosses only one child
     uint32_t capHits = 0;           // iteration cap reached (a bug detector; must stay 0)
 
     OCT_HOSTDEV void noteStackDepth(uint32_t d) { maxStackDepth = d > maxStackDepth ? d : maxStackDepth; }

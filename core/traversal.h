@@ -105,6 +105,7 @@ OCT_HOSTDEV int midPlaneCrossings(Ctx& ctx, const NodeGeometry<Ctx>& n, int axes
 // average, up to 40% for some configurations).
 template <typename Ctx>
 OCT_HOSTDEV void noteChildCrossings(Ctx& ctx, int crossings) {
+    ++ctx.n.firstEntries;
     if (crossings == 0) ++ctx.n.singleChildNodes;
 }
 

@@ -13,7 +13,7 @@ namespace oct {
 void CounterTotals::add(const RayCounters& c) {
     const uint32_t v[kCount] = {c.cellsStepped, c.isoTests,  c.macroCellsVisited, c.macroCellsEntered,
                                 c.nodesEntered, c.upMoves,   c.midPlaneTests,     c.pushes,
-                                c.pops,         c.maxStackDepth, c.singleChildNodes};
+                                c.pops,         c.maxStackDepth, c.firstEntries,      c.singleChildNodes};
     for (int i = 0; i < kCount; ++i) sum[i] += v[i];
     deepestStack = std::max<uint64_t>(deepestStack, c.maxStackDepth);
     capHits += c.capHits;

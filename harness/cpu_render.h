@@ -22,10 +22,14 @@ struct FrameSettings {
 
 // Counter totals over a frame; divide by rays for the per-ray averages.
 struct CounterTotals {
-    static constexpr int kCount = 11;
+    static constexpr int kCount = 12;
     static constexpr std::array<const char*, kCount> kNames = {
         "cells_stepped", "iso_tests", "macro_cells_visited", "macro_cells_entered", "nodes_entered", "up_moves",
-        "mid_plane_tests", "stack_pushes", "stack_pops", "max_stack_depth", "single_child_nodes"};
+        "mid_plane_tests", "stack_pushes", "stack_pops", "max_stack_depth", "first_entries", "single_child_nodes"};
+    enum Index {
+        kCellsStepped, kIsoTests, kMacroCellsVisited, kMacroCellsEntered, kNodesEntered, kUpMoves,
+        kMidPlaneTests, kStackPushes, kStackPops, kMaxStackDepth, kFirstEntries, kSingleChildNodes
+    };
     std::array<uint64_t, kCount> sum{};
     uint64_t deepestStack = 0;  // the largest max_stack_depth of any ray
     uint64_t capHits = 0;

@@ -68,10 +68,10 @@ std::string outPathFor(const std::string& out, const std::string& name, bool man
     return dot == std::string::npos ? out + "-" + name : out.substr(0, dot) + "-" + name + out.substr(dot);
 }
 
-json frameJson(const Frame& f, const char* renderer, const std::string& device, const FrameSettings& s,
-               int macroLevels) {
+json frameJson(const Frame& f, RendererKind kind, const std::string& device, const FrameSettings& s, int macroLevels,
+               int depth) {
     json j;
-    j["renderer"] = renderer;
+    j["renderer"] = rendererName(kind);
     j["device"] = device;
     j["width"] = f.width;
     j["height"] = f.height;
@@ -79,7 +79,11 @@ json frameJson(const Frame& f, const char* renderer, const std::string& device, 
     j["iso_test"] = s.render.isoTest == IsoTest::Exact ? "exact" : "linear";
     j["alpha"] = s.render.alpha;
     j["angle"] = s.camera.angleDeg;
+    j["elevation"] = s.camera.elevationDeg;
     j["macro_levels"] = macroLevels;
+    j["tree_depth"] = depth;
+    j["stack_bytes"] = stackBytes(kind, depth);
+    j["stack_bytes_depth10"] = stackBytes(kind, kMaxTreeDepth);
     j["milliseconds"] = f.milliseconds;
     j["rays_per_second"] = f.milliseconds > 0 ? double(f.rays()) / (f.milliseconds * 1e-3) : 0.0;
     j["hit_pixels"] = f.hitPixels;
@@ -105,8 +109,8 @@ struct RenderOutcome {
 RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKind>& kinds, const FrameSettings& s,
                           const std::string& device, const std::string& out) {
     RenderOutcome r;
-    std::printf("%-12s %10s %10s %12s %18s  %s\n", "renderer", "ms", "Mrays/s", "hit_pixels", "image_hash",
-                "identical_to_reference");
+    std::printf("%-12s %9s %8s %10s %16s %5s %9s %7s %7s %7s %7s %7s\n", "renderer", "ms", "Mrays/s", "hit_pixels",
+                "image_hash", "same", "stack_B", "cells", "macro", "nodes", "up", "1child");
     std::vector<Frame> frames;
     Frame ref;
     bool haveRef = false;
@@ -120,17 +124,23 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
             same = eq ? "yes" : "NO";
             r.allIdentical = r.allIdentical && eq;
         }
-        std::printf("%-12s %10.2f %10.2f %12llu   %016llx  %s\n", rendererName(k), f.milliseconds,
-                    f.milliseconds > 0 ? double(f.rays()) / (f.milliseconds * 1e3) : 0.0,
+        auto perRay = [&](int i) { return double(f.counters.sum[i]) / double(f.rays()); };
+        char stack[32];
+        std::snprintf(stack, sizeof stack, "%u/%u", stackBytes(k, pv.layout().depth), stackBytes(k, kMaxTreeDepth));
+        double nodes = perRay(CounterTotals::kNodesEntered), first = perRay(CounterTotals::kFirstEntries);
+        std::printf("%-12s %9.2f %8.2f %10llu %016llx %5s %9s %7.2f %7.2f %7.2f %7.2f %6.1f%%\n", rendererName(k),
+                    f.milliseconds, f.milliseconds > 0 ? double(f.rays()) / (f.milliseconds * 1e3) : 0.0,
                     static_cast<unsigned long long>(f.hitPixels), static_cast<unsigned long long>(f.imageHash()),
-                    same.c_str());
+                    same.c_str(), stack, perRay(CounterTotals::kCellsStepped), perRay(CounterTotals::kMacroCellsEntered),
+                    nodes, perRay(CounterTotals::kUpMoves),
+                    first > 0 ? 100.0 * perRay(CounterTotals::kSingleChildNodes) / first : 0.0);
         std::fflush(stdout);
         if (f.counters.capHits) {
             std::printf("  %s: %llu rays reached the iteration cap\n", rendererName(k),
                         static_cast<unsigned long long>(f.counters.capHits));
             r.allIdentical = false;
         }
-        r.stats.push_back(frameJson(f, rendererName(k), device, s, pv.layout().macroLevels));
+        r.stats.push_back(frameJson(f, k, device, s, pv.layout().macroLevels, pv.layout().depth));
         if (!out.empty()) writeImage(outPathFor(out, rendererName(k), kinds.size() > 1), f.width, f.height, f.rgba.data());
     }
     return r;
