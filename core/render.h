@@ -26,6 +26,11 @@ struct RenderParams {
     IsoTest isoTest = IsoTest::Exact;
     float alpha = 1.0f;     // opacity of one isosurface crossing; 1 = opaque first hit
     float ertAlpha = 0.95f; // early ray termination threshold (5.4.2's EARLY_RAY_TERMINATION_ALPHA)
+    // > 0 switches `stackless` to the thesis' own child search (5.4.2): float
+    // t comparisons, and children closer than this many cells to a mid-plane
+    // skipped to escape the infinite-cycle problem. Loses surface by design
+    // (figures 5.3, 5.4); 0 = the exact traversal.
+    float stacklessThreshold = 0.0f;
     ShadingParams shading;
 };
 

@@ -37,6 +37,7 @@ struct RenderOptions {
     std::string device = "auto";
     std::string out, stats;
     int threads = 0;
+    float stacklessThreshold = 0.0f;
 };
 
 void parseSize(const std::string& s, int& w, int& h) {
@@ -191,6 +192,7 @@ FrameSettings settingsFrom(const RenderOptions& o) {
         throw CLI::ValidationError("--transparent", "alpha must be in (0, 1]");
     s.render.alpha = o.transparent > 0.0f ? o.transparent : 1.0f;
     s.threads = o.threads;
+    s.render.stacklessThreshold = o.stacklessThreshold;
     return s;
 }
 
@@ -234,6 +236,7 @@ struct VerifyCliOptions {
     std::string isoTest = "exact";
     float alpha = 0.001f;
     int threads = 0;
+    float stacklessThreshold = 0.0f;
 };
 
 // Ray-by-ray equivalence with the reference (harness/verify.h); exit 4 on
@@ -266,6 +269,7 @@ int cmdVerify(const VerifyCliOptions& o) {
         vo.params.iso = o.iso;
         vo.params.alpha = o.alpha;
         vo.params.isoTest = o.isoTest == "exact" ? IsoTest::Exact : IsoTest::Linear;
+        vo.params.stacklessThreshold = o.stacklessThreshold;
         uint64_t step = std::max<uint64_t>(o.rays / 20, 1);
         uint64_t shown = 0;
         const bool tty = isatty(fileno(stderr));
@@ -329,6 +333,11 @@ int main(int argc, char** argv) {
     render->add_option("--out", ro.out, "image path (.png 8-bit or .exr float); with --renderer all, -NAME is appended");
     render->add_option("--stats", ro.stats, "write per-renderer statistics as JSON");
     render->add_option("--threads", ro.threads, "CPU threads (0 = all)")->capture_default_str();
+    render->add_option("--stackless-threshold", ro.stacklessThreshold,
+                       "cells; > 0 runs stackless as the thesis' kernel (5.4.2) with its child-skipping threshold, "
+                       "which loses surface by design; 0 = exact")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
 
     RenderOptions run;
     run.volume = std::string(kBuiltinPrefix) + "marschner-lobb";
@@ -368,6 +377,10 @@ int main(int argc, char** argv) {
                        "full macro-cell sequence is compared (1 = opaque first hit)")
         ->capture_default_str();
     verify->add_option("--threads", vo.threads, "CPU threads (0 = all)")->capture_default_str();
+    verify->add_option("--stackless-threshold", vo.stacklessThreshold,
+                       "cells; > 0 verifies the thesis' thresholded stackless kernel instead of the exact one")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
 
     try {
         app.parse(argc, argv);

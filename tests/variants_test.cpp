@@ -104,3 +104,21 @@ TEST(Variants, SharedDataEveryVolume) {
         expectEquivalent(v, 2 + int(last.size() % 4), d.iso, 4000, 0.001f, d.file);
     }
 }
+
+TEST(Variants, ThesisThresholdStacklessLosesSurfaceButStops) {
+    // 5.4.2: the thesis' kernel skips children near mid-planes to escape its
+    // infinite cycle, and so loses macro cells (figures 5.3, 5.4). The option
+    // exists to measure that; every ray still ends (the cap counts cycles).
+    auto v = std::make_shared<HostVolume>(loadVolume(std::string(OCTBENCH_TEST_DATA) + "/bucky.nrrd"));
+    auto pv = PreparedVolume::create(v, 2);
+    VerifyOptions o;
+    o.rays = 20000;
+    o.params.iso = 128;
+    o.params.alpha = 1.0f;
+    o.params.stacklessThreshold = 0.05f;
+    o.kinds = {RendererKind::Stackless};
+    VerifyReport r = verifyRays(*pv, o);
+    ASSERT_EQ(r.variants.size(), 1u);
+    EXPECT_GT(r.variants[0].colorMismatches, 0u);
+    EXPECT_LT(r.variants[0].colorMismatches, r.hitRays / 2);
+}
