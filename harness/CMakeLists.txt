@@ -1,5 +1,5 @@
 # The host harness: CPU rendering of every renderer, scenes, the CLI.
-add_library(octbench_harness STATIC cpu_render.cpp scenes.cpp verify.cpp)
+add_library(octbench_harness STATIC cpu_render.cpp scenes.cpp sweep.cpp verify.cpp)
 target_link_libraries(octbench_harness PUBLIC octbench_io octbench_core Threads::Threads)
 target_compile_options(octbench_harness PRIVATE ${OCTBENCH_WARNINGS})
 
@@ -20,14 +20,21 @@ if(OCTBENCH_HAVE_CUDA)
   # needs no edit here, only a re-run of CMake (CONFIGURE_DEPENDS does it).
   file(GLOB OCTBENCH_GPU_RENDERERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/variants/*/*.cu)
   add_library(octbench_gpu STATIC gpu/device_scene.cpp gpu/gpu_render.cpp ${OCTBENCH_GPU_RENDERERS})
-  target_link_libraries(octbench_gpu PUBLIC octbench_harness CUDA::cudart)
+  target_link_libraries(octbench_gpu PUBLIC octbench_harness CUDA::cudart_static)
   target_compile_definitions(octbench_gpu PUBLIC OCTBENCH_HAVE_CUDA=1)
-  set_target_properties(octbench_gpu PROPERTIES CUDA_RUNTIME_LIBRARY Shared)
+  # Static runtime: a binary carried to a GPU host needs no matching libcudart.
+  set_target_properties(octbench_gpu PROPERTIES CUDA_RUNTIME_LIBRARY Static)
   # --expt-relaxed-constexpr: core/ calls std::numeric_limits<T>::infinity()
   # and other constexpr host functions from host/device code.
   target_compile_options(octbench_gpu PRIVATE
     $<$<COMPILE_LANGUAGE:CXX>:${OCTBENCH_WARNINGS}>
     $<$<COMPILE_LANGUAGE:CUDA>:-lineinfo --expt-relaxed-constexpr>)
+  # Off only to test whether FMA contraction explains a GPU/CPU difference
+  # (the CPU build does not contract); timings are taken with it on.
+  option(OCTBENCH_CUDA_FMAD "Let nvcc contract a*b+c into FMA (nvcc's default)" ON)
+  if(NOT OCTBENCH_CUDA_FMAD)
+    target_compile_options(octbench_gpu PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--fmad=false>)
+  endif()
   if(OCTBENCH_CUDA_PTXAS_VERBOSE)
     target_compile_options(octbench_gpu PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-Xptxas=-v>)
   endif()

@@ -1,6 +1,8 @@
 // octbench: the command line. Subcommands info, render and run (the main job).
 #include "harness/cpu_render.h"
 #include "harness/scenes.h"
+#include "harness/sweep.h"
+#include "harness/datasets.h"
 #include "harness/verify.h"
 #include "io/image_io.h"
 
@@ -9,7 +11,10 @@
 
 #include <chrono>
 #include <cstdio>
+#include <csignal>
 #include <cstdlib>
+#include <algorithm>
+#include <sstream>
 #include <unistd.h>
 #include <fstream>
 #include <iostream>
@@ -301,6 +306,167 @@ int cmdVerify(const VerifyCliOptions& o) {
     return clean ? 0 : 4;
 }
 
+
+struct SweepOptions {
+    std::string out;
+    std::string data = "../shared/data";
+    std::vector<std::string> volumes;  // FILE:ISO
+    std::string renderers = "all";
+    std::string macroLevels = "2,3,4,5";
+    std::string size = "512x512";
+    int frames = 360;
+    float step = 1.0f;
+    std::string device = "auto";
+    std::string shard = "0/1";
+    int threads = 0;
+};
+
+volatile std::sig_atomic_t gInterrupted = 0;
+extern "C" void onSigint(int) {
+    gInterrupted = 1;
+    std::signal(SIGINT, SIG_DFL);  // a second ^C kills at once
+}
+
+std::vector<std::string> splitList(const std::string& s) {
+    std::vector<std::string> out;
+    std::stringstream in(s);
+    for (std::string item; std::getline(in, item, ',');)
+        if (!item.empty()) out.push_back(item);
+    return out;
+}
+
+// The thesis' FPS protocol on the CPU (6.1): `frames` frames, the dataset
+// turning `step` degrees about y per frame; min/avg/max FPS of the frames.
+nlohmann::json cpuFpsRow(const PreparedVolume& pv, RendererKind kind, FrameSettings s, int frames, float step) {
+    std::vector<double> ms;
+    CounterTotals counters;
+    uint64_t hits = 0, hash0 = 0;
+    const float angle0 = s.camera.angleDeg;
+    for (int i = 0; i < frames && !gInterrupted; ++i) {
+        s.camera.angleDeg = angle0 + step * float(i);
+        Frame f = pv.renderCpu(kind, s);
+        if (i == 0) hash0 = f.imageHash();
+        ms.push_back(f.milliseconds);
+        counters.merge(f.counters);
+        hits += f.hitPixels;
+    }
+    if (gInterrupted) return {};
+    double total = 0;
+    for (double m : ms) total += m;
+    std::vector<double> sorted = ms;
+    std::sort(sorted.begin(), sorted.end());
+    json j;
+    j["frames"] = frames;
+    j["frame_ms_median"] = sorted[sorted.size() / 2];
+    j["fps_avg"] = 1e3 * double(frames) / total;
+    j["fps_min"] = 1e3 / sorted.back();
+    j["fps_max"] = 1e3 / sorted.front();
+    double rays = double(s.width) * s.height * frames;
+    j["mrays_per_s"] = rays / (total * 1e3);
+    j["hit_pixels_per_frame"] = double(hits) / frames;
+    char hash[17];
+    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(hash0));
+    j["image_hash_frame0"] = hash;
+    json c;
+    for (int i = 0; i < CounterTotals::kCount; ++i) c[CounterTotals::kNames[i]] = double(counters.sum[i]) / rays;
+    c["deepest_stack"] = counters.deepestStack;
+    c["cap_hits"] = counters.capHits;
+    j["per_ray"] = c;
+    return j;
+}
+
+// A resumable sweep over datasets x renderers x macro-cell sizes; one row per
+// FPS measurement, appended to a JSON-lines log as soon as it is finished.
+int cmdSweep(const SweepOptions& o) {
+    int shardIndex = 0, shardCount = 1;
+    parseShard(o.shard, shardIndex, shardCount);
+    std::string device = resolveDevice(o.device);
+    FrameSettings base;
+    parseSize(o.size, base.width, base.height);
+    base.threads = o.threads;
+    if (o.frames < 1) throw CLI::ValidationError("--frames", "must be at least 1");
+    std::vector<std::pair<std::string, float>> volumes;
+    for (const std::string& v : o.volumes) {
+        auto colon = v.rfind(':');
+        if (colon == std::string::npos || colon == 0) throw CLI::ValidationError("--volume", "expected FILE:ISO, got '" + v + "'");
+        volumes.push_back({v.substr(0, colon), std::stof(v.substr(colon + 1))});
+    }
+    if (volumes.empty())
+        for (const DatasetIso& d : sharedDatasets()) volumes.push_back({o.data + "/" + d.file, d.iso});
+    std::vector<RendererKind> kinds;
+    for (const std::string& r : splitList(o.renderers))
+        for (RendererKind k : parseRenderers(r)) kinds.push_back(k);
+    std::vector<int> levels;
+    for (const std::string& l : splitList(o.macroLevels)) {
+        int L = std::atoi(l.c_str());
+        if (L < kMinMacroLevels || L > kMaxMacroLevels)
+            throw CLI::ValidationError("--macro-levels", "each must be 2..5, got '" + l + "'");
+        levels.push_back(L);
+    }
+    ResultLog log(o.out);
+    // Every row of the sweep in a fixed order; this shard takes every
+    // shardCount-th one.
+    struct Item {
+        std::size_t volume;
+        int level;
+        RendererKind kind;
+        std::string key;
+    };
+    std::vector<Item> todo;
+    std::size_t index = 0, done = 0;
+    for (std::size_t v = 0; v < volumes.size(); ++v)
+        for (int L : levels)
+            for (RendererKind k : kinds) {
+                std::string name = volumes[v].first.substr(volumes[v].first.find_last_of('/') + 1);
+                char key[512];
+                std::snprintf(key, sizeof key, "%s/%s/%s/iso%g/L%d/%s/f%d/s%g", device.c_str(), rendererName(k),
+                              name.c_str(), volumes[v].second, L, o.size.c_str(), o.frames, o.step);
+                if (int(index++ % std::size_t(shardCount)) != shardIndex) continue;
+                if (log.has(key)) {
+                    ++done;
+                    continue;
+                }
+                todo.push_back({v, L, k, key});
+            }
+    std::printf("sweep: %zu rows in shard %d/%d, %zu already in %s, %zu to run\n", todo.size() + done, shardIndex,
+                shardCount, done, o.out.c_str(), todo.size());
+    std::signal(SIGINT, onSigint);
+    std::shared_ptr<HostVolume> vol;
+    std::size_t loaded = std::size_t(-1);
+    int n = 0;
+    for (const Item& it : todo) {
+        if (gInterrupted) break;
+        if (it.volume != loaded) vol = std::make_shared<HostVolume>(loadVolumeOrBuiltin(volumes[it.volume].first)), loaded = it.volume;
+        auto pv = PreparedVolume::create(vol, it.level);
+        FrameSettings s = base;
+        s.render.iso = volumes[it.volume].second;
+        json row = cpuFpsRow(*pv, it.kind, s, o.frames, o.step);
+        if (gInterrupted) break;
+        row["key"] = it.key;
+        row["device"] = device;
+        row["renderer"] = rendererName(it.kind);
+        row["volume"] = vol->source;
+        row["iso"] = s.render.iso;
+        row["macro_levels"] = it.level;
+        row["tree_depth"] = pv->layout().depth;
+        row["stack_bytes"] = stackBytes(it.kind, pv->layout().depth);
+        row["width"] = s.width;
+        row["height"] = s.height;
+        row["step_deg"] = o.step;
+        log.append(row);
+        std::printf("[%d/%zu] %s  %.2f fps avg (%.2f..%.2f)\n", ++n, todo.size(), it.key.c_str(),
+                    row["fps_avg"].get<double>(), row["fps_min"].get<double>(), row["fps_max"].get<double>());
+        std::fflush(stdout);
+    }
+    if (gInterrupted) {
+        std::printf("sweep: interrupted; %zu rows are in %s; rerun the same command to resume\n", log.size(),
+                    o.out.c_str());
+        return 130;
+    }
+    std::printf("sweep: done, %zu rows in %s\n", log.size(), o.out.c_str());
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -382,6 +548,25 @@ int main(int argc, char** argv) {
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
 
+    SweepOptions so;
+    auto* sweep = app.add_subcommand(
+        "sweep", "Resumable FPS sweep (thesis 6.1 protocol) over datasets x renderers x macro-cell sizes, one JSON "
+                 "line per finished row");
+    sweep->add_option("--out", so.out, "JSON-lines result log; rows already there are skipped")->required();
+    sweep->add_option("--data", so.data, "directory of the shared datasets (used when no --volume is given)")
+        ->capture_default_str();
+    sweep->add_option("--volume", so.volumes, "FILE:ISO, repeatable; replaces the shared datasets");
+    sweep->add_option("--renderers", so.renderers, "comma-separated renderer names, or all")->capture_default_str();
+    sweep->add_option("--macro-levels", so.macroLevels, "comma-separated macro-cell levels")->capture_default_str();
+    sweep->add_option("--size", so.size, "image size WxH")->capture_default_str();
+    sweep->add_option("--frames", so.frames, "frames per row (the thesis: 360)")->capture_default_str();
+    sweep->add_option("--step", so.step, "degrees of rotation about y per frame")->capture_default_str();
+    sweep->add_option("--device", so.device, "cpu | gpu | auto")->check(CLI::IsMember({"cpu", "gpu", "auto"}))
+        ->capture_default_str();
+    sweep->add_option("--shard", so.shard, "i/N: run every N-th row starting at i (e.g. a Slurm array task)")
+        ->capture_default_str();
+    sweep->add_option("--threads", so.threads, "CPU threads (0 = all)")->capture_default_str();
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -392,6 +577,7 @@ int main(int argc, char** argv) {
         if (*render) return cmdRender(ro);
         if (*runCmd) return cmdRender(run);
         if (*verify) return cmdVerify(vo);
+        if (*sweep) return cmdSweep(so);
     } catch (const CLI::ParseError& e) {
         return app.exit(e);
     } catch (const std::exception& e) {

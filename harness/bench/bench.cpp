@@ -28,10 +28,12 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <cstring>
+#include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -189,7 +191,11 @@ public:
         if (mPreparedKey != prepKey) {
             mPrepared.reset();
             auto& v = mVolumes[file];
-            if (!v) v = std::make_shared<HostVolume>(loadVolume(dir + "/" + file));
+            if (!v) {
+                const std::string path = dir + "/" + file;
+                if (!std::filesystem::exists(path)) throw InputError(path + ": no such file (set --data DIR)");
+                v = std::make_shared<HostVolume>(loadVolume(path));
+            }
             mPrepared = PreparedVolume::create(v, levels);
             mPreparedKey = prepKey;
         }
@@ -318,13 +324,19 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "octbench-bench: %s\n", e.what());
         return 2;
     }
+    for (const std::string& name : o.datasets)
+        if (std::none_of(sharedDatasets().begin(), sharedDatasets().end(),
+                         [&](const DatasetIso& d) { return stem(d.file) == name; })) {
+            std::fprintf(stderr, "octbench-bench: --datasets: '%s' is not in harness/datasets.h\n", name.c_str());
+            return 2;
+        }
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
 
     // Registration order (dataset, levels, placement outermost) keeps
     // consecutive benchmarks on one device scene; the shard index counts
     // every case, so shards partition the full sweep.
-    static SceneCache cache;
+    SceneCache cache;  // destroyed before main returns, while CUDA is still up
     std::vector<Case> cases;
     for (const DatasetIso& d : sharedDatasets()) {
         if (!o.datasets.empty() && std::find(o.datasets.begin(), o.datasets.end(), stem(d.file)) == o.datasets.end())
@@ -342,7 +354,7 @@ int main(int argc, char** argv) {
         if (int(i % std::size_t(o.shards)) != o.shard) continue;
         const Case c = cases[i];
         benchmark::RegisterBenchmark(caseName(c, o).c_str(),
-                                     [c, &o](benchmark::State& st) { runCase(st, c, o, cache); })
+                                     [c, &o, &cache](benchmark::State& st) { runCase(st, c, o, cache); })
             ->UseManualTime()
             ->Iterations(o.iterations)
             ->Unit(benchmark::kMillisecond);

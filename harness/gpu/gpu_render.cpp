@@ -201,14 +201,12 @@ GpuFrame renderGpu(RendererKind kind, const DeviceScene& scene, const FrameSetti
     OCT_CUDA_CHECK(cudaMemcpyAsync(f.rgba.data(), out.p, pixels * sizeof(float4), cudaMemcpyDeviceToHost, s.stream));
     OCT_CUDA_CHECK(cudaStreamSynchronize(s.stream));
     f.milliseconds = elapsedMs(start, stop);
-    for (std::size_t i = 0; i < pixels; ++i) f.hitPixels += f.rgba[4 * i + 3] > 0.0f ? 1 : 0;
-    if (counters) {
-        uint64_t hits = 0;
-        readCounters(totals.p, s.stream, f.counters, hits);
-        if (hits != f.hitPixels)
-            throw GpuError(std::string(rendererName(kind)) + ": counting kernel saw " + std::to_string(hits) +
-                           " hit pixels, the image has " + std::to_string(f.hitPixels));
-    }
+    // Hit pixels as the CPU counts them (PixelResult::hit) when counting;
+    // otherwise from the image, which differs only for a zero opacity.
+    if (counters)
+        readCounters(totals.p, s.stream, f.counters, f.hitPixels);
+    else
+        for (std::size_t i = 0; i < pixels; ++i) f.hitPixels += f.rgba[4 * i + 3] > 0.0f ? 1 : 0;
     return f;
 }
 

@@ -7,9 +7,10 @@
 //   #include "variants/fullstack/fullstack.h"
 //   OCTBENCH_GPU_RENDERER(FullstackTraversal)
 //
-// plus the file in harness/CMakeLists.txt's OCTBENCH_GPU_RENDERERS list.
-// Each renderer compiles 4 voxel types x 4 placements x (kRegisterCaps + 1
-// counting) kernels.
+// harness/CMakeLists.txt globs variants/*/*.cu, so nothing else changes; a
+// renderer in withTraversal without its .cu file fails to link with an
+// undefined oct::gpu::RendererKernels<...>. Each renderer compiles 4 voxel
+// types x 4 placements x (kRegisterCaps + 1 counting) = 80 kernels.
 #pragma once
 
 #include "harness/gpu/accessors.cuh"
@@ -27,7 +28,7 @@ namespace oct::gpu {
 // __maxnreg__ caps registers per kernel without tying the cap to a block size
 // (__launch_bounds__(T, B) would also forbid blocks above T threads, and
 // block shape is a run-time axis of its own, 6.1.3). 255 is sm_90's per-thread
-// maximum, i.e. no cap; the thesis set the cap per build (6.1.2).
+// maximum, i.e. no cap. Register limits are the axis of thesis 6.1.2.
 constexpr int kNoRegisterCap = 255;
 
 // Adds this thread's counters into the 64-bit totals: a warp reduction
@@ -38,15 +39,28 @@ __device__ inline void accumulateCounters(const RayCounters& n, bool hit, unsign
     __shared__ unsigned long long block[kCounterSlots];
     const int tid = threadIdx.y * blockDim.x + threadIdx.x;
     const int threads = blockDim.x * blockDim.y;
-    if (tid < kCounterSlots) block[tid] = 0;
+    for (int i = tid; i < kCounterSlots; i += threads) block[i] = 0;
     __syncthreads();
     const int lanes = min(32, threads - (tid & ~31));  // the last warp may be partial
     const unsigned mask = lanes == 32 ? 0xffffffffu : (1u << lanes) - 1u;
-    const unsigned v[kSumSlots] = {n.cellsStepped, n.isoTests, n.macroCellsVisited, n.macroCellsEntered,
-                                   n.nodesEntered, n.upMoves,  n.midPlaneTests,     n.pushes,
-                                   n.pops,         n.maxStackDepth, n.singleChildNodes, n.capHits,
-                                   hit ? 1u : 0u};
-    static_assert(CounterTotals::kCount == 11, "keep v[] in CounterTotals::kNames order");
+    // By CounterTotals' index, as CounterTotals::add fills it on the CPU.
+    using C = CounterTotals;
+    static_assert(C::kCount == 12, "RayCounters changed: update v[] here and CounterTotals::add");
+    unsigned v[kSumSlots];
+    v[C::kCellsStepped] = n.cellsStepped;
+    v[C::kIsoTests] = n.isoTests;
+    v[C::kMacroCellsVisited] = n.macroCellsVisited;
+    v[C::kMacroCellsEntered] = n.macroCellsEntered;
+    v[C::kNodesEntered] = n.nodesEntered;
+    v[C::kUpMoves] = n.upMoves;
+    v[C::kMidPlaneTests] = n.midPlaneTests;
+    v[C::kStackPushes] = n.pushes;
+    v[C::kStackPops] = n.pops;
+    v[C::kMaxStackDepth] = n.maxStackDepth;
+    v[C::kFirstEntries] = n.firstEntries;
+    v[C::kSingleChildNodes] = n.singleChildNodes;
+    v[kCapHitsSlot] = n.capHits;
+    v[kHitsSlot] = hit ? 1u : 0u;
     const bool leader = (tid & 31) == 0;
 #pragma unroll
     for (int i = 0; i < kSumSlots; ++i) {
@@ -56,12 +70,13 @@ __device__ inline void accumulateCounters(const RayCounters& n, bool hit, unsign
     unsigned deepest = __reduce_max_sync(mask, n.maxStackDepth);
     if (leader && deepest) atomicMax(&block[kMaxStackSlot], (unsigned long long)deepest);
     __syncthreads();
-    if (tid < kCounterSlots && block[tid]) {
-        if (tid == kMaxStackSlot)
-            atomicMax(&totals[tid], block[tid]);
-        else
-            atomicAdd(&totals[tid], block[tid]);
-    }
+    for (int i = tid; i < kCounterSlots; i += threads)
+        if (block[i]) {
+            if (i == kMaxStackSlot)
+                atomicMax(&totals[i], block[i]);
+            else
+                atomicAdd(&totals[i], block[i]);
+        }
 }
 
 // One thread per pixel, pixel (x, y) from the block's position and the
@@ -82,8 +97,8 @@ __global__ void __maxnreg__(MaxRegisters)
     if constexpr (Count) accumulateCounters(n, hit, counters);
 }
 
-// Calls f(accessor) with the volume accessor of s's voxel type and placement,
-// then the tree accessor: the two template axes of the kernels.
+// Calls f(volume, tree) with the accessors of s's voxel type and placement:
+// the template axes of the kernels besides the traversal.
 template <typename V, typename F>
 void withAccessors(const DeviceScene::Impl& s, F&& f) {
     auto withTree = [&](auto vol) {
