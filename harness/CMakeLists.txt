@@ -70,3 +70,7 @@ if(OCTBENCH_HAVE_CUDA)
     message(STATUS "octbench: Google Benchmark not found, no octbench-bench")
   endif()
 endif()
+
+if(OCTBENCH_HAVE_CUDA)
+  target_link_libraries(octbench PRIVATE octbench_gpu)
+endif()

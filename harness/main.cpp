@@ -5,6 +5,10 @@
 #include "harness/datasets.h"
 #include "harness/verify.h"
 #include "io/image_io.h"
+#if OCTBENCH_HAVE_CUDA
+#include "harness/gpu/gpu_render.h"
+#include "harness/gpu/image_diff.h"
+#endif
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -29,6 +33,13 @@ namespace {
 
 constexpr int kDefaultMacroLevels = 3;
 
+// GPU launch options of render/run (ignored on the CPU).
+struct GpuOptions {
+    std::string block = "16x16";
+    int regCap = 0;
+    std::string placement = "tex3d-tex2d";
+};
+
 struct RenderOptions {
     std::string volume;
     float iso = 0.0f;
@@ -43,6 +54,7 @@ struct RenderOptions {
     std::string out, stats;
     int threads = 0;
     float stacklessThreshold = 0.0f;
+    GpuOptions gpu;
 };
 
 void parseSize(const std::string& s, int& w, int& h) {
@@ -61,10 +73,19 @@ std::vector<RendererKind> parseRenderers(const std::string& s) {
     throw CLI::ValidationError("--renderer", "unknown renderer '" + s + "' (have: " + names + ", all)");
 }
 
-// "auto" and "cpu" render on the CPU; the GPU kernels are not part of this
-// build, so "gpu" is refused rather than silently falling back.
+// "gpu" needs a CUDA build and a usable device and is refused otherwise;
+// "auto" takes the GPU when there is one and says why not when not.
 std::string resolveDevice(const std::string& d) {
-    if (d == "gpu") throw CLI::ValidationError("--device", "gpu: this build has no CUDA renderers; use cpu or auto");
+    if (d == "cpu") return "cpu";
+#if OCTBENCH_HAVE_CUDA
+    std::string why;
+    if (gpuAvailable(&why)) return "gpu";
+    if (d == "gpu") throw CLI::ValidationError("--device", "gpu: " + why);
+    std::fprintf(stderr, "octbench: no usable GPU (%s): rendering on the CPU\n", why.c_str());
+#else
+    if (d == "gpu")
+        throw CLI::ValidationError("--device", "gpu: this build has no CUDA kernels (nvcc was not found); use cpu or auto");
+#endif
     return "cpu";
 }
 
@@ -108,45 +129,114 @@ json frameJson(const Frame& f, RendererKind kind, const std::string& device, con
 struct RenderOutcome {
     json stats = json::array();
     bool allIdentical = true;
+    std::string device;  // the device that rendered
 };
 
 // Renders with each renderer, prints one table row per renderer and checks
-// each image against the reference image (bit-identical float RGBA).
+// each image against the reference image: bit-identical float RGBA on the
+// CPU; on the GPU bit-identical or within the agreement criterion (hit/miss
+// on 99.99% of pixels, colour within 1/255), and each GPU image is also
+// compared with the CPU image of the same renderer.
 RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKind>& kinds, const FrameSettings& s,
-                          const std::string& device, const std::string& out) {
+                          std::string device, bool autoDevice, const GpuOptions& gpu, const std::string& out) {
     RenderOutcome r;
+#if OCTBENCH_HAVE_CUDA
+    std::unique_ptr<DeviceScene> scene;
+    LaunchConfig launch;
+    if (device == "gpu") {
+        Placement placement;
+        if (!parsePlacement(gpu.placement, placement))
+            throw CLI::ValidationError("--placement", "expected tex3d|global-tex2d|linear, got '" + gpu.placement + "'");
+        if (!parseBlockShape(gpu.block, launch)) throw CLI::ValidationError("--block", "expected WxH, got '" + gpu.block + "'");
+        launch.maxRegisters = gpu.regCap;
+        try {
+            scene = std::make_unique<DeviceScene>(pv, placement);
+        } catch (const GpuError& e) {
+            if (!autoDevice) throw;
+            std::fprintf(stderr, "octbench: %s: rendering on the CPU instead\n", e.what());
+            device = "cpu";
+        }
+    }
+    if (scene) std::printf("GPU: %s, %s placement, launch %s\n", deviceInfo().name.c_str(), gpu.placement.c_str(),
+                           launchLabel(launch).c_str());
+#else
+    (void)autoDevice;
+    (void)gpu;
+#endif
+    r.device = device;
+    auto renderOne = [&](RendererKind k, json& extra) -> Frame {
+#if OCTBENCH_HAVE_CUDA
+        if (scene) {
+            GpuFrame g = renderGpu(k, *scene, s, launch, true);
+            extra["gpu"] = deviceInfo().name;
+            extra["placement"] = placementLabel(g.placement);
+            extra["launch"] = launchLabel(g.launch);
+            extra["registers"] = g.kernel.registers;
+            extra["local_bytes"] = g.kernel.localBytes;
+            extra["static_shared_bytes"] = g.kernel.staticSharedBytes;
+            extra["occupancy"] = g.kernel.occupancy;
+            ImageDiff d = compareImages(g, pv.renderCpu(k, s));
+            extra["vs_cpu"] = {{"hit_mismatches", d.hitMismatches}, {"colour_mismatches", d.colourMismatches},
+                               {"max_colour_diff", d.maxColourDiff}, {"passes", d.passes()}};
+            return std::move(g);
+        }
+#endif
+        (void)extra;
+        return pv.renderCpu(k, s);
+    };
     std::printf("%-12s %9s %8s %10s %16s %5s %9s %7s %7s %7s %7s %7s\n", "renderer", "ms", "Mrays/s", "hit_pixels",
                 "image_hash", "same", "stack_B", "cells", "macro", "nodes", "up", "1child");
-    std::vector<Frame> frames;
     Frame ref;
+    json refExtra = json::object();
     bool haveRef = false;
     for (RendererKind k : kinds)
-        if (k == RendererKind::Reference) ref = pv.renderCpu(k, s), haveRef = true;
+        if (k == RendererKind::Reference) ref = renderOne(k, refExtra), haveRef = true;
     for (RendererKind k : kinds) {
-        Frame f = k == RendererKind::Reference ? ref : pv.renderCpu(k, s);
+        json extra = json::object();
+        Frame f = k == RendererKind::Reference ? ref : renderOne(k, extra);
+        if (k == RendererKind::Reference) extra = refExtra;
         std::string same = "-";
         if (haveRef) {
             bool eq = f.rgba == ref.rgba;
             same = eq ? "yes" : "NO";
+#if OCTBENCH_HAVE_CUDA
+            if (!eq && device == "gpu") {
+                ImageDiff d = compareImages(f, ref);
+                extra["vs_reference"] = {{"hit_mismatches", d.hitMismatches}, {"colour_mismatches", d.colourMismatches},
+                                         {"max_colour_diff", d.maxColourDiff}, {"passes", d.passes()}};
+                eq = d.passes();
+                same = eq ? "~" + std::to_string(d.hitMismatches + d.colourMismatches) : "NO";
+            }
+#endif
             r.allIdentical = r.allIdentical && eq;
         }
         auto perRay = [&](int i) { return double(f.counters.sum[i]) / double(f.rays()); };
         char stack[32];
         std::snprintf(stack, sizeof stack, "%u/%u", stackBytes(k, pv.layout().depth), stackBytes(k, kMaxTreeDepth));
         double nodes = perRay(CounterTotals::kNodesEntered), first = perRay(CounterTotals::kFirstEntries);
-        std::printf("%-12s %9.2f %8.2f %10llu %016llx %5s %9s %7.2f %7.2f %7.2f %7.2f %6.1f%%\n", rendererName(k),
+        std::printf("%-12s %9.3f %8.2f %10llu %016llx %5s %9s %7.2f %7.2f %7.2f %7.2f %6.1f%%\n", rendererName(k),
                     f.milliseconds, f.milliseconds > 0 ? double(f.rays()) / (f.milliseconds * 1e3) : 0.0,
                     static_cast<unsigned long long>(f.hitPixels), static_cast<unsigned long long>(f.imageHash()),
                     same.c_str(), stack, perRay(CounterTotals::kCellsStepped), perRay(CounterTotals::kMacroCellsEntered),
                     nodes, perRay(CounterTotals::kUpMoves),
                     first > 0 ? 100.0 * perRay(CounterTotals::kSingleChildNodes) / first : 0.0);
+        if (extra.contains("vs_cpu"))
+            std::printf("  %-10s %d registers, %llu B local, occupancy %.0f%%; vs CPU: %llu hit/miss, %llu colour "
+                        "mismatches (max diff %.2g)\n",
+                        "", extra["registers"].get<int>(), (unsigned long long)extra["local_bytes"].get<uint64_t>(),
+                        100.0 * extra["occupancy"].get<double>(),
+                        (unsigned long long)extra["vs_cpu"]["hit_mismatches"].get<uint64_t>(),
+                        (unsigned long long)extra["vs_cpu"]["colour_mismatches"].get<uint64_t>(),
+                        extra["vs_cpu"]["max_colour_diff"].get<double>());
         std::fflush(stdout);
         if (f.counters.capHits) {
             std::printf("  %s: %llu rays reached the iteration cap\n", rendererName(k),
                         static_cast<unsigned long long>(f.counters.capHits));
             r.allIdentical = false;
         }
-        r.stats.push_back(frameJson(f, k, device, s, pv.layout().macroLevels, pv.layout().depth));
+        json j = frameJson(f, k, device, s, pv.layout().macroLevels, pv.layout().depth);
+        j.update(extra);
+        r.stats.push_back(j);
         if (!out.empty()) writeImage(outPathFor(out, rendererName(k), kinds.size() > 1), f.width, f.height, f.rgba.data());
     }
     return r;
@@ -217,7 +307,7 @@ int cmdRender(const RenderOptions& o) {
                 voxelTypeName(v->type), s.render.iso, o.isoTest.c_str(),
                 s.render.alpha < 1.0f ? (", alpha " + std::to_string(s.render.alpha)).c_str() : ", opaque", s.width,
                 s.height, s.camera.angleDeg, l.macroLevels, l.depth, device.c_str());
-    RenderOutcome r = renderTable(*pv, kinds, s, device, o.out);
+    RenderOutcome r = renderTable(*pv, kinds, s, device, o.device == "auto", o.gpu, o.out);
     if (!o.stats.empty()) {
         json j;
         j["volume"] = v->source;
@@ -225,7 +315,13 @@ int cmdRender(const RenderOptions& o) {
         writeJson(o.stats, j);
     }
     if (kinds.size() > 1) {
-        std::printf(r.allIdentical ? "all %zu images identical\n" : "IMAGES DIFFER among %zu renderers\n", kinds.size());
+        if (r.device == "gpu")
+            std::printf(r.allIdentical ? "all %zu GPU images agree with the GPU reference\n"
+                                       : "GPU IMAGES DIFFER among %zu renderers\n",
+                        kinds.size());
+        else
+            std::printf(r.allIdentical ? "all %zu images identical\n" : "IMAGES DIFFER among %zu renderers\n",
+                        kinds.size());
         if (!r.allIdentical) return 3;
     }
     return 0;
@@ -440,7 +536,32 @@ int cmdSweep(const SweepOptions& o) {
         auto pv = PreparedVolume::create(vol, it.level);
         FrameSettings s = base;
         s.render.iso = volumes[it.volume].second;
-        json row = cpuFpsRow(*pv, it.kind, s, o.frames, o.step);
+        json row;
+#if OCTBENCH_HAVE_CUDA
+        if (device == "gpu") {
+            DeviceScene scene(*pv);
+            FpsSettings fs;
+            fs.frames = o.frames;
+            fs.stepDeg = o.step;
+            LaunchConfig launch;
+            FpsResult r = measureFps(it.kind, scene, s, launch, fs);
+            KernelInfo k = kernelInfo(it.kind, scene, launch);
+            row = {{"frames", r.frames},         {"frame_ms_median", r.medianMs}, {"fps_avg", r.avgFps},
+                   {"fps_min", r.minFps},        {"fps_max", r.maxFps},           {"mrays_per_s", r.mraysPerSec},
+                   {"gpu", deviceInfo().name},   {"registers", k.registers},      {"local_bytes", k.localBytes},
+                   {"occupancy", k.occupancy},   {"placement", placementLabel(scene.placement())},
+                   {"launch", launchLabel(launch)}};
+            if (r.haveCounters) {
+                json c;
+                double rays = double(r.raysPerFrame) * r.frames;
+                for (int i = 0; i < CounterTotals::kCount; ++i) c[CounterTotals::kNames[i]] = double(r.counters.sum[i]) / rays;
+                c["cap_hits"] = r.counters.capHits;
+                row["per_ray"] = c;
+                row["hit_pixels_per_frame"] = double(r.hitPixels) / r.frames;
+            }
+        } else
+#endif
+            row = cpuFpsRow(*pv, it.kind, s, o.frames, o.step);
         if (gInterrupted) break;
         row["key"] = it.key;
         row["device"] = device;
@@ -499,6 +620,15 @@ int main(int argc, char** argv) {
     render->add_option("--out", ro.out, "image path (.png 8-bit or .exr float); with --renderer all, -NAME is appended");
     render->add_option("--stats", ro.stats, "write per-renderer statistics as JSON");
     render->add_option("--threads", ro.threads, "CPU threads (0 = all)")->capture_default_str();
+    auto addGpuOptions = [](CLI::App* c, GpuOptions& g) {
+        c->add_option("--block", g.block, "GPU threads per block as WxH (x fastest; thesis 6.1.3)")->capture_default_str();
+        c->add_option("--reg-cap", g.regCap, "GPU registers per thread cap: 0 (none), 128, 64 or 32 (thesis 6.1.2)")
+            ->check(CLI::IsMember({0, 128, 64, 32}))
+            ->capture_default_str();
+        c->add_option("--placement", g.placement, "GPU data placement VOLUME-TREE: tex3d|global - tex2d|linear (5.2.1)")
+            ->capture_default_str();
+    };
+    addGpuOptions(render, ro.gpu);
     render->add_option("--stackless-threshold", ro.stacklessThreshold,
                        "cells; > 0 runs stackless as the thesis' kernel (5.4.2) with its child-skipping threshold, "
                        "which loses surface by design; 0 = exact")
@@ -525,6 +655,7 @@ int main(int argc, char** argv) {
     runCmd->add_option("--out", run.out, "also write each renderer's image (.png or .exr)");
     runCmd->add_option("--stats", run.stats, "write per-renderer statistics as JSON");
     runCmd->add_option("--threads", run.threads, "CPU threads (0 = all)")->capture_default_str();
+    addGpuOptions(runCmd, run.gpu);
 
     VerifyCliOptions vo;
     auto* verify = app.add_subcommand(

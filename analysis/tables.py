@@ -1,0 +1,128 @@
+#!/usr/bin/env python3
+"""Regenerate the README's result tables from stored octbench-bench JSON.
+
+    analysis/tables.py results/h100/bench.json [more.json ...] > results/h100/tables.md
+
+Reads Google Benchmark JSON (octbench-bench --benchmark_out_format=json, or
+analysis/merge_results.py output), takes every repetition of each benchmark
+(run_type "iteration"), and prints markdown:
+  1. per renderer: registers, local bytes, stack bytes, occupancy, median FPS
+     per dataset (the thesis' 360-frame orbit) and the speed-up over dda;
+  2. FPS against macro-cell size beside the thesis' Table 6.1;
+  3. the noise: the spread (max/min - 1) of the repetitions of each row.
+Only the standard library; nothing but the result files is read.
+"""
+
+import argparse
+import json
+import statistics
+import sys
+from collections import defaultdict
+
+# Thesis Table 6.1 (GTX 280, stackless, exact test, 512x512): FPS per macro-cell levels.
+THESIS_TABLE_6_1 = {
+    "Abdominal 512x512x174": {2: 22, 3: 19, 4: 16},
+    "Engine head 1004x525x439": {2: 26, 3: 24, 4: 20},
+}
+
+
+def load(paths):
+    runs, context = [], None
+    for p in paths:
+        with open(p) as f:
+            j = json.load(f)
+        context = context or j.get("context", {})
+        for b in j.get("benchmarks", []):
+            if b.get("run_type", "iteration") == "iteration" and not b.get("error_occurred"):
+                runs.append(b)
+    return runs, context or {}
+
+
+def parse_name(name):
+    # fps/<renderer>/<dataset>/L3/iso80/256thr/16x16/reg0/tex3d-tex2d/512x512[/...]
+    parts = name.split("/")
+    base = parts[:10]
+    return {"renderer": base[1], "dataset": base[2], "levels": int(base[3][1:]), "iso": base[4][3:],
+            "threads": base[5], "block": base[6], "reg": base[7], "placement": base[8], "size": base[9]}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("results", nargs="+")
+    ap.add_argument("--levels", type=int, default=3, help="macro-cell levels of table 1 (default 3)")
+    args = ap.parse_args()
+    runs, ctx = load(args.results)
+    if not runs:
+        sys.exit("tables.py: no benchmark runs in " + ", ".join(args.results))
+    rows = defaultdict(list)
+    for r in runs:
+        k = parse_name(r["name"].split("/repeats:")[0].split("/manual_time")[0])
+        rows[tuple(sorted(k.items()))].append(r)
+
+    def key(**kw):
+        return [v for k, v in rows.items() if all(dict(k).get(a) == b for a, b in kw.items())]
+
+    card = ctx.get("gpu", "?")
+    print(f"Measured on **{card}** (driver {ctx.get('cuda_driver', '?')}, {ctx.get('gpu_sm_count', '?')} SMs, "
+          f"commit {ctx.get('octbench_git_sha', '?')[:10]}{' dirty' if ctx.get('octbench_git_dirty') == '1' else ''}), "
+          f"{ctx.get('octbench_protocol', '')}.\n")
+    sel = {k: v for k, v in rows.items() if dict(k)["levels"] == args.levels}
+    datasets = sorted({dict(k)["dataset"] + ":" + dict(k)["iso"] for k in sel})
+    renderers = [r for r in ["dda", "reference", "fullstack", "parentstore", "skipstore", "stackless"]
+                 if any(dict(k)["renderer"] == r for k in sel)]
+    fps = {}
+    info = {}
+    for k, reps in sel.items():
+        d = dict(k)
+        fps[(d["renderer"], d["dataset"] + ":" + d["iso"])] = statistics.median(x["fps"] for x in reps)
+        info[d["renderer"]] = reps[0]
+    configs = sorted({(dict(k)["block"], dict(k)["reg"], dict(k)["placement"], dict(k)["size"]) for k in sel})
+    if len(configs) != 1:
+        sys.exit(f"tables.py: table 1 needs one launch configuration, found {configs}; filter the input")
+    block, reg, placement, size = configs[0]
+    print(f"Median FPS over the repetitions at {size}, {args.levels}-level macro cells, {block} blocks, "
+          f"register cap {reg[3:] if reg != 'reg0' else 'none'}, placement {placement}:\n")
+    print("| renderer | regs | local B | stack B | occupancy | " + " | ".join(d.replace(":", " iso ") for d in datasets)
+          + " | speed-up over dda (geomean) |")
+    print("|---" * (6 + len(datasets)) + "|")
+    for r in renderers:
+        i = info[r]
+        cells = []
+        ratios = []
+        for d in datasets:
+            v = fps.get((r, d))
+            cells.append(f"{v:.0f}" if v else "-")
+            if v and fps.get(("dda", d)):
+                ratios.append(v / fps[("dda", d)])
+        sp = statistics.geometric_mean(ratios) if ratios else float("nan")
+        print(f"| {r} | {i['registers']:.0f} | {i['local_bytes']:.0f} | {i['stack_bytes']:.0f} | "
+              f"{100 * i['occupancy']:.0f}% | " + " | ".join(cells) + f" | {sp:.2f}x |")
+    # Noise: spread of the repetitions.
+    spreads = []
+    for reps in sel.values():
+        v = [x["fps"] for x in reps]
+        if len(v) > 1:
+            spreads.append(max(v) / min(v) - 1)
+    if spreads:
+        print(f"\nNoise: {len(next(iter(sel.values())))} repetitions per row; max/min - 1 of a row's FPS: median "
+              f"{100 * statistics.median(spreads):.1f}%, worst {100 * max(spreads):.1f}%.")
+    # Macro-cell size beside the thesis' Table 6.1 (stackless, as the thesis).
+    levels = sorted({dict(k)["levels"] for k in rows})
+    if len(levels) > 1:
+        print("\nFPS against macro-cell levels (stackless), beside the thesis' Table 6.1 (GTX 280):\n")
+        print("| dataset | " + " | ".join(f"L{l}" for l in levels) + " |")
+        print("|---" * (1 + len(levels)) + "|")
+        for name, t in THESIS_TABLE_6_1.items():
+            print(f"| thesis: {name} | " + " | ".join(str(t.get(l, "-")) for l in levels) + " |")
+        for d in sorted({dict(k)["dataset"] + ":" + dict(k)["iso"] for k in rows}):
+            vals = []
+            for l in levels:
+                m = [statistics.median(x["fps"] for x in v) for k, v in rows.items()
+                     if dict(k)["renderer"] == "stackless" and dict(k)["levels"] == l
+                     and dict(k)["dataset"] + ":" + dict(k)["iso"] == d]
+                vals.append(f"{m[0]:.0f}" if m else "-")
+            print(f"| {d.replace(':', ' iso ')} | " + " | ".join(vals) + " |")
+
+
+if __name__ == "__main__":
+    main()
