@@ -70,7 +70,7 @@ struct GridRay {
     // by the data box): the latest of its entry planes and the data entry.
     OCT_HOSTDEV Event<T> boxEntry(Int3 lo, Int3 hi) const {
         Event<T> e = entry;
-        for (int a = 0; a < 3; ++a)
+        OCT_UNROLL for (int a = 0; a < 3; ++a)
             if (step[a] != 0) e = later(e, plane(a, entryPlane(a, lo[a], hi[a])));
         return e;
     }
@@ -78,7 +78,7 @@ struct GridRay {
     // data exit.
     OCT_HOSTDEV Event<T> boxExit(Int3 lo, Int3 hi) const {
         Event<T> e = exit;
-        for (int a = 0; a < 3; ++a)
+        OCT_UNROLL for (int a = 0; a < 3; ++a)
             if (step[a] != 0) e = earlier(e, plane(a, exitPlane(a, lo[a], hi[a])));
         return e;
     }
@@ -116,7 +116,7 @@ OCT_HOSTDEV GridRay<T> makeGridRay(const Ray<T>& world, Vec3<T> spacing, Vec3<T>
     g.cells = cells;
     g.hit = true;
     bool anyStep = false;
-    for (int a = 0; a < 3; ++a) {
+    OCT_UNROLL for (int a = 0; a < 3; ++a) {
         g.o[a] = (world.o[a] + halfExtent[a]) / spacing[a];
         g.d[a] = world.d[a] / spacing[a];
         T inv = T(1) / g.d[a];
@@ -134,7 +134,7 @@ OCT_HOSTDEV GridRay<T> makeGridRay(const Ray<T>& world, Vec3<T> spacing, Vec3<T>
         g.hit = false;
         return g;
     }
-    for (int a = 0; a < 3; ++a)
+    OCT_UNROLL for (int a = 0; a < 3; ++a)
         if (g.step[a] != 0) {
             g.entry = g.later(g.entry, g.plane(a, g.entryPlane(a, 0, cells[a] - 1)));
             g.exit = g.earlier(g.exit, g.plane(a, g.exitPlane(a, 0, cells[a] - 1)));
@@ -159,12 +159,12 @@ struct GridWalker {
         hi = hi_;
         scale = scale_;
         current = e;
-        for (int a = 0; a < 3; ++a) cell[a] = g.cellAt(a, e, lo[a], hi[a], scale);
+        OCT_UNROLL for (int a = 0; a < 3; ++a) cell[a] = g.cellAt(a, e, lo[a], hi[a], scale);
     }
 
     OCT_HOSTDEV Event<T> nextEvent(const GridRay<T>& g) const {
         Event<T> e{std::numeric_limits<T>::infinity(), 3, 0};
-        for (int a = 0; a < 3; ++a)
+        OCT_UNROLL for (int a = 0; a < 3; ++a)
             if (g.step[a] != 0)
                 e = g.earlier(e, g.plane(a, g.step[a] > 0 ? tmin((cell[a] + 1) * scale, g.cells[a]) : cell[a] * scale));
         return e;
@@ -177,7 +177,7 @@ struct GridWalker {
         int a = e.axis;
         int c = cell[a] + g.step[a];
         if (c < lo[a] || c > hi[a]) return false;
-        cell[a] = c;
+        cell.set(a, c);
         current = e;
         return true;
     }

@@ -6,7 +6,11 @@
 #if defined(__CUDACC__)
 #define OCT_HOSTDEV __host__ __device__
 #define OCT_INLINE __forceinline__
+// Unrolled per-axis loops index Vec3/Int3 with constants, which keeps them
+// in registers instead of local memory.
+#define OCT_UNROLL _Pragma("unroll")
 #else
 #define OCT_HOSTDEV
 #define OCT_INLINE inline
+#define OCT_UNROLL
 #endif

@@ -56,6 +56,13 @@ struct Int3 {
     int32_t x, y, z;
     OCT_HOSTDEV constexpr int32_t operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
     OCT_HOSTDEV int32_t& operator[](int i) { return i == 0 ? x : (i == 1 ? y : z); }
+    // For an index known only at run time: selects, where a reference from
+    // operator[] would put the struct in GPU local memory.
+    OCT_HOSTDEV void set(int i, int32_t v) {
+        x = i == 0 ? v : x;
+        y = i == 1 ? v : y;
+        z = i == 2 ? v : z;
+    }
 };
 OCT_HOSTDEV OCT_INLINE bool operator==(Int3 a, Int3 b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
 OCT_HOSTDEV OCT_INLINE bool operator!=(Int3 a, Int3 b) { return !(a == b); }

@@ -92,7 +92,7 @@ struct RayContext {
     // Box of trilinear cells covered by a level-`level` node, clipped to data.
     OCT_HOSTDEV void nodeCells(int level, Int3 c, Int3& lo, Int3& hi) const {
         int s = layout().nodeSize(level);
-        for (int a = 0; a < 3; ++a) {
+        OCT_UNROLL for (int a = 0; a < 3; ++a) {
             lo[a] = c[a] * s;
             hi[a] = tmin(lo[a] + s, g.cells[a]) - 1;
         }
@@ -112,14 +112,14 @@ struct RayContext {
         if (iso < lo || iso > hi) return true;  // the trilinear field stays inside its corner range
         ++n.isoTests;
         T tIn = g.entry.t, tOut = g.exit.t;
-        for (int a = 0; a < 3; ++a)
+        OCT_UNROLL for (int a = 0; a < 3; ++a)
             if (g.step[a] != 0) {
                 tIn = tmax(tIn, g.planeT(a, g.entryPlane(a, c[a], c[a])));
                 tOut = tmin(tOut, g.planeT(a, g.exitPlane(a, c[a], c[a])));
             }
         Vec3<T> cell{T(c.x), T(c.y), T(c.z)};
         Vec3<T> p0, p1;
-        for (int a = 0; a < 3; ++a) {
+        OCT_UNROLL for (int a = 0; a < 3; ++a) {
             p0[a] = tclamp(g.o[a] + tIn * g.d[a] - cell[a], T(0), T(1));
             p1[a] = tclamp(g.o[a] + tOut * g.d[a] - cell[a], T(0), T(1));
         }

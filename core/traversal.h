@@ -51,7 +51,7 @@ struct NodeGeometry {
     OCT_HOSTDEV NodeGeometry(const Ctx& ctx, int level, Int3 c) {
         ctx.nodeCells(level, c, lo, hi);
         int half = ctx.layout().nodeSize(level) / 2;
-        for (int a = 0; a < 3; ++a) mid[a] = c[a] * 2 * half + half;
+        OCT_UNROLL for (int a = 0; a < 3; ++a) mid[a] = c[a] * 2 * half + half;
         entry = ctx.g.boxEntry(lo, hi);
         exit = ctx.g.boxExit(lo, hi);
     }
@@ -63,7 +63,7 @@ struct NodeGeometry {
 template <typename Ctx, typename T>
 OCT_HOSTDEV Int3 childAt(Ctx& ctx, const NodeGeometry<Ctx>& n, Int3 c, const Event<T>& e) {
     Int3 child;
-    for (int a = 0; a < 3; ++a) {
+    OCT_UNROLL for (int a = 0; a < 3; ++a) {
         ++ctx.n.midPlaneTests;
         bool crossed = ctx.g.crossed(a, n.mid[a], e);
         // A negative direction starts in the upper half and crosses the
@@ -82,7 +82,7 @@ OCT_HOSTDEV int midPlaneCrossings(Ctx& ctx, const NodeGeometry<Ctx>& n, int axes
     using T = typename Ctx::Scalar;
     Event<T> ev[3];
     int count = 0;
-    for (int a = 0; a < 3; ++a) {
+    OCT_UNROLL for (int a = 0; a < 3; ++a) {
         if (ctx.g.step[a] == 0) continue;
         ++ctx.n.midPlaneTests;
         Event<T> e = ctx.g.plane(a, n.mid[a]);
@@ -138,7 +138,7 @@ OCT_HOSTDEV bool descendToFirstNonEmptyChild(Ctx& ctx, const NodeGeometry<Ctx>& 
 
 // The child reached from `child` by crossing axis a's mid-plane.
 OCT_HOSTDEV OCT_INLINE Int3 flipChild(Int3 child, int a) {
-    child[a] ^= 1;
+    child.set(a, child[a] ^ 1);
     return child;
 }
 

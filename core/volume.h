@@ -28,9 +28,9 @@ struct VolumeView {
     template <typename T>
     OCT_HOSTDEV CellCorners<T> corners(Int3 c) const {
         CellCorners<T> r;
-        for (int k = 0; k < 2; ++k)
-            for (int j = 0; j < 2; ++j)
-                for (int i = 0; i < 2; ++i) r.v[i + 2 * j + 4 * k] = T(at(c.x + i, c.y + j, c.z + k));
+        OCT_UNROLL for (int k = 0; k < 2; ++k)
+            OCT_UNROLL for (int j = 0; j < 2; ++j)
+                OCT_UNROLL for (int i = 0; i < 2; ++i) r.v[i + 2 * j + 4 * k] = T(at(c.x + i, c.y + j, c.z + k));
         return r;
     }
 
@@ -39,7 +39,7 @@ struct VolumeView {
     OCT_HOSTDEV T sample(Vec3<T> p) const {
         Int3 c;
         Vec3<T> f;
-        for (int a = 0; a < 3; ++a) {
+        OCT_UNROLL for (int a = 0; a < 3; ++a) {
             T q = tclamp(p[a], T(0), T(dims[a] - 1));
             int i = int(q);
             if (i > dims[a] - 2) i = dims[a] - 2;
@@ -54,7 +54,7 @@ struct VolumeView {
     template <typename T>
     OCT_HOSTDEV Vec3<T> gradient(Vec3<T> p) const {
         Vec3<T> g;
-        for (int a = 0; a < 3; ++a) {
+        OCT_UNROLL for (int a = 0; a < 3; ++a) {
             Vec3<T> lo = p, hi = p;
             lo[a] -= T(0.5);
             hi[a] += T(0.5);

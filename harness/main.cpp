@@ -294,13 +294,13 @@ FrameSettings settingsFrom(const RenderOptions& o) {
 int cmdRender(const RenderOptions& o) {
     FrameSettings s = settingsFrom(o);
     std::vector<RendererKind> kinds = parseRenderers(o.renderer);
-    std::string device = resolveDevice(o.device);
     if (!o.out.empty()) {
         imageFormatFromPath(o.out);  // reject an unknown extension before rendering
         if (!imageOutputAvailable()) throw std::runtime_error("--out: this build has no image output (OpenImageIO off)");
     }
     auto v = std::make_shared<HostVolume>(loadVolumeOrBuiltin(o.volume));
     auto pv = PreparedVolume::create(v, o.macroLevels);
+    std::string device = resolveDevice(o.device);  // after the input is known to be good
     const OctreeLayout& l = pv->layout();
     std::printf("%s: %lldx%lldx%lld %s, iso %g (%s%s), %dx%d, angle %g, %d-level macro cells (depth %d), device %s\n",
                 v->source.c_str(), (long long)v->dims[0], (long long)v->dims[1], (long long)v->dims[2],

@@ -456,15 +456,9 @@ HostVolume loadNrrd(const std::string& path) {
     return v;
 }
 
-HostVolume loadRawWithSidecar(const std::string& jsonPath) {
+HostVolume parseRawSidecar(const std::string& text, const std::string& dir, const std::string& name) {
     using nlohmann::json;
-    const std::string name = baseName(jsonPath);
-    uint64_t size = 0;
-    FilePtr f = openInput(jsonPath, name, "file", size);
-    if (size > kMaxSidecarBytes) fail(name, "JSON sidecar larger than 1 MiB");
-    std::string text(std::size_t(size), '\0');
-    if (std::fread(text.data(), 1, text.size(), f.get()) != text.size()) fail(name, "read error");
-
+    if (text.size() > kMaxSidecarBytes) fail(name, "JSON sidecar larger than 1 MiB");
     json j;
     try {
         j = json::parse(text);
@@ -490,8 +484,14 @@ HostVolume loadRawWithSidecar(const std::string& jsonPath) {
             fail(name, "size " + d.dump() + " on axis " + std::to_string(a) + " exceeds 65536");
         v.dims[a] = d.get<int64_t>();
     }
+    // Untrusted values are quoted through describe(): dump() recurses, so a
+    // deeply nested array would overflow the stack.
+    auto describe = [](const json& x) -> std::string {
+        if (x.is_string()) return x.get<std::string>();
+        return x.is_structured() ? x.type_name() : x.dump();
+    };
     const json* type = member("type", true);
-    const std::string typeName = type->is_string() ? type->get<std::string>() : type->dump();
+    const std::string typeName = describe(*type);
     bool known = false;
     for (VoxelType t : {VoxelType::U8, VoxelType::I16, VoxelType::U16, VoxelType::F32})
         if (typeName == voxelTypeName(t)) {
@@ -511,18 +511,30 @@ HostVolume loadRawWithSidecar(const std::string& jsonPath) {
     }
     bool little = true;
     if (const json* e = member("endian", false)) {
-        std::string en = e->is_string() ? e->get<std::string>() : e->dump();
+        std::string en = describe(*e);
         if (en != "little" && en != "big") fail(name, "unknown endian " + quote(en) + " (expected little or big)");
         little = en == "little";
     }
 
     const std::string rel = file->get<std::string>();
-    fs::path raw = fs::path(rel).is_absolute() ? fs::path(rel) : fs::path(jsonPath).parent_path() / rel;
+    fs::path raw = fs::path(rel).is_absolute() || dir.empty() ? fs::path(rel) : fs::path(dir) / rel;
     uint64_t rawSize = 0;
     FilePtr rf = openInput(raw.string(), name, "data file " + quote(rel), rawSize);
     Source src(rf.get(), rawSize);
     readPayload(src, name + ": " + baseName(rel), Encoding::Raw, 0, 0, bytes, v.data);
     toNative(v.data, v.type, little);
+    v.source = name;
+    return v;
+}
+
+HostVolume loadRawWithSidecar(const std::string& jsonPath) {
+    const std::string name = baseName(jsonPath);
+    uint64_t size = 0;
+    FilePtr f = openInput(jsonPath, name, "file", size);
+    if (size > kMaxSidecarBytes) fail(name, "JSON sidecar larger than 1 MiB");
+    std::string text(std::size_t(size), '\0');
+    if (std::fread(text.data(), 1, text.size(), f.get()) != text.size()) fail(name, "read error");
+    HostVolume v = parseRawSidecar(text, fs::path(jsonPath).parent_path().string(), name);
     v.source = jsonPath;
     return v;
 }

@@ -48,6 +48,9 @@ HostVolume loadNrrd(const std::string& path);
 //  "spacing": [sx,sy,sz] (default 1), "endian": "little|big" (default little)};
 // "file" is relative to the JSON's directory.
 HostVolume loadRawWithSidecar(const std::string& jsonPath);
+// The same from the sidecar's text (for fuzzing and tests); dir resolves a
+// relative "file", name prefixes error messages.
+HostVolume parseRawSidecar(const std::string& json, const std::string& dir, const std::string& name);
 // NRRD from memory (for fuzzing and tests); headerDir resolves a detached
 // "data file", name prefixes error messages.
 HostVolume parseNrrd(const uint8_t* bytes, std::size_t size, const std::string& headerDir,

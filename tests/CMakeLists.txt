@@ -30,3 +30,8 @@ if(OCTBENCH_HAVE_CUDA)
   octbench_add_test(gpu_render_test gpu_render_test.cpp)
   target_link_libraries(gpu_render_test PRIVATE octbench_gpu octbench_harness)
 endif()
+
+# Whole-program checks of the octbench binary.
+add_test(NAME sweep_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_resume_test.sh $<TARGET_FILE:octbench>)
+add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:octbench>
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -84,7 +84,9 @@ TEST(GpuRender, BlockShapesGiveOneImage) {
     DeviceScene scene(*pv);
     const FrameSettings s = frame(kMarschnerLobbIso, 10.0f);
     const GpuFrame ref = renderGpu(RendererKind::Reference, scene, s, LaunchConfig{16, 16, 0});
-    for (LaunchConfig c : {LaunchConfig{32, 1, 0}, LaunchConfig{7, 5, 0}, LaunchConfig{32, 32, 0},
+    // 1024 threads need at most 64 registers each: uncapped kernels refuse.
+    EXPECT_THROW(renderGpu(RendererKind::Reference, scene, s, LaunchConfig{32, 32, 0}), GpuError);
+    for (LaunchConfig c : {LaunchConfig{32, 1, 0}, LaunchConfig{7, 5, 0}, LaunchConfig{32, 32, 64},
                            LaunchConfig{1, 64, 0}, LaunchConfig{16, 16, 64}}) {
         const GpuFrame f = renderGpu(RendererKind::Reference, scene, s, c);
         EXPECT_TRUE(f.rgba == ref.rgba) << launchLabel(c);

@@ -508,6 +508,34 @@ TEST_F(IoTest, MalformedSidecarCorpus) {
     expectInputError([&] { loadVolume((dir / "absent.json").string()); }, "absent.json", "cannot open file: no such file");
 }
 
+// Found by review while writing tests/fuzz/fuzz_sidecar.cpp: the message for a
+// non-string "type" or "endian" came from json::dump(), which recurses, so a
+// deeply nested array overflowed the stack (SIGSEGV in `octbench info`).
+TEST_F(IoTest, DeeplyNestedSidecarValuesAreRejected) {
+    put("v.raw", int16Bytes(rampValues(), false));
+    const std::string deep = std::string(400000, '[') + std::string(400000, ']');
+    const std::string ok = R"("file": "v.raw", "dims": [5, 4, 3])";
+    expectInputError([&] { loadVolume(put("deeptype.json", "{" + ok + R"(, "type": )" + deep + "}")); },
+                     "deeptype.json", "unsupported type 'array'");
+    expectInputError([&] { loadVolume(put("deepend.json", "{" + ok + R"(, "type": "int16", "endian": )" + deep + "}")); },
+                     "deepend.json", "unknown endian 'array'");
+    expectInputError([&] { loadVolume(put("deepobj.json", "{" + ok + R"(, "type": {"a": )" + deep + "}}")); },
+                     "deepobj.json", "unsupported type 'object'");
+    expectInputError([&] { loadVolume(put("deep.json", deep)); }, "deep.json", "JSON sidecar is not an object");
+}
+
+// parseRawSidecar is loadRawWithSidecar without the JSON file (the fuzzer's entry).
+TEST_F(IoTest, ParseRawSidecarFromMemory) {
+    put("v.raw", int16Bytes(rampValues(), true));
+    HostVolume v = parseRawSidecar(R"({"file": "v.raw", "dims": [5, 4, 3], "type": "int16", "endian": "big"})",
+                                   dir.string(), "mem.json");
+    EXPECT_EQ(v.source, "mem.json");
+    EXPECT_EQ(voxel<int16_t>(v, 4, 3, 2), rampValue(4, 3, 2));
+    expectInputError([&] { parseRawSidecar(R"({"file": "v.raw", "dims": [5, 4, 4], "type": "int16"})", dir.string(),
+                                           "mem.json"); },
+                     "mem.json", "mem.json: v.raw: data truncated");
+}
+
 // ---------------------------------------------------------------- images
 
 TEST(ImageIo, FormatFromPath) {
