@@ -54,10 +54,18 @@ check)
     done
     ;;
 bench)
-    "$B/harness/octbench-bench" --data /work/shared/data "$@" --benchmark_repetitions=9 \
-        --benchmark_report_aggregates_only=false --benchmark_out="$W/bench.json" --benchmark_out_format=json \
-        >"$W/bench.log" 2>&1
-    echo "bench rc=$?"; grep -E "_median" "$W/bench.log" | tail -40
+    # One run per dataset (all renderers), each with its own JSON, so a
+    # deadline (DEADLINE seconds, default 420) keeps every finished dataset.
+    start=$(date +%s)
+    for s in $sets; do
+        n=${s%%:*}
+        [ -e "$W/bench-$n.json" ] && continue  # headsq and cranium carry two isovalues
+        [ $(($(date +%s) - start)) -lt "${DEADLINE:-420}" ] || { echo "deadline: stopped before $n"; break; }
+        timeout 300 "$B/harness/octbench-bench" --data /work/shared/data --datasets "$n" "$@" \
+            --benchmark_repetitions=9 --benchmark_out="$W/bench-$n.json" --benchmark_out_format=json \
+            >"$W/bench-$n.log" 2>&1
+        echo "bench $n rc=$? after $(($(date +%s) - start)) s"
+    done
     ;;
 esac
 tar -czf "$OUT/$tag.tar.gz" -C "$W" .
