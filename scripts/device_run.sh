@@ -61,7 +61,7 @@ bench)
         n=${s%%:*}
         [ -e "$W/bench-$n.json" ] && continue  # headsq and cranium carry two isovalues
         [ $(($(date +%s) - start)) -lt "${DEADLINE:-420}" ] || { echo "deadline: stopped before $n"; break; }
-        timeout 300 "$B/harness/octbench-bench" --data /work/shared/data --datasets "$n" "$@" \
+        timeout "${RUN_TIMEOUT:-300}" "$B/harness/octbench-bench" --data /work/shared/data --datasets "$n" "$@" \
             --benchmark_repetitions=9 --benchmark_out="$W/bench-$n.json" --benchmark_out_format=json \
             >"$W/bench-$n.log" 2>&1
         echo "bench $n rc=$? after $(($(date +%s) - start)) s"
