@@ -50,7 +50,11 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("results", nargs="+")
     ap.add_argument("--levels", type=int, default=3, help="macro-cell levels of table 1 (default 3)")
+    ap.add_argument("--agreement", nargs="*", default=[],
+                    help="octbench render --device gpu --stats JSON files: print the GPU-vs-CPU agreement table")
     args = ap.parse_args()
+    if args.agreement:
+        agreement(args.agreement)
     runs, ctx = load(args.results)
     if not runs:
         sys.exit("tables.py: no benchmark runs in " + ", ".join(args.results))
@@ -122,6 +126,28 @@ def main():
                      and dict(k)["dataset"] + ":" + dict(k)["iso"] == d]
                 vals.append(f"{m[0]:.0f}" if m else "-")
             print(f"| {d.replace(':', ' iso ')} | " + " | ".join(vals) + " |")
+
+
+def agreement(paths):
+    """GPU images against the CPU image of the same renderer, and GPU variants
+    against the GPU reference (octbench render --renderer all --device gpu)."""
+    print("| dataset | pixels | GPU vs CPU: hit/miss differ (worst renderer) | colour > 1/255 | max colour diff "
+          "| GPU variants vs GPU reference |")
+    print("|---|---|---|---|---|---|")
+    for p in paths:
+        with open(p) as f:
+            j = json.load(f)
+        rs = j["renderers"]
+        px = rs[0]["width"] * rs[0]["height"]
+        hit = max(r["vs_cpu"]["hit_mismatches"] for r in rs)
+        col = max(r["vs_cpu"]["colour_mismatches"] for r in rs)
+        mx = max(r["vs_cpu"]["max_colour_diff"] for r in rs)
+        diff = [f"{r['renderer']}: {r['vs_reference']['hit_mismatches']} hit, "
+                f"{r['vs_reference']['colour_mismatches']} colour" for r in rs if "vs_reference" in r]
+        same = [r["renderer"] for r in rs if "vs_reference" not in r and r["renderer"] != "reference"]
+        print(f"| {j['volume'].split('/')[-1]} iso {rs[0]['iso']:g} | {px} | {hit} ({100 * (1 - hit / px):.4f}% agree) "
+              f"| {col} | {mx:.2g} | bit-identical: {', '.join(same)}; " + "; ".join(diff) + " |")
+    print()
 
 
 if __name__ == "__main__":
