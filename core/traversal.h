@@ -41,6 +41,37 @@ OCT_HOSTDEV OCT_INLINE uint32_t iterationCap(const OctreeLayout& l) {
     return uint32_t(4 * l.depth) * uint32_t(3 * (l.side / l.macroSize) + 4) + 64;
 }
 
+// The guard at the top of every traversal's main loop.
+struct IterationGuard {
+    uint32_t left;
+    OCT_HOSTDEV explicit IterationGuard(const OctreeLayout& l) : left(iterationCap(l)) {}
+    template <typename Ctx>
+    OCT_HOSTDEV bool exhausted(Ctx& ctx) {
+        if (left == 0) {
+            ++ctx.n.capHits;
+            return true;
+        }
+        --left;
+        return false;
+    }
+};
+
+// The one min/max test of a child (5.4.2, "Searching for non-empty child"):
+// steps onto it when it may hold the isovalue. Leaves count as visited.
+template <typename Ctx>
+OCT_HOSTDEV bool tryChild(Ctx& ctx, NodeRef& node, int childLevel, Int3 child) {
+    if (ctx.layout().isLeafLevel(childLevel)) ++ctx.n.macroCellsVisited;
+    if (!ctx.mayContain(childLevel, child)) return false;
+    node = {childLevel, child};
+    return true;
+}
+
+// Every traversal starts at the root: false when even it excludes the isovalue.
+template <typename Ctx>
+OCT_HOSTDEV bool startAtRoot(Ctx& ctx, NodeRef& node) {
+    return tryChild(ctx, node, 0, Int3{0, 0, 0});
+}
+
 template <typename Ctx>
 struct NodeGeometry {
     using T = typename Ctx::Scalar;
@@ -121,13 +152,8 @@ template <typename Ctx>
 OCT_HOSTDEV bool descendToFirstNonEmptyChild(Ctx& ctx, const NodeGeometry<Ctx>& n, NodeRef& node, Int3 child,
                                              Event<typename Ctx::Scalar>& e) {
     const int childLevel = node.level + 1;
-    const bool leaf = ctx.layout().isLeafLevel(childLevel);
     for (;;) {
-        if (leaf) ++ctx.n.macroCellsVisited;
-        if (ctx.mayContain(childLevel, child)) {
-            node = {childLevel, child};
-            return true;
-        }
+        if (tryChild(ctx, node, childLevel, child)) return true;
         Int3 lo, hi;
         ctx.nodeCells(childLevel, child, lo, hi);
         e = ctx.g.boxExit(lo, hi);

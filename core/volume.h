@@ -11,18 +11,13 @@
 
 namespace oct {
 
-template <typename V>
-struct VolumeView {
-    const V* data = nullptr;
-    Int3 dims{0, 0, 0};            // voxels per axis, each >= 2
-    Vec3<float> spacing{1, 1, 1};  // world units per voxel step
-
-    OCT_HOSTDEV Int3 cells() const { return {dims.x - 1, dims.y - 1, dims.z - 1}; }
-
-    OCT_HOSTDEV float at(int x, int y, int z) const {
-        return float(data[(std::size_t(z) * std::size_t(dims.y) + std::size_t(y)) * std::size_t(dims.x) +
-                          std::size_t(x)]);
-    }
+// The reconstruction every volume accessor shares (CRTP): Derived provides
+// at(x, y, z), dims and spacing. VolumeView reads plain memory; the GPU's
+// TexVolumeView (harness/gpu/accessors.cuh) reads a 3D texture.
+template <typename Derived>
+struct VolumeSampling {
+    OCT_HOSTDEV const Derived& self() const { return static_cast<const Derived&>(*this); }
+    OCT_HOSTDEV Int3 cells() const { return {self().dims.x - 1, self().dims.y - 1, self().dims.z - 1}; }
 
     // The 8 corner values of trilinear cell c, v[i + 2j + 4k] = rho_ijk.
     template <typename T>
@@ -30,13 +25,14 @@ struct VolumeView {
         CellCorners<T> r;
         OCT_UNROLL for (int k = 0; k < 2; ++k)
             OCT_UNROLL for (int j = 0; j < 2; ++j)
-                OCT_UNROLL for (int i = 0; i < 2; ++i) r.v[i + 2 * j + 4 * k] = T(at(c.x + i, c.y + j, c.z + k));
+                OCT_UNROLL for (int i = 0; i < 2; ++i) r.v[i + 2 * j + 4 * k] = T(self().at(c.x + i, c.y + j, c.z + k));
         return r;
     }
 
     // Trilinear reconstruction at cell-space point p (clamped to the data).
     template <typename T>
     OCT_HOSTDEV T sample(Vec3<T> p) const {
+        const Int3 dims = self().dims;
         Int3 c;
         Vec3<T> f;
         OCT_UNROLL for (int a = 0; a < 3; ++a) {
@@ -58,15 +54,28 @@ struct VolumeView {
             Vec3<T> lo = p, hi = p;
             lo[a] -= T(0.5);
             hi[a] += T(0.5);
-            g[a] = (sample(hi) - sample(lo)) / T(spacing[a]);
+            g[a] = (sample(hi) - sample(lo)) / T(self().spacing[a]);
         }
         return g;
     }
 
     // Half the world-space extent of the data box; world = cell * spacing - half.
     OCT_HOSTDEV Vec3<float> halfExtent() const {
-        return {0.5f * float(dims.x - 1) * spacing.x, 0.5f * float(dims.y - 1) * spacing.y,
-                0.5f * float(dims.z - 1) * spacing.z};
+        const Int3 d = self().dims;
+        const Vec3<float> s = self().spacing;
+        return {0.5f * float(d.x - 1) * s.x, 0.5f * float(d.y - 1) * s.y, 0.5f * float(d.z - 1) * s.z};
+    }
+};
+
+template <typename V>
+struct VolumeView : VolumeSampling<VolumeView<V>> {
+    const V* data = nullptr;
+    Int3 dims{0, 0, 0};            // voxels per axis, each >= 2
+    Vec3<float> spacing{1, 1, 1};  // world units per voxel step
+
+    OCT_HOSTDEV float at(int x, int y, int z) const {
+        return float(data[(std::size_t(z) * std::size_t(dims.y) + std::size_t(y)) * std::size_t(dims.x) +
+                          std::size_t(x)]);
     }
 };
 

@@ -13,16 +13,14 @@ namespace oct {
 
 // Volume in a 3D CUDA array: point sampling, unnormalised coordinates, clamp.
 // Voxel (x,y,z) is texel (x,y,z), read at its centre (x+0.5) so the
-// hardware's fixed-point coordinate rounding never picks a neighbour.
-// corners/sample/gradient repeat VolumeView's arithmetic exactly (they call
-// at(), which differs); keep them in step with core/volume.h.
+// hardware's fixed-point coordinate rounding never picks a neighbour. The
+// reconstruction (corners, sample, gradient) is VolumeView's, from
+// VolumeSampling.
 template <typename V>
-struct TexVolumeView {
+struct TexVolumeView : VolumeSampling<TexVolumeView<V>> {
     cudaTextureObject_t tex = 0;
     Int3 dims{0, 0, 0};
     Vec3<float> spacing{1, 1, 1};
-
-    OCT_HOSTDEV Int3 cells() const { return {dims.x - 1, dims.y - 1, dims.z - 1}; }
 
     OCT_HOSTDEV float at(int x, int y, int z) const {
 #ifdef __CUDA_ARCH__
@@ -31,46 +29,6 @@ struct TexVolumeView {
         (void)x, (void)y, (void)z;
         return 0.0f;  // never called: the host renders through VolumeView
 #endif
-    }
-
-    template <typename T>
-    OCT_HOSTDEV CellCorners<T> corners(Int3 c) const {
-        CellCorners<T> r;
-        for (int k = 0; k < 2; ++k)
-            for (int j = 0; j < 2; ++j)
-                for (int i = 0; i < 2; ++i) r.v[i + 2 * j + 4 * k] = T(at(c.x + i, c.y + j, c.z + k));
-        return r;
-    }
-
-    template <typename T>
-    OCT_HOSTDEV T sample(Vec3<T> p) const {
-        Int3 c;
-        Vec3<T> f;
-        for (int a = 0; a < 3; ++a) {
-            T q = tclamp(p[a], T(0), T(dims[a] - 1));
-            int i = int(q);
-            if (i > dims[a] - 2) i = dims[a] - 2;
-            c[a] = i;
-            f[a] = q - T(i);
-        }
-        return trilinear(corners<T>(c), f);
-    }
-
-    template <typename T>
-    OCT_HOSTDEV Vec3<T> gradient(Vec3<T> p) const {
-        Vec3<T> g;
-        for (int a = 0; a < 3; ++a) {
-            Vec3<T> lo = p, hi = p;
-            lo[a] -= T(0.5);
-            hi[a] += T(0.5);
-            g[a] = (sample(hi) - sample(lo)) / T(spacing[a]);
-        }
-        return g;
-    }
-
-    OCT_HOSTDEV Vec3<float> halfExtent() const {
-        return {0.5f * float(dims.x - 1) * spacing.x, 0.5f * float(dims.y - 1) * spacing.y,
-                0.5f * float(dims.z - 1) * spacing.z};
     }
 };
 

@@ -108,7 +108,11 @@ void withAccessors(const DeviceScene::Impl& s, F&& f) {
             f(vol, OctreeView<V>{s.layout, static_cast<const MinMax<V>*>(s.nodesLinear)});
     };
     if (s.placement.volume == VolumePlacement::Texture3D) {
-        withTree(TexVolumeView<V>{s.volumeTex, s.dims, s.spacing});
+        TexVolumeView<V> v;
+        v.tex = s.volumeTex;
+        v.dims = s.dims;
+        v.spacing = s.spacing;
+        withTree(v);
     } else {
         VolumeView<V> v;
         v.data = static_cast<const V*>(s.volumeGlobal);

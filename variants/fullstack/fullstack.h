@@ -25,12 +25,8 @@ struct FullStackTraversal {
         int top = 0;
         NodeRef node{0, {0, 0, 0}};
         bool haveNode = true;  // a node to process from the previous cycle
-        const uint32_t cap = iterationCap(l);
-        for (uint32_t it = 0;; ++it) {
-            if (it == cap) {
-                ++ctx.n.capHits;
-                return;
-            }
+        for (IterationGuard guard(l);;) {
+            if (guard.exhausted(ctx)) return;
             if (!haveNode) {
                 if (top == 0) return;
                 PackedNode p = stack[--top];
@@ -38,10 +34,8 @@ struct FullStackTraversal {
                 node = {p.level(), p.coords()};
             }
             haveNode = false;
-            const bool leaf = l.isLeafLevel(node.level);
-            if (leaf) ++ctx.n.macroCellsVisited;
-            if (!ctx.mayContain(node.level, node.c)) continue;
-            if (leaf) {
+            if (!tryChild(ctx, node, node.level, node.c)) continue;  // a popped node is tested now
+            if (l.isLeafLevel(node.level)) {
                 if (!ctx.walkMacroCell(node.c)) return;
                 continue;
             }

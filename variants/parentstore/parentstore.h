@@ -20,14 +20,9 @@ struct ParentStoreTraversal {
     OCT_HOSTDEV static void trace(Ctx& ctx) {
         State s;
         const OctreeLayout& l = ctx.layout();
-        if (l.isLeafLevel(0)) ++ctx.n.macroCellsVisited;
-        if (!ctx.mayContain(0, s.node.c)) return;
-        const uint32_t cap = iterationCap(l);
-        for (uint32_t it = 0;; ++it) {
-            if (it == cap) {
-                ++ctx.n.capHits;
-                return;
-            }
+        if (!startAtRoot(ctx, s.node)) return;
+        for (IterationGuard guard(l);;) {
+            if (guard.exhausted(ctx)) return;
             if (l.isLeafLevel(s.node.level)) {
                 // Process a macro cell
                 if (!ctx.walkMacroCell(s.node.c) || !s.moveUpwards(ctx)) return;
@@ -115,12 +110,8 @@ private:
         // record's mid-planes; descends into the first non-empty one.
         template <typename Ctx>
         OCT_HOSTDEV bool moveToFirstNonEmptyChild(Ctx& ctx) {
-            const int childLevel = node.level + 1;
-            const bool leaf = ctx.layout().isLeafLevel(childLevel);
             for (;;) {
-                if (leaf) ++ctx.n.macroCellsVisited;
-                if (ctx.mayContain(childLevel, child)) {
-                    node = {childLevel, child};
+                if (tryChild(ctx, node, node.level + 1, child)) {
                     down = true;
                     return true;
                 }

@@ -20,14 +20,9 @@ struct SkipStoreTraversal {
         State<typename Ctx::Scalar> s;
         const OctreeLayout& l = ctx.layout();
         s.e = ctx.g.entry;
-        if (l.isLeafLevel(0)) ++ctx.n.macroCellsVisited;
-        if (!ctx.mayContain(0, s.node.c)) return;
-        const uint32_t cap = iterationCap(l);
-        for (uint32_t it = 0;; ++it) {
-            if (it == cap) {
-                ++ctx.n.capHits;
-                return;
-            }
+        if (!startAtRoot(ctx, s.node)) return;
+        for (IterationGuard guard(l);;) {
+            if (guard.exhausted(ctx)) return;
             bool haveChild = false;
             Int3 child{0, 0, 0};
             if (l.isLeafLevel(s.node.level)) {

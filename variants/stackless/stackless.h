@@ -27,18 +27,13 @@ struct StacklessTraversal {
         const int leafLevel = l.depth - 1;
         NodeRef node{0, {0, 0, 0}};
         Event<typename Ctx::Scalar> e = ctx.g.entry;  // tCurrent
-        if (leafLevel == 0) ++ctx.n.macroCellsVisited;
-        if (!ctx.mayContain(0, node.c)) return;
+        if (!startAtRoot(ctx, node)) return;
         if (leafLevel > 0) {
             int axes[3];
             noteChildCrossings(ctx, midPlaneCrossings(ctx, NodeGeometry<Ctx>(ctx, 0, node.c), axes));
         }
-        const uint32_t cap = iterationCap(l);
-        for (uint32_t it = 0;; ++it) {
-            if (it == cap) {
-                ++ctx.n.capHits;
-                return;
-            }
+        for (IterationGuard guard(l);;) {
+            if (guard.exhausted(ctx)) return;
             if (node.level == leafLevel) {
                 if (!ctx.walkMacroCell(node.c, e)) return;  // IntersectGrid
             } else if (enterNode(ctx, node, e)) {
@@ -63,15 +58,10 @@ struct StacklessTraversal {
         const T tOutGlobal = g.exit.t;
         T tCurrent = g.entry.t;
         NodeRef node{0, {0, 0, 0}};
-        if (l.isLeafLevel(0)) ++ctx.n.macroCellsVisited;
-        if (!ctx.mayContain(0, node.c)) return;
+        if (!startAtRoot(ctx, node)) return;
         T tOutCell = cellExitT(ctx, node);
-        const uint32_t cap = iterationCap(l);
-        for (uint32_t it = 0;; ++it) {
-            if (it == cap) {
-                ++ctx.n.capHits;
-                return;
-            }
+        for (IterationGuard guard(l);;) {
+            if (guard.exhausted(ctx)) return;
             if (l.isLeafLevel(node.level)) {
                 if (!ctx.walkMacroCell(node.c)) return;
             } else if (tCurrent < tOutCell - eps) {
