@@ -95,6 +95,45 @@ std::string outPathFor(const std::string& out, const std::string& name, bool man
     return dot == std::string::npos ? out + "-" + name : out.substr(0, dot) + "-" + name + out.substr(dot);
 }
 
+std::string hexHash(uint64_t h) {
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+    return buf;
+}
+
+// Per-ray averages of the counter totals over `rays` rays.
+json perRayJson(const CounterTotals& t, double rays) {
+    json c;
+    for (int i = 0; i < CounterTotals::kCount; ++i) c[CounterTotals::kNames[i]] = double(t.sum[i]) / rays;
+    c["deepest_stack"] = t.deepestStack;
+    c["cap_hits"] = t.capHits;
+    return c;
+}
+
+IsoTest parseIsoTest(const std::string& s) {
+    if (s != "exact" && s != "linear") throw CLI::ValidationError("--iso-test", "expected exact or linear, got '" + s + "'");
+    return s == "exact" ? IsoTest::Exact : IsoTest::Linear;
+}
+
+// "all" or a comma-separated list of macro-cell levels, each 2..5.
+std::vector<int> parseMacroLevels(const std::string& s) {
+    std::vector<int> levels;
+    if (s == "all") {
+        for (int L = kMinMacroLevels; L <= kMaxMacroLevels; ++L) levels.push_back(L);
+        return levels;
+    }
+    std::stringstream in(s);
+    for (std::string item; std::getline(in, item, ',');) {
+        char* end = nullptr;
+        long L = std::strtol(item.c_str(), &end, 10);
+        if (item.empty() || *end || L < kMinMacroLevels || L > kMaxMacroLevels)
+            throw CLI::ValidationError("--macro-levels", "expected levels 2..5 (comma-separated) or all, got '" + s + "'");
+        levels.push_back(int(L));
+    }
+    if (levels.empty()) throw CLI::ValidationError("--macro-levels", "no levels given");
+    return levels;
+}
+
 json frameJson(const Frame& f, RendererKind kind, const std::string& device, const FrameSettings& s, int macroLevels,
                int depth) {
     json j;
@@ -114,15 +153,8 @@ json frameJson(const Frame& f, RendererKind kind, const std::string& device, con
     j["milliseconds"] = f.milliseconds;
     j["rays_per_second"] = f.milliseconds > 0 ? double(f.rays()) / (f.milliseconds * 1e-3) : 0.0;
     j["hit_pixels"] = f.hitPixels;
-    char hash[17];
-    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(f.imageHash()));
-    j["image_hash"] = hash;
-    json c;
-    for (int i = 0; i < CounterTotals::kCount; ++i)
-        c[CounterTotals::kNames[i]] = double(f.counters.sum[i]) / double(f.rays());
-    c["deepest_stack"] = f.counters.deepestStack;
-    c["cap_hits"] = f.counters.capHits;
-    j["per_ray"] = c;
+    j["image_hash"] = hexHash(f.imageHash());
+    j["per_ray"] = perRayJson(f.counters, double(f.rays()));
     return j;
 }
 
@@ -280,9 +312,7 @@ FrameSettings settingsFrom(const RenderOptions& o) {
     s.camera.angleDeg = o.angle;
     s.camera.elevationDeg = o.elevation;
     s.render.iso = o.iso;
-    if (o.isoTest != "exact" && o.isoTest != "linear")
-        throw CLI::ValidationError("--iso-test", "expected exact or linear, got '" + o.isoTest + "'");
-    s.render.isoTest = o.isoTest == "exact" ? IsoTest::Exact : IsoTest::Linear;
+    s.render.isoTest = parseIsoTest(o.isoTest);
     if (o.transparent < 0.0f || o.transparent > 1.0f)
         throw CLI::ValidationError("--transparent", "alpha must be in (0, 1]");
     s.render.alpha = o.transparent > 0.0f ? o.transparent : 1.0f;
@@ -344,20 +374,10 @@ struct VerifyCliOptions {
 // any mismatch or cap hit.
 int cmdVerify(const VerifyCliOptions& o) {
     auto v = std::make_shared<HostVolume>(loadVolumeOrBuiltin(o.volume));
-    std::vector<int> levels;
-    if (o.macroLevels == "all") {
-        for (int L = kMinMacroLevels; L <= kMaxMacroLevels; ++L) levels.push_back(L);
-    } else {
-        char* end = nullptr;
-        long L = std::strtol(o.macroLevels.c_str(), &end, 10);
-        if (*end || L < kMinMacroLevels || L > kMaxMacroLevels)
-            throw CLI::ValidationError("--macro-levels", "expected 2..5 or all, got '" + o.macroLevels + "'");
-        levels.push_back(int(L));
-    }
+    const std::vector<int> levels = parseMacroLevels(o.macroLevels);
     std::vector<RendererKind> kinds;
     if (o.renderer != "all") kinds = parseRenderers(o.renderer);
-    if (o.isoTest != "exact" && o.isoTest != "linear")
-        throw CLI::ValidationError("--iso-test", "expected exact or linear, got '" + o.isoTest + "'");
+    const IsoTest isoTest = parseIsoTest(o.isoTest);
     if (!(o.alpha > 0.0f && o.alpha <= 1.0f)) throw CLI::ValidationError("--alpha", "must be in (0, 1]");
     bool clean = true;
     for (int L : levels) {
@@ -369,7 +389,7 @@ int cmdVerify(const VerifyCliOptions& o) {
         vo.threads = o.threads;
         vo.params.iso = o.iso;
         vo.params.alpha = o.alpha;
-        vo.params.isoTest = o.isoTest == "exact" ? IsoTest::Exact : IsoTest::Linear;
+        vo.params.isoTest = isoTest;
         vo.params.stacklessThreshold = o.stacklessThreshold;
         uint64_t step = std::max<uint64_t>(o.rays / 20, 1);
         uint64_t shown = 0;
@@ -460,14 +480,8 @@ nlohmann::json cpuFpsRow(const PreparedVolume& pv, RendererKind kind, FrameSetti
     double rays = double(s.width) * s.height * frames;
     j["mrays_per_s"] = rays / (total * 1e3);
     j["hit_pixels_per_frame"] = double(hits) / frames;
-    char hash[17];
-    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(hash0));
-    j["image_hash_frame0"] = hash;
-    json c;
-    for (int i = 0; i < CounterTotals::kCount; ++i) c[CounterTotals::kNames[i]] = double(counters.sum[i]) / rays;
-    c["deepest_stack"] = counters.deepestStack;
-    c["cap_hits"] = counters.capHits;
-    j["per_ray"] = c;
+    j["image_hash_frame0"] = hexHash(hash0);
+    j["per_ray"] = perRayJson(counters, rays);
     return j;
 }
 
@@ -492,13 +506,7 @@ int cmdSweep(const SweepOptions& o) {
     std::vector<RendererKind> kinds;
     for (const std::string& r : splitList(o.renderers))
         for (RendererKind k : parseRenderers(r)) kinds.push_back(k);
-    std::vector<int> levels;
-    for (const std::string& l : splitList(o.macroLevels)) {
-        int L = std::atoi(l.c_str());
-        if (L < kMinMacroLevels || L > kMaxMacroLevels)
-            throw CLI::ValidationError("--macro-levels", "each must be 2..5, got '" + l + "'");
-        levels.push_back(L);
-    }
+    const std::vector<int> levels = parseMacroLevels(o.macroLevels);
     ResultLog log(o.out);
     // Every row of the sweep in a fixed order; this shard takes every
     // shardCount-th one.
@@ -552,11 +560,7 @@ int cmdSweep(const SweepOptions& o) {
                    {"occupancy", k.occupancy},   {"placement", placementLabel(scene.placement())},
                    {"launch", launchLabel(launch)}};
             if (r.haveCounters) {
-                json c;
-                double rays = double(r.raysPerFrame) * r.frames;
-                for (int i = 0; i < CounterTotals::kCount; ++i) c[CounterTotals::kNames[i]] = double(r.counters.sum[i]) / rays;
-                c["cap_hits"] = r.counters.capHits;
-                row["per_ray"] = c;
+                row["per_ray"] = perRayJson(r.counters, double(r.raysPerFrame) * r.frames);
                 row["hit_pixels_per_frame"] = double(r.hitPixels) / r.frames;
             }
         } else

@@ -1,11 +1,10 @@
 // Every renderer gives the same image as the reference, bit for bit.
 #include "harness/cpu_render.h"
-#include "harness/datasets.h"
 #include "harness/scenes.h"
+#include "tests/shared_data.h"
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <random>
 
 using namespace oct;
@@ -99,12 +98,9 @@ TEST(Render, TestDataBucky) {
 }
 
 TEST(Render, SharedDataAllRenderersIdentical) {
-    const std::string dir = OCTBENCH_SHARED_DATA;
-    if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << dir << " not found: skipping the real-volume tests";
-    std::string last;
-    std::shared_ptr<HostVolume> v;
-    for (const DatasetIso& d : sharedDatasets()) {
-        if (last != d.file) v = std::make_shared<HostVolume>(loadVolume(dir + "/" + d.file)), last = d.file;
+    auto sets = loadSharedDatasets(OCTBENCH_SHARED_DATA);
+    if (sets.empty()) GTEST_SKIP() << OCTBENCH_SHARED_DATA << " not found: skipping the real-volume tests";
+    for (const auto& [d, v] : sets) {
         auto pv = PreparedVolume::create(v, 3);
         for (float angle : {0.0f, 120.0f})
             EXPECT_GT(expectAllIdentical(*pv, smallFrame(d.iso, angle), std::string(d.file) + " iso " +

@@ -1,13 +1,12 @@
 // The equivalence proof of the four octree traversals (issue 3): ray by ray,
 // each enters exactly the non-empty macro cells the reference enters, in the
 // same order, and gives the same colour; no ray reaches the iteration cap.
-#include "harness/datasets.h"
 #include "harness/scenes.h"
 #include "harness/verify.h"
+#include "tests/shared_data.h"
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <random>
 
 using namespace oct;
@@ -95,14 +94,10 @@ TEST(Variants, DeepestTree1024WideSparseVolume) {
 }
 
 TEST(Variants, SharedDataEveryVolume) {
-    const std::string dir = OCTBENCH_SHARED_DATA;
-    if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << dir << " not found: skipping the real-volume tests";
-    std::string last;
-    std::shared_ptr<HostVolume> v;
-    for (const DatasetIso& d : sharedDatasets()) {
-        if (last != d.file) v = std::make_shared<HostVolume>(loadVolume(dir + "/" + d.file)), last = d.file;
-        expectEquivalent(v, 2 + int(last.size() % 4), d.iso, 4000, 0.001f, d.file);
-    }
+    auto sets = loadSharedDatasets(OCTBENCH_SHARED_DATA);
+    if (sets.empty()) GTEST_SKIP() << OCTBENCH_SHARED_DATA << " not found: skipping the real-volume tests";
+    for (const auto& [d, v] : sets)  // a macro-cell size per volume, 2..5
+        expectEquivalent(v, 2 + int(std::string(d.file).size() % 4), d.iso, 4000, 0.001f, d.file);
 }
 
 TEST(Variants, ThesisThresholdStacklessLosesSurfaceButStops) {
