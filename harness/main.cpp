@@ -1,8 +1,9 @@
-// octbench: the command line. Subcommands info, render and run (the main job).
+// octbench: the command line. Subcommands info, render, run (the main job),
+// verify and sweep.
 #include "harness/cpu_render.h"
+#include "harness/datasets.h"
 #include "harness/scenes.h"
 #include "harness/sweep.h"
-#include "harness/datasets.h"
 #include "harness/verify.h"
 #include "io/image_io.h"
 #if OCTBENCH_HAVE_CUDA
@@ -12,17 +13,16 @@
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
-
-#include <chrono>
-#include <cstdio>
-#include <csignal>
-#include <cstdlib>
-#include <algorithm>
-#include <sstream>
 #include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
-#include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
