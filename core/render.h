@@ -15,9 +15,11 @@
 #include "core/isosurface.h"
 #include "core/octree.h"
 #include "core/shading.h"
+#include "core/spec.h"
 #include "core/volume.h"
 
 #include <cstdint>
+#include <type_traits>
 
 namespace oct {
 
@@ -70,8 +72,11 @@ constexpr uint32_t kNoOracleLeaf = 0xffffffffu;
     X(samples, "samples", "trilinear samples taken by march")                                   \
     X(capHits, "cap_hits", "iteration cap reached (a bug detector; must stay 0)")
 
-struct RayCounters {
-#define OCT_COUNTER_FIELD(field, key, doc) uint32_t field = 0;
+// C is uint32_t, or NoCount (core/spec.h) in a kernel that leaves the
+// counters out: every increment then compiles to nothing.
+template <typename C>
+struct BasicRayCounters {
+#define OCT_COUNTER_FIELD(field, key, doc) C field{};
     OCT_RAY_COUNTERS(OCT_COUNTER_FIELD)
 #undef OCT_COUNTER_FIELD
 
@@ -84,8 +89,11 @@ struct RayCounters {
 #undef OCT_COUNTER_VISIT
     }
 
-    OCT_HOSTDEV void noteStackDepth(uint32_t d) { maxStackDepth = d > maxStackDepth ? d : maxStackDepth; }
+    OCT_HOSTDEV void noteStackDepth(uint32_t d) {
+        if constexpr (std::is_same_v<C, uint32_t>) maxStackDepth = d > maxStackDepth ? d : maxStackDepth;
+    }
 };
+using RayCounters = BasicRayCounters<uint32_t>;
 
 #define OCT_COUNTER_ONE(field, key, doc) +1
 constexpr int kRayCounterCount = 0 OCT_RAY_COUNTERS(OCT_COUNTER_ONE);
@@ -102,8 +110,11 @@ struct RayCounterIndex {
 
 // Vol and Tree are accessors: VolumeView/OctreeView over plain memory on the
 // CPU, or their texture-backed twins on the GPU (same member functions).
-template <typename Vol, typename Tree>
+// S is the kernel's compile-time spec (core/spec.h): the generic one, or a
+// specialised one whose constants equal this scene's run-time values.
+template <typename Vol, typename Tree, typename S = GenericSpec>
 struct Scene {
+    using Spec = S;
     Vol volume;
     Tree octree;
     Camera camera;
@@ -119,6 +130,9 @@ struct NullObserver {
 template <typename T, typename SceneT, typename Observer = NullObserver>
 struct RayContext {
     using Scalar = T;
+    using Spec = typename SceneT::Spec;
+    // Stacks are sized for trees of this many levels (core/spec.h).
+    static constexpr int kMaxDepth = Spec::kMaxDepth;
     const SceneT& scene;
     Ray<T> ray;    // world space
     GridRay<T> grid;  // cell space
@@ -126,7 +140,7 @@ struct RayContext {
     bool anyHit = false;
     bool done = false;  // opaque hit or early ray termination
     Vec3<T> firstHit{0, 0, 0};  // the first shaded point, cell coordinates (when anyHit)
-    RayCounters counters;
+    BasicRayCounters<std::conditional_t<Spec::kCount, uint32_t, NoCount>> counters;
     Observer* observer = nullptr;
     int pixel = -1;  // y * width + x when rendering an image, else -1
 
@@ -188,18 +202,19 @@ struct RayContext {
         Cubic<T> f = segmentCubic(k, p0, p1, iso);
         T roots[3];
         int count;
-        if (p.alpha >= 1.0f) {  // opaque: the first crossing ends the ray
-            IsoHit<T> h = isoTest(p.isoTest, f);
+        const bool opaque = Spec::opaque(p.alpha);
+        if (opaque) {  // opaque: the first crossing ends the ray
+            IsoHit<T> h = isoTest(Spec::isoTest(p.isoTest), f);
             count = h.hit ? 1 : 0;
             roots[0] = h.t;
         } else {  // transparent: every crossing in the cell, front to back
-            count = isoRoots(p.isoTest, f, roots);
+            count = isoRoots(Spec::isoTest(p.isoTest), f, roots);
         }
         OCT_UNROLL for (int i = 0; i < 3; ++i) {  // constant indices: roots[] stays in registers
             if (i >= count) break;
             // A crossing exactly on the face shared with the previous cell
             // was composited there (at s = 1; intervals are closed).
-            if (roots[i] == T(0) && tIn != grid.entry.t && p.alpha < 1.0f) continue;
+            if (roots[i] == T(0) && tIn != grid.entry.t && !opaque) continue;
             if (!shadeCrossing(cell + p0 + (p1 - p0) * roots[i])) return false;
         }
         return true;
@@ -212,7 +227,7 @@ struct RayContext {
     OCT_HOSTDEV bool shadeCrossing(Vec3<T> q) {
         const RenderParams& p = scene.params;
         Vec3<T> grad = scene.volume.gradient(q);
-        compositeOver(color, shadeHeadlight(grad, ray.d, p.shading), p.alpha);
+        compositeOver(color, shadeHeadlight(grad, ray.d, p.shading), Spec::alpha(p.alpha));
         if (!anyHit) firstHit = q;
         anyHit = true;
         if (color.a >= p.ertAlpha) {
@@ -275,7 +290,9 @@ OCT_HOSTDEV PixelResult<T> traceRay(const SceneT& scene, const Ray<T>& r, Observ
     RayContext<T, SceneT, Observer> ctx(scene, r, obs);
     ctx.pixel = pixel;
     if (ctx.grid.hit) Traversal::trace(ctx);
-    return {ctx.color, ctx.anyHit, ctx.counters, ctx.firstHit};
+    RayCounters n{};
+    if constexpr (SceneT::Spec::kCount) n = ctx.counters;
+    return {ctx.color, ctx.anyHit, n, ctx.firstHit};
 }
 
 // Renders pixel (x, y) of the scene's camera.

@@ -9,10 +9,11 @@
 
 namespace oct {
 
-template <typename Vol, typename Tree>
-Scene<Vol, Tree> makeScene(const Vol& volume, const Tree& tree, const CameraParams& camera, int width, int height,
-                           const RenderParams& params) {
-    return Scene<Vol, Tree>{volume, tree, orbitCamera(volume.halfExtent(), camera, width, height), params};
+// Spec: the kernel's compile-time spec (core/spec.h), generic unless given.
+template <typename Spec = GenericSpec, typename Vol, typename Tree>
+Scene<Vol, Tree, Spec> makeScene(const Vol& volume, const Tree& tree, const CameraParams& camera, int width,
+                                 int height, const RenderParams& params) {
+    return Scene<Vol, Tree, Spec>{volume, tree, orbitCamera(volume.halfExtent(), camera, width, height), params};
 }
 
 }  // namespace oct

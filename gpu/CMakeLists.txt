@@ -6,8 +6,12 @@
 # per kernel (gpu/register_caps.h).
 find_package(CUDAToolkit REQUIRED)
 
-set(OCTBENCH_REGISTER_CAPS "0;128;64;32" CACHE STRING
-    "Register caps compiled for every kernel (thesis 6.1.2); 0 = no cap, must be present. A dev build: \"0\"")
+# Default "0": each cap is a full set of timed kernels per renderer, and the
+# whole build must stay under 15 minutes on 2 cores with the specialised
+# kernels (core/spec.h). The register-cap study (thesis 6.1.2, table 6.2)
+# builds its caps on purpose, e.g. -DOCTBENCH_REGISTER_CAPS="0;32;40;48;64;96;128".
+set(OCTBENCH_REGISTER_CAPS "0" CACHE STRING
+    "Register caps compiled for every kernel (thesis 6.1.2); 0 = no cap, must be present")
 if(NOT "0" IN_LIST OCTBENCH_REGISTER_CAPS)
   message(FATAL_ERROR "OCTBENCH_REGISTER_CAPS must contain 0 (no cap), got '${OCTBENCH_REGISTER_CAPS}'")
 endif()

@@ -10,8 +10,10 @@
 // registered by octbench_add_variant(fullstack) in variants/CMakeLists.txt;
 // a renderer in variants/variants.h without its .cu file fails to link with
 // an undefined oct::gpu::RendererKernels<...>. Each renderer compiles 4 voxel
-// types x 4 placements x (kRegisterCaps + 1 counting) kernels. Includes only
-// core/ and gpu/.
+// types x 4 placements x (kRegisterCaps + counting + persistent) generic
+// kernels, and on the default placement, for the voxel types kSpecVoxel
+// names, the curated specs' timed and persistent kernels (core/spec.h).
+// Includes only core/ and gpu/.
 #pragma once
 
 #include "core/render.h"
@@ -189,22 +191,51 @@ const void* kernelFor(int maxRegisters, KernelRole role, std::index_sequence<I..
 
 // The scene of one frame: its explicit camera, else the orbit camera by the
 // CPU's recipe (core/scene.h).
-template <typename Vol, typename Tree>
-Scene<Vol, Tree> frameScene(const Vol& volume, const Tree& tree, const FrameSpec& frame) {
-    if (frame.explicitCamera) return Scene<Vol, Tree>{volume, tree, *frame.explicitCamera, frame.render};
-    return makeScene(volume, tree, frame.camera, frame.width, frame.height, frame.render);
+template <typename Spec, typename Vol, typename Tree>
+Scene<Vol, Tree, Spec> frameScene(const Vol& volume, const Tree& tree, const FrameSpec& frame) {
+    if (frame.explicitCamera) return Scene<Vol, Tree, Spec>{volume, tree, *frame.explicitCamera, frame.render};
+    return makeScene<Spec>(volume, tree, frame.camera, frame.width, frame.height, frame.render);
 }
 
 template <typename Traversal, typename SceneT>
 const void* kernelFor(int maxRegisters, KernelRole role) {
-    return kernelFor<Traversal, SceneT>(maxRegisters, role, std::make_index_sequence<std::size(kRegisterCaps)>{});
+    if constexpr (!SceneT::Spec::kGeneric) {  // a curated spec: its timed kernels only
+        if (role == KernelRole::Counting || maxRegisters != 0)
+            throw GpuError("specialised kernels are uncapped and never count (core/spec.h)");
+        if (role == KernelRole::Persistent) return reinterpret_cast<const void*>(&renderKernelPersistent<Traversal, SceneT>);
+        return reinterpret_cast<const void*>(&renderKernel<Traversal, SceneT, false>);
+    } else {
+        return kernelFor<Traversal, SceneT>(maxRegisters, role, std::make_index_sequence<std::size(kRegisterCaps)>{});
+    }
+}
+
+// The accessors with curated specs (core/spec.h): the default placement, the
+// voxel types kSpecVoxel names.
+template <typename Vol, typename Tree>
+constexpr bool kSpecialisable = false;
+template <typename V>
+constexpr bool kSpecialisable<TexVolumeView<V>, TexOctreeView<V>> = kSpecVoxel<V>;
+
+// Calls f(Spec{}) with the curated spec `key` names where these accessors
+// have it, else with GenericSpec; the counting kernel is always generic.
+template <typename Vol, typename Tree, typename F>
+void withSpec(const SpecKey& key, KernelRole role, F&& f) {
+    if constexpr (kSpecialisable<Vol, Tree>)
+        if (role != KernelRole::Counting && !(key == specKey<GenericSpec>()) && withCuratedSpec<false>(key, f))
+            return;
+    f(GenericSpec{});
 }
 
 template <typename Traversal>
-const void* RendererKernels<Traversal>::function(const DeviceSceneView& s, int maxRegisters, KernelRole role) {
+const void* RendererKernels<Traversal>::function(const DeviceSceneView& s, int maxRegisters, KernelRole role,
+                                                 const SpecKey& spec) {
     const void* fn = nullptr;
     withAccessors(s, [&](auto vol, auto tree) {
-        fn = kernelFor<Traversal, Scene<decltype(vol), decltype(tree)>>(maxRegisters, role);
+        using Vol = decltype(vol);
+        using Tree = decltype(tree);
+        withSpec<Vol, Tree>(spec, role, [&](auto sp) {
+            fn = kernelFor<Traversal, Scene<Vol, Tree, decltype(sp)>>(maxRegisters, role);
+        });
     });
     return fn;
 }
@@ -216,7 +247,8 @@ void RendererKernels<Traversal>::launch(const DeviceSceneView& s, cudaStream_t s
     const KernelRole role =
         counters != nullptr ? KernelRole::Counting : (work != nullptr ? KernelRole::Persistent : KernelRole::Timed);
     withAccessors(s, [&](auto vol, auto tree) {
-        auto scene = frameScene(vol, tree, frame);
+      withSpec<decltype(vol), decltype(tree)>(frame.spec, role, [&](auto sp) {
+        auto scene = frameScene<decltype(sp)>(vol, tree, frame);
         const void* fn = kernelFor<Traversal, decltype(scene)>(maxRegisters, role);
         if (role == KernelRole::Persistent) {
             // One block of block.x * block.y threads (whole warps) per slot the
@@ -236,6 +268,7 @@ void RendererKernels<Traversal>::launch(const DeviceSceneView& s, cudaStream_t s
                   unsigned((frame.height + int(block.y) - 1) / int(block.y)));
         void* args[] = {&scene, &out, &counters};
         OCT_CUDA_CHECK(cudaLaunchKernel(fn, grid, block, args, 0, stream));
+      });
     });
 }
 

@@ -5,6 +5,7 @@
 
 #include "core/camera.h"
 #include "core/render.h"
+#include "core/spec.h"
 #include "gpu/register_caps.h"
 #include "gpu/scene_view.h"
 
@@ -31,6 +32,10 @@ struct FrameSpec {
     CameraParams camera;
     RenderParams render;
     std::optional<Camera> explicitCamera;
+    // The timed kernel's compile-time spec (core/spec.h): a curated one that
+    // RendererKernels has for the scene's accessors, or the generic one (the
+    // counting kernel is always generic).
+    SpecKey spec = specKey<GenericSpec>();
 };
 
 // Which kernel of a renderer: the timed one (maxRegisters picks one of
@@ -41,10 +46,12 @@ enum class KernelRole : uint8_t { Timed, Counting, Persistent };
 // Throws GpuError for a cap not compiled.
 template <typename Traversal>
 struct RendererKernels {
-    static const void* function(const DeviceSceneView& s, int maxRegisters, KernelRole role);
+    static const void* function(const DeviceSceneView& s, int maxRegisters, KernelRole role,
+                                const SpecKey& spec = specKey<GenericSpec>());
     // Enqueues one frame on `stream`: counting when counters (kCounterSlots)
-    // is given, else timed, on the persistent schedule when work (2 zeroed
-    // unsigneds, gpu/kernels.cuh) is given, else in blocks of `block`.
+    // is given, else timed (frame.spec's kernel), on the persistent schedule
+    // when work (2 zeroed unsigneds, gpu/kernels.cuh) is given, else in
+    // blocks of `block`.
     static void launch(const DeviceSceneView& s, cudaStream_t stream, const FrameSpec& frame, dim3 block,
                        int maxRegisters, float4* out, unsigned long long* counters, unsigned* work);
 };

@@ -1,8 +1,8 @@
 // Register caps compiled for every renderer (thesis 6.1.2): 0 = none. Each
 // non-zero cap is a separate kernel instantiation with __maxnreg__(cap); the
 // uncapped kernel (0, always compiled) and the counting kernel carry no
-// attribute. The list is CMake's OCTBENCH_REGISTER_CAPS (default
-// "0;128;64;32"; a development build passes "0"), written by
+// attribute. The list is CMake's OCTBENCH_REGISTER_CAPS (default "0"; the
+// register-cap study passes its caps, e.g. "0;32;40;48;64;96;128"), written by
 // gpu/CMakeLists.txt into the generated octbench_register_caps.h: nvcc splits
 // a -D value at commas, so a compile definition cannot carry the list.
 #pragma once

@@ -38,6 +38,7 @@ struct OrbitTiming {
     bool haveCounters = false;
     CounterTotals counters;  // over all frames
     uint64_t hitPixels = 0;  // over all frames
+    KernelChoice kernel;     // the timed kernel (core/spec.h)
 };
 
 // One prepared volume on the device, rendered with one placement and launch

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <thread>
+#include <type_traits>
 
 namespace oct {
 
@@ -72,12 +73,30 @@ public:
 private:
     using SceneT = Scene<VolumeView<V>, OctreeView<V>>;
 
+    // The frame through the kernel chooseKernel picks (core/spec.h): on the
+    // CPU, the curated specs (with counters) exist for float rays and the
+    // voxel types kSpecVoxel names.
     template <typename T>
     Frame render(RendererKind kind, const FrameSettings& s) const {
-        SceneT scene = makeScene(mView, mTree.view(), s.camera, s.width, s.height, s.render);
+        SpecScene facts{mVolume->type, mTree.layout().depth, s.render.alpha, s.render.isoTest, true, ""};
+        if (!std::is_same_v<T, float>) facts.extraReason = "double precision runs the generic kernel";
+        KernelChoice choice = chooseKernel(facts, s.kernel);
+        Frame f;
+        bool ran = false;
+        if constexpr (std::is_same_v<T, float> && kSpecVoxel<V>)
+            if (choice.specialised)
+                ran = withCuratedSpec<true>(choice.key, [&](auto spec) { f = renderWith<T, decltype(spec)>(kind, s); });
+        if (!ran) f = renderWith<T, GenericSpec>(kind, s);
+        f.kernel = choice;
+        return f;
+    }
+
+    template <typename T, typename Spec>
+    Frame renderWith(RendererKind kind, const FrameSettings& s) const {
+        auto scene = makeScene<Spec>(mView, mTree.view(), s.camera, s.width, s.height, s.render);
         std::vector<uint32_t> hints;  // the oracle's per-pixel first-hit macro cells: an untimed pre-pass
         if (needsOracleHints(kind)) {
-            hints = oracleHints<T>(scene, s);
+            hints = oracleHints<T>(makeScene(mView, mTree.view(), s.camera, s.width, s.height, s.render), s);
             scene.params.oracleLeaves = hints.data();
         }
         Frame f;

@@ -25,6 +25,9 @@ struct FrameSettings {
     int threads = 0;  // 0 = all hardware threads
     Precision precision = Precision::Float;
     bool recordHits = false;  // fill Frame::hitPoints
+    // The specialised kernel for the scene when the curated set has one, or
+    // always the generic one (`--kernel`, core/spec.h).
+    KernelRequest kernel = KernelRequest::Auto;
 };
 
 // Counter totals over a frame (core/render.h's OCT_RAY_COUNTERS, in that
@@ -49,6 +52,7 @@ struct Frame {
     // With FrameSettings::recordHits: per pixel (row 0 at the top) the first
     // shaded point in cell coordinates, x y z; NaN on a miss.
     std::vector<double> hitPoints;
+    KernelChoice kernel;  // the kernel that rendered it, and why
 
     uint64_t rays() const { return uint64_t(width) * uint64_t(height); }
     uint64_t imageHash() const;  // FNV-1a 64 of the float RGBA bytes

@@ -106,8 +106,10 @@ Device resolveDevice(Device d) {
 
 void addGpuOptions(CLI::App* c, GpuOptions& g) {
     c->add_option("--block", g.block, "GPU threads per block as WxH (x fastest; thesis 6.1.3)")->capture_default_str();
-    c->add_option("--reg-cap", g.regCap, "GPU registers per thread cap: 0 (none), 128, 64 or 32 (thesis 6.1.2)")
-        ->check(CLI::IsMember({0, 128, 64, 32}))
+    c->add_option("--reg-cap", g.regCap,
+                  "GPU registers per thread cap: 0 (none), or one of 32..255 compiled into this build "
+                  "(CMake OCTBENCH_REGISTER_CAPS; thesis 6.1.2)")
+        ->check(CLI::IsMember({0, 32, 40, 48, 56, 64, 72, 80, 96, 128, 160, 192, 255}))
         ->capture_default_str();
     c->add_option("--placement", g.placement, "GPU data placement VOLUME-TREE: tex3d|global - tex2d|linear (5.2.1)")
         ->capture_default_str();
@@ -117,6 +119,22 @@ void addGpuOptions(CLI::App* c, GpuOptions& g) {
         ->check(CLI::IsMember({"blocks", "persistent"}))
         ->capture_default_str();
 }
+
+void addKernelOption(CLI::App* c, std::string& k) {
+    c->add_option("--kernel", k,
+                  "auto: the scene's specialised kernel where the curated set has one (opaque or transparent, exact "
+                  "or linear test, stacks by tree depth, no counters in timed GPU kernels; core/spec.h), else the "
+                  "generic one; generic: always the generic kernel (the baseline)")
+        ->check(CLI::IsMember({"auto", "generic"}))
+        ->capture_default_str();
+}
+
+KernelRequest parseKernelRequest(const std::string& flag, const std::string& s) {
+    if (s != "auto" && s != "generic") throw CLI::ValidationError(flag, "expected auto or generic, got '" + s + "'");
+    return s == "generic" ? KernelRequest::Generic : KernelRequest::Auto;
+}
+
+const char* kernelRequestName(KernelRequest r) { return r == KernelRequest::Generic ? "generic" : "auto"; }
 
 Placement parsePlacementOption(const std::string& flag, const std::string& s) {
     Placement p;

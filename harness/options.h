@@ -56,6 +56,12 @@ void addGpuOptions(CLI::App* c, GpuOptions& g);
 Placement parsePlacementOption(const std::string& flag, const std::string& s);
 LaunchConfig parseLaunchOption(const std::string& flag, const GpuOptions& g);
 
+// --kernel auto|generic (core/spec.h): the scene's specialised kernel when
+// the curated set has one, or the generic one. Default auto.
+void addKernelOption(CLI::App* c, std::string& k);
+KernelRequest parseKernelRequest(const std::string& flag, const std::string& s);
+const char* kernelRequestName(KernelRequest r);
+
 // --data DIR (default: harness/data_dir.h's resolution).
 void addDataOption(CLI::App* c, std::string& dir);
 

@@ -80,6 +80,13 @@ std::string hexHash(uint64_t h) {
     return buf;
 }
 
+void kernelChoiceJson(const KernelChoice& c, nlohmann::json& j) {
+    j["kernel"] = c.name;
+    j["kernel_specialised"] = c.specialised;
+    j["kernel_left_out"] = c.leftOut;
+    j["kernel_reason"] = c.reason;
+}
+
 nlohmann::json frameJson(const Frame& f, RendererKind kind, const std::string& device, const FrameSettings& s,
                          int macroLevels, int depth) {
     nlohmann::json j;
@@ -107,6 +114,7 @@ nlohmann::json frameJson(const Frame& f, RendererKind kind, const std::string& d
     j["hit_pixels"] = f.hitPixels;
     j["image_hash"] = hexHash(f.imageHash());
     j["per_ray"] = perRayJson(f.counters, double(f.rays()));
+    kernelChoiceJson(f.kernel, j);
     return j;
 }
 

@@ -39,6 +39,9 @@ void addFpsJson(nlohmann::json& j, const FpsStats& s);
 // keys, in order), then deepest_stack and cap_hits (totals).
 std::vector<std::pair<std::string, double>> perRayValues(const CounterTotals& t, double rays);
 nlohmann::json perRayJson(const CounterTotals& t, double rays);
+// Adds the kernel that ran (core/spec.h) to j: "kernel" (its name),
+// "kernel_specialised", "kernel_left_out" and "kernel_reason".
+void kernelChoiceJson(const KernelChoice& c, nlohmann::json& j);
 
 std::string hexHash(uint64_t h);  // 16 hex digits
 

@@ -16,6 +16,8 @@ foreach(t io_test isosurface_test octree_test grid_test render_test variants_tes
   octbench_add_test(${t} ${t}.cpp)
 endforeach()
 octbench_add_test(resample_test resample_test.cpp)
+# Kernel specialisation (issue 10): specialised images equal the generic ones.
+octbench_add_test(spec_test spec_test.cpp)
 
 # The harness' shared pieces (registry, options, results, data directory).
 octbench_add_test(harness_test harness_test.cpp)

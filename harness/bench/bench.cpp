@@ -17,7 +17,7 @@
 //   --shard i/N           keep benchmark k only if k % N == i (Slurm arrays)
 //   --renderers a,b|all   --datasets stem,stem@1024,stem@XxYxZ,...|all   --levels 2,3,4
 //   --blocks 16x16,32x8   --regs 0,128,64,32        --placements tex3d-tex2d,global-linear|all
-//   --schedules blocks,persistent
+//   --schedules blocks,persistent   --kernels auto,generic (core/spec.h)
 //   --march 0.5:4:0,0.25:4:1   the march renderer's (h, k, skip-empty) settings, one benchmark each
 //   --size 512x512        --frames 360   --warmup 10   --iterations 1   --no-counters
 // Every benchmark's axes are also data: its label ("renderer=dda
@@ -66,6 +66,7 @@ struct Options {
     std::vector<LaunchConfig> blocks{LaunchConfig{}};
     std::vector<int> regs{0};
     std::vector<Schedule> schedules{Schedule::Blocks};
+    std::vector<KernelRequest> kernels{KernelRequest::Auto};
     std::vector<Placement> placements{Placement{}};
     std::vector<MarchSetting> march{MarchSetting{}};
     int width = 512, height = 512;
@@ -81,7 +82,8 @@ Options parseOptions(int& argc, char** argv) {
     app.allow_extras();
     app.set_help_flag("--octbench-help", "print octbench-bench's own flags (--help: Google Benchmark's)");
     std::string shard = "0/1", renderers = "all", datasets = "all", levels = "2,3,4", blocks = "16x16", regs = "0",
-                placements = "tex3d-tex2d", size = "512x512", schedules = "blocks", march = "0.5:4:0";
+                placements = "tex3d-tex2d", size = "512x512", schedules = "blocks", march = "0.5:4:0",
+                kernels = "auto";
     bool noCounters = false;
     addDataOption(&app, o.data);
     app.add_option("--shard", shard, "i/N: keep benchmark k only if k % N == i");
@@ -94,6 +96,9 @@ Options parseOptions(int& argc, char** argv) {
     app.add_option("--regs", regs, "comma-separated register caps (compiled: OCTBENCH_REGISTER_CAPS)");
     app.add_option("--schedules", schedules, "comma-separated: blocks (one thread per pixel, the thesis' launch), "
                                              "persistent (warps take 8x4 tiles from a counter)");
+    app.add_option("--kernels", kernels,
+                   "comma-separated: auto (the scene's specialised kernel where the curated set has one, "
+                   "core/spec.h), generic (the run-time generic kernel, the baseline)");
     app.add_option("--placements", placements, "comma-separated VOLUME-TREE placements, or all");
     app.add_option("--march", march, "comma-separated H:K:S settings of the march renderer (step h in cells, "
                                      "k bisection steps, skip-empty 0|1), one benchmark each");
@@ -129,6 +134,9 @@ Options parseOptions(int& argc, char** argv) {
             throw CLI::ValidationError("--regs", "cap " + r + " is not compiled (see OCTBENCH_REGISTER_CAPS)");
         o.regs.push_back(int(cap));
     }
+    o.kernels.clear();
+    for (const std::string& k : splitList(kernels)) o.kernels.push_back(parseKernelRequest("--kernels", k));
+    if (o.kernels.empty()) throw CLI::ValidationError("--kernels", "empty list");
     o.schedules.clear();
     for (const std::string& sc : splitList(schedules)) {
         if (sc != "blocks" && sc != "persistent")
@@ -173,6 +181,7 @@ struct Case {
     LaunchConfig launch;
     Placement placement;
     MarchSetting march;  // read by the march renderer only
+    KernelRequest kernel = KernelRequest::Auto;
 };
 
 bool isMarch(RendererKind k) { return std::string(rendererName(k)) == "march"; }
@@ -191,7 +200,8 @@ std::string caseName(const Case& c, const Options& o) {
     return std::string("fps/") + rendererName(c.kind) + "/" + c.name + "/L" + std::to_string(c.levels) +
            "/iso" + iso + "/" + launchLabel(c.launch) + "/" + placementLabel(c.placement) + "/" +
            std::to_string(o.width) + "x" + std::to_string(o.height) +
-           (isMarch(c.kind) ? "/" + marchSuffix(c, "-", "").substr(1) : "");
+           (isMarch(c.kind) ? "/" + marchSuffix(c, "-", "").substr(1) : "") +
+           (c.kernel == KernelRequest::Generic ? "/generic" : "");
 }
 
 // The axes as data: "renderer=dda dataset=aneurism iso=80 levels=3
@@ -204,7 +214,8 @@ std::string caseLabel(const Case& c, const Options& o) {
            std::to_string(c.launch.blockX) + "x" + std::to_string(c.launch.blockY) + " reg=" +
            std::to_string(c.launch.maxRegisters) + " schedule=" + scheduleName(c.launch.schedule) +
            " placement=" + placementLabel(c.placement) + " size=" +
-           std::to_string(o.width) + "x" + std::to_string(o.height) + marchSuffix(c, " ", "=");
+           std::to_string(o.width) + "x" + std::to_string(o.height) + marchSuffix(c, " ", "=") +
+           " kernel_request=" + kernelRequestName(c.kernel);
 }
 
 void runCase(benchmark::State& state, const Case& c, const Options& o, SceneCache& cache) {
@@ -217,7 +228,9 @@ void runCase(benchmark::State& state, const Case& c, const Options& o, SceneCach
         fs.render.marchStep = c.march.step;
         fs.render.marchRefine = c.march.refine;
         fs.render.marchSkipEmpty = c.march.skipEmpty;
-        const KernelInfo k = kernelInfo(c.kind, scene, c.launch);
+        fs.kernel = c.kernel;
+        const KernelChoice choice = kernelChoice(scene, fs.render, c.launch, c.kernel);
+        const KernelInfo k = kernelInfo(c.kind, scene, c.launch, false, choice.key);
         FpsSettings fps;
         fps.frames = o.frames;
         fps.warmupFrames = o.warmup;
@@ -261,6 +274,7 @@ void runCase(benchmark::State& state, const Case& c, const Options& o, SceneCach
         ctr["block_y"] = c.launch.blockY;
         ctr["reg_cap"] = c.launch.maxRegisters;
         ctr["persistent"] = c.launch.schedule == Schedule::Persistent ? 1 : 0;
+        ctr["specialised"] = choice.specialised ? 1 : 0;
         ctr["width"] = fs.width;
         ctr["height"] = fs.height;
         if (counted.haveCounters) {
@@ -269,7 +283,7 @@ void runCase(benchmark::State& state, const Case& c, const Options& o, SceneCach
                 ctr[key == "deepest_stack" || key == "cap_hits" ? key : key + "_per_ray"] = value;
             ctr["hit_fraction"] = double(counted.hitPixels) / orbitRays;
         }
-        state.SetLabel(caseLabel(c, o));
+        state.SetLabel(caseLabel(c, o) + " kernel=" + choice.name);
     } catch (const std::exception& e) {
         state.SkipWithError(e.what());
     }
@@ -334,12 +348,14 @@ int main(int argc, char** argv) {
                     for (LaunchConfig b : o.blocks)
                         for (int reg : o.regs)
                             for (Schedule sc : o.schedules)
-                                for (std::size_t mi = 0; mi < (isMarch(k) ? o.march.size() : 1); ++mi) {
-                                    if (sc == Schedule::Persistent && reg != 0) continue;  // uncapped only
-                                    b.maxRegisters = reg;
-                                    b.schedule = sc;
-                                    cases.push_back({k, name, d, levels, b, p, isMarch(k) ? o.march[mi] : MarchSetting{}});
-                                }
+                                for (KernelRequest kr : o.kernels)
+                                    for (std::size_t mi = 0; mi < (isMarch(k) ? o.march.size() : 1); ++mi) {
+                                        if (sc == Schedule::Persistent && reg != 0) continue;  // uncapped only
+                                        b.maxRegisters = reg;
+                                        b.schedule = sc;
+                                        cases.push_back({k, name, d, levels, b, p,
+                                                         isMarch(k) ? o.march[mi] : MarchSetting{}, kr});
+                                    }
     for (std::size_t i = 0; i < cases.size(); ++i) {
         if (int(i % std::size_t(o.shards)) != o.shard) continue;
         const Case c = cases[i];

@@ -53,6 +53,7 @@ FrameSettings settingsFrom(const RenderOptions& o) {
     s.render.marchRefine = o.marchRefine;
     s.render.marchSkipEmpty = o.marchSkipEmpty;
     s.precision = parsePrecision("--precision", o.precision);
+    s.kernel = parseKernelRequest("--kernel", o.kernel);
     return s;
 }
 
@@ -184,6 +185,13 @@ int renderVolume(const RenderOptions& o) {
                 s.height, s.camera.angleDeg, l.macroLevels, l.depth, deviceName(device),
                 s.precision == Precision::Double ? ", double precision" : "");
     RenderOutcome r = renderTable(*pv, kinds, s, device, o.device == "auto", o.gpu, o.out);
+    if (!r.stats.empty()) {  // the scene's kernel: the same for every renderer
+        const nlohmann::json& k = r.stats.front();
+        std::string out;
+        for (const auto& x : k["kernel_left_out"]) out += (out.empty() ? "" : ", ") + x.get<std::string>();
+        std::printf("kernel: %s (%s%s%s)\n", k["kernel"].get<std::string>().c_str(),
+                    k["kernel_reason"].get<std::string>().c_str(), out.empty() ? "" : "; left out: ", out.c_str());
+    }
     if (!o.stats.empty()) {
         nlohmann::json j;
         j["volume"] = v->source;
@@ -246,6 +254,7 @@ Command addRenderCommand(CLI::App& app) {
     c->add_option("--stats", o->stats, "write per-renderer statistics as JSON");
     c->add_option("--threads", o->threads, "CPU threads (0 = all)")->capture_default_str();
     addGpuOptions(c, o->gpu);
+    addKernelOption(c, o->kernel);
     c->add_option("--precision", o->precision, "float | double: the scalar type of the CPU render (double: CPU only)")
         ->check(CLI::IsMember({"float", "double"}))
         ->capture_default_str();

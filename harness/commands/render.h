@@ -26,6 +26,7 @@ struct RenderOptions {
     int marchRefine = RenderParams{}.marchRefine;
     bool marchSkipEmpty = RenderParams{}.marchSkipEmpty;
     std::string precision = "float";
+    std::string kernel = "auto";  // --kernel auto|generic (core/spec.h)
     GpuOptions gpu;
 };
 

@@ -2,6 +2,7 @@
 #include "harness/backend.h"
 
 #include "harness/gpu/gpu_render.h"
+#include "harness/results.h"
 
 namespace oct {
 
@@ -38,13 +39,13 @@ public:
 
     Frame render(RendererKind kind, const FrameSettings& s, nlohmann::json& kernel) override {
         GpuFrame g = renderGpu(kind, mScene, s, mLaunch, true);
-        describe(g.kernel, kernel);
+        describe(g.kernel, g.Frame::kernel, kernel);
         return std::move(g);
     }
 
     Frame render(RendererKind kind, const Camera& camera, const RenderParams& p, nlohmann::json& kernel) override {
         GpuFrame g = renderGpu(kind, mScene, camera, p, mLaunch, true);
-        describe(g.kernel, kernel);
+        describe(g.kernel, g.Frame::kernel, kernel);
         return std::move(g);
     }
 
@@ -54,18 +55,20 @@ public:
         fs.frames = frames;
         fs.stepDeg = stepDeg;
         FpsResult r = measureFps(kind, mScene, s, mLaunch, fs);
-        describe(kernelInfo(kind, mScene, mLaunch), kernel);
+        describe(kernelInfo(kind, mScene, mLaunch, false, r.kernel.key), r.kernel, kernel);
         OrbitTiming t;
         t.frameMs.assign(r.frameMs.begin(), r.frameMs.end());
         t.raysPerFrame = double(r.raysPerFrame);
         t.haveCounters = r.haveCounters;
         t.counters = r.counters;
         t.hitPixels = r.hitPixels;
+        t.kernel = r.kernel;
         return t;
     }
 
 private:
-    void describe(const KernelInfo& k, nlohmann::json& j) const {
+    void describe(const KernelInfo& k, const KernelChoice& c, nlohmann::json& j) const {
+        kernelChoiceJson(c, j);
         j["gpu"] = mName;
         j["placement"] = placementLabel(mScene.placement());
         j["launch"] = launchLabel(mLaunch);

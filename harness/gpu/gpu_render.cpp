@@ -61,9 +61,10 @@ gpu::KernelRole roleOf(const LaunchConfig& l, bool counting) {
     return l.schedule == Schedule::Persistent ? gpu::KernelRole::Persistent : gpu::KernelRole::Timed;
 }
 
-const void* kernelFunction(RendererKind k, const DeviceScene::Impl& s, int maxRegisters, gpu::KernelRole role) {
+const void* kernelFunction(RendererKind k, const DeviceScene::Impl& s, int maxRegisters, gpu::KernelRole role,
+                           const SpecKey& spec) {
     return withTraversal(
-        k, [&](auto t) { return gpu::RendererKernels<decltype(t)>::function(s.view, maxRegisters, role); });
+        k, [&](auto t) { return gpu::RendererKernels<decltype(t)>::function(s.view, maxRegisters, role, spec); });
 }
 
 // The oracle's per-pixel hints for one frame (a reference pre-pass, enqueued
@@ -161,9 +162,21 @@ DeviceInfo deviceInfo() {
     return d;
 }
 
-KernelInfo kernelInfo(RendererKind kind, const DeviceScene& scene, const LaunchConfig& launch, bool counting) {
+KernelChoice kernelChoice(const DeviceScene& scene, const RenderParams& p, const LaunchConfig& launch,
+                          KernelRequest request) {
     const DeviceScene::Impl& s = scene.impl();
-    const void* fn = kernelFunction(kind, s, launch.maxRegisters, roleOf(launch, counting));
+    SpecScene facts{s.view.type, s.view.layout.depth, p.alpha, p.isoTest, false, ""};
+    if (!(placementLabel(s.view.placement) == placementLabel(Placement{})))
+        facts.extraReason = "placement " + placementLabel(s.view.placement) + " runs the generic kernel";
+    else if (launch.maxRegisters != 0)
+        facts.extraReason = "register caps run the generic kernel";
+    return chooseKernel(facts, request);
+}
+
+KernelInfo kernelInfo(RendererKind kind, const DeviceScene& scene, const LaunchConfig& launch, bool counting,
+                      const SpecKey& spec) {
+    const DeviceScene::Impl& s = scene.impl();
+    const void* fn = kernelFunction(kind, s, launch.maxRegisters, roleOf(launch, counting), spec);
     cudaFuncAttributes a{};
     OCT_CUDA_CHECK(cudaFuncGetAttributes(&a, fn));
     KernelInfo k;
@@ -187,11 +200,13 @@ KernelInfo kernelInfo(RendererKind kind, const DeviceScene& scene, const LaunchC
 namespace {
 
 GpuFrame renderFrame(RendererKind kind, const DeviceScene& scene, gpu::FrameSpec frame, const LaunchConfig& launch,
-                     bool counters) {
+                     bool counters, KernelRequest request) {
     const DeviceScene::Impl& s = scene.impl();
     OCT_CUDA_CHECK(cudaSetDevice(s.device));
     GpuFrame f;
-    f.kernel = kernelInfo(kind, scene, launch);
+    f.Frame::kernel = kernelChoice(scene, frame.render, launch, request);
+    frame.spec = f.Frame::kernel.key;
+    f.kernel = kernelInfo(kind, scene, launch, false, frame.spec);
     checkLaunch(kind, launch, f.kernel, frame.width, frame.height);
     f.width = frame.width;
     f.height = frame.height;
@@ -226,17 +241,17 @@ GpuFrame renderFrame(RendererKind kind, const DeviceScene& scene, gpu::FrameSpec
 
 GpuFrame renderGpu(RendererKind kind, const DeviceScene& scene, const FrameSettings& fs, const LaunchConfig& launch,
                    bool counters) {
-    return renderFrame(kind, scene, frameAt(fs, fs.camera.angleDeg), launch, counters);
+    return renderFrame(kind, scene, frameAt(fs, fs.camera.angleDeg), launch, counters, fs.kernel);
 }
 
 GpuFrame renderGpu(RendererKind kind, const DeviceScene& scene, const Camera& camera, const RenderParams& p,
-                   const LaunchConfig& launch, bool counters) {
+                   const LaunchConfig& launch, bool counters, KernelRequest request) {
     gpu::FrameSpec frame;
     frame.width = camera.width;
     frame.height = camera.height;
     frame.render = p;
     frame.explicitCamera = camera;
-    return renderFrame(kind, scene, frame, launch, counters);
+    return renderFrame(kind, scene, frame, launch, counters, request);
 }
 
 FpsResult measureFps(RendererKind kind, const DeviceScene& scene, const FrameSettings& fs, const LaunchConfig& launch,
@@ -244,17 +259,20 @@ FpsResult measureFps(RendererKind kind, const DeviceScene& scene, const FrameSet
     const DeviceScene::Impl& s = scene.impl();
     OCT_CUDA_CHECK(cudaSetDevice(s.device));
     if (fps.frames < 1) throw GpuError("measureFps: frames must be >= 1");
-    checkLaunch(kind, launch, kernelInfo(kind, scene, launch), fs.width, fs.height);
+    const KernelChoice choice = kernelChoice(scene, fs.render, launch, fs.kernel);
+    checkLaunch(kind, launch, kernelInfo(kind, scene, launch, false, choice.key), fs.width, fs.height);
     const float angle0 = fs.camera.angleDeg;
     auto angle = [&](int i) { return angle0 + float(i) * fps.stepDeg; };
     DeviceBuffer<float4> out(std::size_t(fs.width) * std::size_t(fs.height));
 
     FpsResult r;
+    r.kernel = choice;
     r.frames = fps.frames;
     r.raysPerFrame = uint64_t(fs.width) * uint64_t(fs.height);
     OracleHints hints(kind, fs.width, fs.height);
     auto frameFor = [&](int i) {
         gpu::FrameSpec frame = frameAt(fs, angle(i));
+        frame.spec = choice.key;
         hints.prepare(s, frame);  // the oracle's pre-pass, outside the frame's events
         return frame;
     };

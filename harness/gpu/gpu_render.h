@@ -70,7 +70,15 @@ struct KernelInfo {
     int activeWarpsPerSm = 0;
     double occupancy = 0;  // active warps / max warps per SM
 };
-KernelInfo kernelInfo(RendererKind kind, const DeviceScene& scene, const LaunchConfig& launch, bool counting = false);
+// `spec`: the timed kernel's spec (kernelChoice's key; ignored when counting).
+KernelInfo kernelInfo(RendererKind kind, const DeviceScene& scene, const LaunchConfig& launch, bool counting = false,
+                      const SpecKey& spec = specKey<GenericSpec>());
+
+// The timed kernel for a scene (core/spec.h's chooseKernel): a curated spec
+// runs on the default placement without a register cap; otherwise, or with
+// KernelRequest::Generic, the generic kernel, and the reason says why.
+KernelChoice kernelChoice(const DeviceScene& scene, const RenderParams& p, const LaunchConfig& launch,
+                          KernelRequest request);
 
 // One frame: the image (float RGBA, row 0 at the top, as Frame), the time of
 // one non-counting launch from CUDA events (after an untimed warm-up launch),
@@ -84,7 +92,8 @@ GpuFrame renderGpu(RendererKind kind, const DeviceScene& scene, const FrameSetti
 // the orbit camera of s.camera: e.g. a 1x1 camera whose only pixel is one
 // world ray (the stability suite, harness/truth_scene.h rayCamera).
 GpuFrame renderGpu(RendererKind kind, const DeviceScene& scene, const Camera& camera, const RenderParams& p,
-                   const LaunchConfig& launch = {}, bool counters = true);
+                   const LaunchConfig& launch = {}, bool counters = true,
+                   KernelRequest request = KernelRequest::Auto);
 
 // The thesis' FPS test (6.1): the dataset turns about y in `frames` steps of
 // stepDeg degrees, starting at s.camera.angleDeg; each frame is one launch
@@ -107,6 +116,7 @@ struct FpsResult {
     bool haveCounters = false;
     CounterTotals counters;      // over all frames of the counting pass
     uint64_t hitPixels = 0;      // over all frames of the counting pass
+    KernelChoice kernel;         // the timed kernel
 };
 FpsResult measureFps(RendererKind kind, const DeviceScene& scene, const FrameSettings& s, const LaunchConfig& launch,
                      const FpsSettings& fps = {});

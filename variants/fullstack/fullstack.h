@@ -21,7 +21,7 @@ struct FullStackTraversal {
     template <typename Ctx>
     OCT_HOSTDEV static void trace(Ctx& ctx) {
         const OctreeLayout& l = ctx.layout();
-        PackedNode stack[(kMaxTreeDepth - 1) * kChildrenPerLevel];
+        PackedNode stack[(Ctx::kMaxDepth - 1) * kChildrenPerLevel];  // sized by the spec (core/spec.h)
         int top = 0;
         NodeRef node{0, {0, 0, 0}};
         bool haveNode = true;  // a node to process from the previous cycle

@@ -21,7 +21,7 @@ __global__ void oracleHintsKernel(const SceneT scene, uint32_t* __restrict__ hin
 
 void launchOracleHints(const DeviceSceneView& s, cudaStream_t stream, const FrameSpec& frame, uint32_t* hints) {
     withAccessors(s, [&](auto vol, auto tree) {
-        auto scene = frameScene(vol, tree, frame);
+        auto scene = frameScene<GenericSpec>(vol, tree, frame);
         const dim3 block(16, 16);
         const dim3 grid(unsigned((frame.width + 15) / 16), unsigned((frame.height + 15) / 16));
         oracleHintsKernel<<<grid, block, 0, stream>>>(scene, hints);

@@ -18,7 +18,7 @@ struct ParentStoreTraversal {
 
     template <typename Ctx>
     OCT_HOSTDEV static void trace(Ctx& ctx) {
-        State s;
+        State<Ctx::kMaxDepth> s;
         const OctreeLayout& l = ctx.layout();
         if (!startAtRoot(ctx, s.node)) return;
         for (IterationGuard guard(l);;) {
@@ -38,8 +38,9 @@ struct ParentStoreTraversal {
     }
 
 private:
+    template <int MaxDepth>  // stacks sized by the spec (core/spec.h)
     struct State {
-        uint8_t stack[(kMaxTreeDepth - 1) * kRecordBytes];
+        uint8_t stack[(MaxDepth - 1) * kRecordBytes];
         int top = 0;  // records on the stack
         NodeRef node{0, {0, 0, 0}};
         bool down = true;  // traversal direction

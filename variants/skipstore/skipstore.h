@@ -12,12 +12,11 @@ namespace oct {
 
 struct SkipStoreTraversal {
     static constexpr const char* kName = "skipstore";
-    static constexpr int kCapacity = kMaxTreeDepth - 1;  // counters: no records for leaves
     OCT_HOSTDEV static constexpr uint32_t stackBytes(int depth) { return uint32_t(depth - 1 + 1) / 2; }
 
     template <typename Ctx>
     OCT_HOSTDEV static void trace(Ctx& ctx) {
-        State<typename Ctx::Scalar> s;
+        State<typename Ctx::Scalar, Ctx::kMaxDepth - 1> s;
         const OctreeLayout& l = ctx.layout();
         s.e = ctx.grid.entry;
         if (!startAtRoot(ctx, s.node)) return;
@@ -50,9 +49,11 @@ struct SkipStoreTraversal {
     }
 
 private:
-    template <typename T>
+    // Capacity counters, one per inner level (none for leaves), sized by the
+    // spec (core/spec.h).
+    template <typename T, int Capacity>
     struct State {
-        uint8_t stack[(kCapacity + 1) / 2];
+        uint8_t stack[(Capacity + 1) / 2];
         int top = 0;       // counters on the stack
         int sinceTop = 0;  // levels from the top stored node down to the current node
         NodeRef node{0, {0, 0, 0}};
