@@ -48,7 +48,7 @@ else()
   set(nvcc_version "none")
 endif()
 
-add_library(octbench_app STATIC options.cpp results.cpp
+add_library(octbench_app STATIC options.cpp results.cpp auto_select.cpp
             commands/info.cpp commands/render.cpp commands/run.cpp commands/verify.cpp commands/sweep.cpp
             commands/resample.cpp commands/error.cpp commands/stability.cpp)
 add_dependencies(octbench_app octbench_git_info)

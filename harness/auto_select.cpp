@@ -1,0 +1,196 @@
+// `--renderer auto`: the calibration (harness/auto_select.h).
+#include "harness/auto_select.h"
+
+#include "harness/results.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace oct {
+
+std::vector<RendererKind> autoRenderers() {
+    std::vector<RendererKind> out;
+    for (RendererKind k : kAllRenderers)
+        if (isExact(k) && !needsOracleHints(k)) out.push_back(k);
+    return out;
+}
+
+std::vector<float> autoAngles(float startDeg, int frames) {
+    std::vector<float> out;
+    for (int i = 0; i < frames; ++i) out.push_back(startDeg + 360.0f * float(i) / float(frames));
+    return out;
+}
+
+void autoFrameSize(Device device, int w, int h, int& cw, int& ch) {
+    cw = w, ch = h;
+    const double pixels = double(w) * double(h);
+    if (device == Device::Gpu || pixels <= kAutoCpuMaxPixels) return;
+    // Scale both sides by the same factor, rounding down, so the budget holds.
+    const double f = std::sqrt(double(kAutoCpuMaxPixels) / pixels);
+    cw = std::max(1, int(std::floor(w * f)));
+    ch = std::max(1, int(std::floor(h * f)));
+}
+
+std::size_t fastestCandidate(const std::vector<AutoCandidate>& c) {
+    if (c.empty()) throw std::logic_error("auto: no candidates");
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < c.size(); ++i)
+        if (c[i].medianMs < c[best].medianMs) best = i;  // strict: the first one keeps a tie
+    return best;
+}
+
+std::string AutoChoice::reason() const {
+    char b[256];
+    std::snprintf(b, sizeof b, "fastest of %zu candidates over %d frames on %s (median frame time, %dx%d)",
+                  candidates.size(), frames(), deviceName(device), width, height);
+    std::string r = b;
+    // The runner-up says how close the call was.
+    std::size_t second = candidates.size();
+    for (std::size_t i = 0; i < candidates.size(); ++i)
+        if (i != chosen && (second == candidates.size() || candidates[i].medianMs < candidates[second].medianMs))
+            second = i;
+    if (second < candidates.size() && best().medianMs > 0) {
+        const AutoCandidate& s = candidates[second];
+        std::snprintf(b, sizeof b, "; runner-up %s L%d %.1f%% slower", rendererName(s.kind), s.levels,
+                      100.0 * (s.medianMs / best().medianMs - 1.0));
+        r += b;
+    }
+    return r;
+}
+
+CandidateTimer deviceTimer(const AutoSettings& a) {
+    if (a.device != Device::Gpu)
+        return [](const PreparedVolume& pv, RendererKind kind, const FrameSettings& s, const std::vector<float>& angles) {
+            std::vector<double> ms;
+            FrameSettings f = s;
+            for (float angle : angles) {
+                f.camera.angleDeg = angle;
+                ms.push_back(pv.renderCpu(kind, f).milliseconds);
+            }
+            return ms;
+        };
+    // One session (one upload) per prepared volume, shared by its renderers.
+    struct State {
+        const PreparedVolume* pv = nullptr;
+        std::unique_ptr<GpuSession> session;
+    };
+    auto state = std::make_shared<State>();
+    const Placement placement = a.placement;
+    const LaunchConfig launch = a.launch;
+    return [state, placement, launch](const PreparedVolume& pv, RendererKind kind, const FrameSettings& s,
+                                      const std::vector<float>& angles) {
+        if (state->pv != &pv) {
+            state->session.reset();  // one scene on the device at a time
+            state->session = GpuSession::open(pv, placement, launch);
+            state->pv = &pv;
+        }
+        FrameSettings f = s;
+        f.camera.angleDeg = angles.empty() ? s.camera.angleDeg : angles[0];
+        nlohmann::json kernel;
+        const int n = int(angles.size());
+        OrbitTiming t = state->session->orbit(kind, f, n, n > 0 ? 360.0f / float(n) : 0.0f, kernel);
+        return t.frameMs;
+    };
+}
+
+AutoChoice calibrate(std::shared_ptr<const HostVolume> volume, const FrameSettings& s, const AutoSettings& a) {
+    return calibrate(std::move(volume), s, a, deviceTimer(a));
+}
+
+AutoChoice calibrate(std::shared_ptr<const HostVolume> volume, const FrameSettings& s, const AutoSettings& a,
+                     const CandidateTimer& timer) {
+    if (a.frames < 1) throw std::invalid_argument("auto: at least one calibration frame is needed");
+    std::vector<int> levels = a.levels;
+    if (levels.empty())
+        for (int L = kMinMacroLevels; L <= kMaxMacroLevels; ++L) levels.push_back(L);
+    const std::vector<RendererKind> kinds = autoRenderers();
+    const auto start = std::chrono::steady_clock::now();
+
+    AutoChoice c;
+    c.device = a.device == Device::Gpu ? Device::Gpu : Device::Cpu;
+    autoFrameSize(c.device, s.width, s.height, c.width, c.height);
+    c.angles = autoAngles(s.camera.angleDeg, a.frames);
+    FrameSettings f = s;
+    f.width = c.width;
+    f.height = c.height;
+    f.recordHits = false;
+
+    // Candidates in registry order, then L; the loops run L outermost so each
+    // tree is built (and on the GPU uploaded) once.
+    c.candidates.resize(kinds.size() * levels.size());
+    std::vector<std::unique_ptr<PreparedVolume>> prepared(levels.size());
+    for (std::size_t li = 0; li < levels.size(); ++li) {
+        prepared[li] = PreparedVolume::create(volume, levels[li]);
+        for (std::size_t ki = 0; ki < kinds.size(); ++ki) {
+            AutoCandidate& cand = c.candidates[ki * levels.size() + li];
+            cand.kind = kinds[ki];
+            cand.levels = levels[li];
+            cand.frameMs = timer(*prepared[li], kinds[ki], f, c.angles);
+            if (cand.frameMs.size() != c.angles.size())
+                throw std::runtime_error(std::string("auto: ") + rendererName(kinds[ki]) + " L" +
+                                         std::to_string(levels[li]) + " returned " +
+                                         std::to_string(cand.frameMs.size()) + " frame times, expected " +
+                                         std::to_string(c.angles.size()));
+            cand.medianMs = fpsStats(cand.frameMs, double(f.width) * double(f.height)).medianMs;
+        }
+    }
+    c.chosen = fastestCandidate(c.candidates);
+    for (std::size_t li = 0; li < levels.size(); ++li)
+        if (levels[li] == c.levels()) c.prepared = std::move(prepared[li]);
+    c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return c;
+}
+
+void printAutoTable(const AutoChoice& c, std::FILE* out) {
+    std::fprintf(out, "auto: calibrating %zu candidates, %d frames each at %dx%d on %s (%.1f s)\n",
+                 c.candidates.size(), c.frames(), c.width, c.height, deviceName(c.device), c.seconds);
+    std::fprintf(out, "  %-16s %2s %10s  %s\n", "renderer", "L", "median_ms", "frame_ms");
+    for (std::size_t i = 0; i < c.candidates.size(); ++i) {
+        const AutoCandidate& a = c.candidates[i];
+        std::string frames;
+        for (double ms : a.frameMs) {
+            char b[32];
+            std::snprintf(b, sizeof b, "%s%.3f", frames.empty() ? "" : " ", ms);
+            frames += b;
+        }
+        std::fprintf(out, "  %-16s %2d %10.3f  %s%s\n", rendererName(a.kind), a.levels, a.medianMs, frames.c_str(),
+                     i == c.chosen ? "  <- chosen" : "");
+    }
+    std::fprintf(out, "auto: chose %s with %d-level macro cells: %s\n", rendererName(c.kind()), c.levels(),
+                 c.reason().c_str());
+    std::fflush(out);
+}
+
+nlohmann::json autoJson(const AutoChoice& c) {
+    nlohmann::json cands = nlohmann::json::array();
+    for (const AutoCandidate& a : c.candidates)
+        cands.push_back({{"renderer", rendererName(a.kind)},
+                         {"macro_levels", a.levels},
+                         {"frame_ms", a.frameMs},
+                         {"median_ms", a.medianMs}});
+    return {{"device", deviceName(c.device)},
+            {"frames", c.frames()},
+            {"angles", c.angles},
+            {"width", c.width},
+            {"height", c.height},
+            {"score", "median frame time, lowest wins, ties to the earlier candidate"},
+            {"candidates", cands},
+            {"chosen_renderer", rendererName(c.kind())},
+            {"chosen_macro_levels", c.levels()},
+            {"reason", c.reason()},
+            {"seconds", c.seconds}};
+}
+
+std::string autoTimesToken(const AutoChoice& c) {
+    std::string t;
+    for (const AutoCandidate& a : c.candidates) {
+        char b[64];
+        std::snprintf(b, sizeof b, "%s%s:%d:%.4g", t.empty() ? "" : ",", rendererName(a.kind), a.levels, a.medianMs);
+        t += b;
+    }
+    return t;
+}
+
+}  // namespace oct

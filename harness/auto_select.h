@@ -1,0 +1,107 @@
+// `--renderer auto` (issue 10): a short calibration that picks, per scene,
+// the exact renderer and macro-cell size expected to be fastest on the
+// device that will render it, and says what it chose and why. Used by
+// `octbench render` and octbench-bench.
+//
+// Candidates: every exact renderer of the registry (variants/variants.h
+// isExact(); the oracle needs an untimed reference pre-pass, so it is left
+// out) x every candidate macro-cell size L (2..5 unless restricted). Each
+// candidate renders `frames` frames spread evenly over the orbit, starting
+// at the requested angle (4 frames: +0, 90, 180, 270 degrees):
+//   gpu  at the requested image size, through GpuSession::orbit (the
+//        thesis' FPS protocol, CUDA-event frame times, warm-up untimed);
+//   cpu  at a reduced size: the requested one scaled down, aspect kept, to
+//        at most kAutoCpuMaxPixels (128x128) pixels, never up, so that the
+//        whole calibration (6 renderers x 4 L x 4 frames) takes seconds.
+// A candidate's score is its median frame time (fpsStats' median: robust to
+// one slow frame, e.g. the first touch of a tree); the lowest score wins,
+// and a tie goes to the earlier candidate (registry order, then smaller L),
+// so the choice is a deterministic function of the measured times.
+#pragma once
+
+#include "harness/backend.h"
+#include "harness/cpu_render.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace oct {
+
+constexpr int kDefaultAutoFrames = 4;
+constexpr int kAutoCpuMaxPixels = 128 * 128;
+
+struct AutoCandidate {
+    RendererKind kind{};
+    int levels = 0;
+    std::vector<double> frameMs;  // one per calibration angle, in order
+    double medianMs = 0;          // the score
+};
+
+struct AutoSettings {
+    std::vector<int> levels;  // candidate macro-cell sizes; empty = 2..5
+    int frames = kDefaultAutoFrames;
+    Device device = Device::Cpu;  // resolved: Cpu or Gpu
+    Placement placement{};        // GPU only
+    LaunchConfig launch{};        // GPU only
+};
+
+struct AutoChoice {
+    Device device = Device::Cpu;
+    int width = 0, height = 0;  // the calibration frames' size
+    std::vector<float> angles;  // degrees, one per frame
+    std::vector<AutoCandidate> candidates;  // registry order, then L ascending
+    std::size_t chosen = 0;                 // index into candidates
+    double seconds = 0;                     // wall time of the calibration
+    // The chosen L's prepared volume, ready to render.
+    std::unique_ptr<PreparedVolume> prepared;
+
+    const AutoCandidate& best() const { return candidates[chosen]; }
+    RendererKind kind() const { return best().kind; }
+    int levels() const { return best().levels; }
+    int frames() const { return int(angles.size()); }
+    // "fastest of 24 candidates over 4 frames on gpu (median frame time; ...)".
+    std::string reason() const;
+};
+
+// The candidate renderers: exact ones, registry order, without the oracle.
+std::vector<RendererKind> autoRenderers();
+// `frames` angles spread evenly over 360 degrees from `startDeg`.
+std::vector<float> autoAngles(float startDeg, int frames);
+// The calibration image size for a requested w x h (see the header comment).
+void autoFrameSize(Device device, int w, int h, int& cw, int& ch);
+// The index of the lowest median; the first one on a tie. Candidates must
+// not be empty.
+std::size_t fastestCandidate(const std::vector<AutoCandidate>& c);
+
+// Times `kind` on `pv` at each angle of `angles` with the rest of `s`
+// (its size already the calibration size): milliseconds per frame.
+using CandidateTimer = std::function<std::vector<double>(const PreparedVolume& pv, RendererKind kind,
+                                                         const FrameSettings& s, const std::vector<float>& angles)>;
+// The timer of a device: cpu (PreparedVolume::renderCpu per angle) or gpu
+// (one GpuSession per prepared volume; throws GpuError when it cannot open).
+CandidateTimer deviceTimer(const AutoSettings& a);
+
+// Runs the calibration with the device's timer; `s` is the requested frame
+// (size, start angle, iso, ...). Throws GpuError on the GPU as
+// GpuSession::open does, InputError as PreparedVolume::create does.
+AutoChoice calibrate(std::shared_ptr<const HostVolume> volume, const FrameSettings& s, const AutoSettings& a);
+// The same with any timer (tests).
+AutoChoice calibrate(std::shared_ptr<const HostVolume> volume, const FrameSettings& s, const AutoSettings& a,
+                     const CandidateTimer& timer);
+
+// The table (renderer, L, median ms, frame times) and the choice with its reason.
+void printAutoTable(const AutoChoice& c, std::FILE* out);
+// The stats JSON "auto" block: device, frames, angles, width, height,
+// score, candidates [{renderer, macro_levels, frame_ms, median_ms}],
+// chosen_renderer, chosen_macro_levels, reason, seconds.
+nlohmann::json autoJson(const AutoChoice& c);
+// "dda:2:1.234,reference:2:0.987,...": the candidates' medians in one
+// whitespace-free token (octbench-bench's label).
+std::string autoTimesToken(const AutoChoice& c);
+
+}  // namespace oct
