@@ -50,6 +50,7 @@ add_test(NAME thesis_tables COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # --renderer auto (issue 10): the calibration's rules and choice
-# (harness/auto_select.h).
+# (harness/auto_select.h), and `render --renderer auto --stats` end to end.
 octbench_add_test(auto_select_test auto_select_test.cpp)
 target_link_libraries(auto_select_test PRIVATE octbench_app)
+add_test(NAME auto_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/auto_cli_test.sh $<TARGET_FILE:octbench>)

@@ -2,6 +2,7 @@
 // or all renderers and compares each image with the reference's.
 #include "harness/commands/render.h"
 
+#include "harness/auto_select.h"
 #include "harness/commands/commands.h"
 #include "harness/image_diff.h"
 #include "harness/results.h"
@@ -151,11 +152,38 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
     return r;
 }
 
+// --renderer auto: calibrates on `device` (harness/auto_select.h), falling
+// back to the CPU when the GPU was only auto-detected and cannot take the
+// scene; prints the table and returns the choice.
+AutoChoice calibrateAuto(const RenderOptions& o, std::shared_ptr<const HostVolume> v, const FrameSettings& s,
+                         Device& device) {
+    AutoSettings a;
+    if (o.macroLevelsGiven) a.levels = {o.macroLevels};  // an explicit L restricts the candidates
+    a.frames = o.autoFrames;
+    a.device = device;
+    if (device == Device::Gpu) {
+        a.placement = parsePlacementOption("--placement", o.gpu.placement);
+        a.launch = parseLaunchOption("--block", o.gpu);
+    }
+    AutoChoice c;
+    try {
+        c = calibrate(v, s, a);
+    } catch (const GpuError& e) {
+        if (device != Device::Gpu || o.device != "auto") throw;
+        std::fprintf(stderr, "octbench: %s: calibrating and rendering on the CPU instead\n", e.what());
+        device = a.device = Device::Cpu;
+        c = calibrate(v, s, a);
+    }
+    printAutoTable(c, stdout);
+    return c;
+}
+
 }  // namespace
 
 int renderVolume(const RenderOptions& o) {
     FrameSettings s = settingsFrom(o);
-    std::vector<RendererKind> kinds = parseRenderers("--renderer", o.renderer);
+    const bool autoPick = o.renderer == "auto";
+    std::vector<RendererKind> kinds = autoPick ? autoRenderers() : parseRenderers("--renderer", o.renderer);
     // Before the device is resolved, so the refusal does not depend on
     // whether this host has a GPU.
     if (s.precision == Precision::Double && o.device == "gpu")
@@ -172,10 +200,19 @@ int renderVolume(const RenderOptions& o) {
         if (!imageOutputAvailable()) throw std::runtime_error("--out: this build has no image output (OpenImageIO off)");
     }
     auto v = std::make_shared<HostVolume>(loadVolumeOrBuiltin(o.volume));
-    auto pv = PreparedVolume::create(v, o.macroLevels);
-    const Device device = s.precision == Precision::Double
+    Device device = s.precision == Precision::Double
                               ? Device::Cpu  // --device auto: the CPU, the only device with a double path
                               : resolveDevice(parseDevice(o.device));  // after the input is known to be good
+    std::unique_ptr<PreparedVolume> pv;
+    nlohmann::json autoBlock;
+    if (autoPick) {
+        AutoChoice c = calibrateAuto(o, v, s, device);
+        kinds = {c.kind()};
+        autoBlock = autoJson(c);
+        pv = std::move(c.prepared);
+    } else {
+        pv = PreparedVolume::create(v, o.macroLevels);
+    }
     const OctreeLayout& l = pv->layout();
     std::printf("%s: %lldx%lldx%lld %s, iso %g (%s%s), %dx%d, angle %g, %d-level macro cells (depth %d), device %s%s\n",
                 v->source.c_str(), (long long)v->dims[0], (long long)v->dims[1], (long long)v->dims[2],
@@ -189,6 +226,7 @@ int renderVolume(const RenderOptions& o) {
         j["volume"] = v->source;
         j["provenance"] = provenanceJson();
         j["renderers"] = r.stats;
+        if (autoPick) j["auto"] = autoBlock;
         writeJson(o.stats, j);
     }
     if (kinds.size() > 1) {
@@ -234,10 +272,19 @@ Command addRenderCommand(CLI::App& app) {
     auto* c = app.add_subcommand("render", "Render a volume with one or all renderers");
     c->add_option("VOLUME", o->volume, "volume file or builtin:marschner-lobb[:N]")->required();
     c->add_option("--iso", o->iso, "isovalue, in the volume's units")->required();
-    c->add_option("--renderer", o->renderer, "renderer name, or all")->capture_default_str();
+    c->add_option("--renderer", o->renderer,
+                  "renderer name, all, or auto: calibrate every exact renderer (not the oracle) x L 2..5 over "
+                  "--auto-frames frames on the device that renders (the GPU at --size; the CPU at --size scaled "
+                  "down to at most 128x128 pixels), then render with the one of lowest median frame time")
+        ->capture_default_str();
     addFrameOptions(c, *o);
-    c->add_option("--macro-levels", o->macroLevels, "macro-cell levels L (cells of 2^(L-1))")
-        ->check(CLI::Range(kMinMacroLevels, kMaxMacroLevels))
+    auto* levels = c->add_option("--macro-levels", o->macroLevels,
+                                 "macro-cell levels L (cells of 2^(L-1)); with --renderer auto: the only L tried")
+                       ->check(CLI::Range(kMinMacroLevels, kMaxMacroLevels))
+                       ->capture_default_str();
+    c->add_option("--auto-frames", o->autoFrames,
+                  "--renderer auto: calibration frames per candidate, spread evenly over 360 degrees from --angle")
+        ->check(CLI::Range(1, 360))
         ->capture_default_str();
     c->add_option("--iso-test", o->isoTest, "exact | linear")->capture_default_str();
     c->add_option("--transparent", o->transparent, "opacity per isosurface crossing (omit for opaque)");
@@ -255,7 +302,10 @@ Command addRenderCommand(CLI::App& app) {
                   "5.4.2), which loses surface by design")
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
-    return {c, [o] { return renderVolume(*o); }};
+    return {c, [o, levels] {
+                o->macroLevelsGiven = levels->count() > 0;
+                return renderVolume(*o);
+            }};
 }
 
 }  // namespace oct

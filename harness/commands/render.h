@@ -2,6 +2,7 @@
 // loop (harness/commands/render.cpp).
 #pragma once
 
+#include "harness/auto_select.h"
 #include "harness/options.h"
 
 #include <string>
@@ -16,6 +17,8 @@ struct RenderOptions {
     float angle = 0.0f;
     float elevation = 0.0f;
     int macroLevels = kDefaultMacroLevels;
+    bool macroLevelsGiven = false;  // on the command line: restricts --renderer auto to it
+    int autoFrames = kDefaultAutoFrames;
     std::string isoTest = "exact";
     float transparent = 0.0f;  // 0 = opaque
     std::string device = "auto";
