@@ -15,15 +15,20 @@
 // Benchmark; --octbench-help lists ours):
 //   --data DIR            volumes (default: harness/data_dir.h)
 //   --shard i/N           keep benchmark k only if k % N == i (Slurm arrays)
-//   --renderers a,b|all   --datasets stem,stem@1024,stem@XxYxZ,...|all   --levels 2,3,4
+//   --renderers a,b|all|auto   --datasets stem,stem@1024,stem@XxYxZ,...|all   --levels 2,3,4
 //   --blocks 16x16,32x8   --regs 0,128,64,32        --placements tex3d-tex2d,global-linear|all
 //   --schedules blocks,persistent
 //   --march 0.5:4:0,0.25:4:1   the march renderer's (h, k, skip-empty) settings, one benchmark each
 //   --size 512x512        --frames 360   --warmup 10   --iterations 1   --no-counters
+//   --auto-frames 4       calibration frames per candidate of `auto`
+// `auto` in --renderers adds fps/auto/<dataset>/Lauto/... per launch and
+// placement: calibrated untimed first (harness/bench/auto_pick.h), then the
+// chosen renderer and L measured like every other benchmark.
 // Every benchmark's axes are also data: its label ("renderer=dda
 // dataset=aneurism iso=80 levels=3 ...") and numeric counters, which
 // analysis/ reads instead of splitting the name.
 // Merge shards' JSON output with analysis/merge_results.py.
+#include "harness/bench/auto_pick.h"
 #include "harness/bench/scene_cache.h"
 #include "harness/data_dir.h"
 #include "harness/datasets.h"
@@ -71,6 +76,8 @@ struct Options {
     int width = 512, height = 512;
     int frames = 360, warmup = 10, iterations = 1;
     bool counters = true;
+    bool autoPick = false;  // `auto` in --renderers
+    int autoFrames = kDefaultAutoFrames;
 };
 
 // Parses our flags with CLI11 and leaves the rest (in order) in argv for
@@ -85,7 +92,9 @@ Options parseOptions(int& argc, char** argv) {
     bool noCounters = false;
     addDataOption(&app, o.data);
     app.add_option("--shard", shard, "i/N: keep benchmark k only if k % N == i");
-    app.add_option("--renderers", renderers, "comma-separated renderer names, or all");
+    app.add_option("--renderers", renderers,
+                   "comma-separated renderer names, all, and/or auto (calibrate every exact renderer but the oracle "
+                   "x --levels on the GPU, then measure the fastest; harness/auto_select.h)");
     app.add_option("--datasets", datasets,
                    "comma-separated file stems of harness/datasets.h (NAME, or NAME@N: resampled to longest side N, "
                    "NAME@XxYxZ: to those dims; trilinear, io/resample.h), or all");
@@ -102,6 +111,8 @@ Options parseOptions(int& argc, char** argv) {
     app.add_option("--warmup", o.warmup, "warm-up frames")->check(CLI::Range(0, 100000));
     app.add_option("--iterations", o.iterations, "orbits per benchmark iteration")->check(CLI::Range(1, 100000));
     app.add_flag("--no-counters", noCounters, "skip the counting orbit");
+    app.add_option("--auto-frames", o.autoFrames, "auto: calibration frames per candidate, evenly over 360 degrees")
+        ->check(CLI::Range(1, 360));
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp&) {
@@ -110,8 +121,13 @@ Options parseOptions(int& argc, char** argv) {
     }
 
     parseShard("--shard", shard, o.shard, o.shards);
-    if (splitList(renderers).empty()) throw CLI::ValidationError("--renderers", "empty list");
-    o.renderers = parseRendererList("--renderers", renderers);
+    std::vector<std::string> names = splitList(renderers);
+    if (names.empty()) throw CLI::ValidationError("--renderers", "empty list");
+    o.autoPick = std::find(names.begin(), names.end(), "auto") != names.end();
+    names.erase(std::remove(names.begin(), names.end(), "auto"), names.end());
+    o.renderers.clear();
+    for (const std::string& n : names)
+        for (RendererKind k : parseRenderers("--renderers", n)) o.renderers.push_back(k);
     o.datasets.clear();
     if (datasets != "all") o.datasets = splitList(datasets);
     o.levels = parseMacroLevels("--levels", levels);
@@ -173,7 +189,9 @@ struct Case {
     LaunchConfig launch;
     Placement placement;
     MarchSetting march;  // read by the march renderer only
+    bool autoPick = false;  // `auto`: kind and levels come from the calibration
 };
+
 
 bool isMarch(RendererKind k) { return std::string(rendererName(k)) == "march"; }
 
@@ -188,7 +206,8 @@ std::string marchSuffix(const Case& c, const char* sep, const char* eq) {
 std::string caseName(const Case& c, const Options& o) {
     char iso[32];
     std::snprintf(iso, sizeof iso, "%g", double(c.dataset.iso));
-    return std::string("fps/") + rendererName(c.kind) + "/" + c.name + "/L" + std::to_string(c.levels) +
+    return std::string("fps/") + (c.autoPick ? "auto" : rendererName(c.kind)) + "/" + c.name + "/L" +
+           (c.autoPick ? "auto" : std::to_string(c.levels)) +
            "/iso" + iso + "/" + launchLabel(c.launch) + "/" + placementLabel(c.placement) + "/" +
            std::to_string(o.width) + "x" + std::to_string(o.height) +
            (isMarch(c.kind) ? "/" + marchSuffix(c, "-", "").substr(1) : "");
@@ -207,8 +226,16 @@ std::string caseLabel(const Case& c, const Options& o) {
            std::to_string(o.width) + "x" + std::to_string(o.height) + marchSuffix(c, " ", "=");
 }
 
-void runCase(benchmark::State& state, const Case& c, const Options& o, SceneCache& cache) {
+void runCase(benchmark::State& state, const Case& asked, const Options& o, SceneCache& cache, AutoPicks& picks) {
     try {
+        Case c = asked;
+        const AutoPick* pick = nullptr;
+        if (c.autoPick) {
+            pick = &picks.get(cache, o.data, c.name, c.dataset, o.width, o.height, o.levels, o.autoFrames, c.launch,
+                              c.placement);
+            c.kind = pick->kind;
+            c.levels = pick->levels;
+        }
         const DeviceScene& scene = cache.get(o.data, c.name, c.dataset.file, c.levels, c.placement);
         FrameSettings fs;
         fs.width = o.width;
@@ -269,7 +296,13 @@ void runCase(benchmark::State& state, const Case& c, const Options& o, SceneCach
                 ctr[key == "deepest_stack" || key == "cap_hits" ? key : key + "_per_ray"] = value;
             ctr["hit_fraction"] = double(counted.hitPixels) / orbitRays;
         }
-        state.SetLabel(caseLabel(c, o));
+        if (pick) {
+            addAutoCounters(ctr, *pick);
+            state.SetLabel("renderer=auto chosen_" + caseLabel(c, o) + " auto_frames=" + std::to_string(pick->frames) +
+                           " auto_ms=" + pick->times);
+        } else {
+            state.SetLabel(caseLabel(c, o));
+        }
     } catch (const std::exception& e) {
         state.SkipWithError(e.what());
     }
@@ -283,6 +316,11 @@ void addContext(const Options& o) {
     std::string renderers;  // the registry's order, for tables (analysis/tables.py)
     for (RendererKind k : kAllRenderers) renderers += (renderers.empty() ? "" : ",") + std::string(rendererName(k));
     benchmark::AddCustomContext("octbench_renderers", renderers);
+    if (o.autoPick)
+        benchmark::AddCustomContext("octbench_auto", std::to_string(o.autoFrames) +
+                                                         " calibration frames per candidate on the GPU at --size, "
+                                                         "exact renderers but the oracle x --levels, lowest median "
+                                                         "frame time (harness/auto_select.h)");
     benchmark::AddCustomContext("octbench_shard", std::to_string(o.shard) + "/" + std::to_string(o.shards));
     benchmark::AddCustomContext("octbench_protocol", std::to_string(o.frames) + " frames x 1 deg about y, " +
                                                          std::to_string(o.warmup) + " warm-up, " +
@@ -320,6 +358,7 @@ int main(int argc, char** argv) {
     // consecutive benchmarks on one device scene; the shard index counts
     // every case, so shards partition the full sweep.
     SceneCache cache;  // destroyed before main returns, while CUDA is still up
+    AutoPicks picks;
     std::vector<Case> cases;
     std::vector<std::pair<std::string, DatasetIso>> sets;  // (name, dataset), in --datasets order
     if (o.datasets.empty())
@@ -327,24 +366,29 @@ int main(int argc, char** argv) {
     for (const std::string& name : o.datasets)
         for (const DatasetIso& d : sharedDatasets())
             if (fileStem(d.file) == name.substr(0, name.find('@'))) sets.push_back({name, d});
-    for (const auto& [name, d] : sets)
+    auto add = [&](const std::string& name, const DatasetIso& d, RendererKind k, int levels, Placement p, bool pick) {
+        for (LaunchConfig b : o.blocks)
+            for (int reg : o.regs)
+                for (Schedule sc : o.schedules)
+                    for (std::size_t mi = 0; mi < (isMarch(k) ? o.march.size() : 1); ++mi) {
+                        if (sc == Schedule::Persistent && reg != 0) continue;  // uncapped only
+                        b.maxRegisters = reg;
+                        b.schedule = sc;
+                        cases.push_back({k, name, d, levels, b, p, isMarch(k) ? o.march[mi] : MarchSetting{}, pick});
+                    }
+    };
+    for (const auto& [name, d] : sets) {
         for (int levels : o.levels)
             for (Placement p : o.placements)
-                for (RendererKind k : o.renderers)
-                    for (LaunchConfig b : o.blocks)
-                        for (int reg : o.regs)
-                            for (Schedule sc : o.schedules)
-                                for (std::size_t mi = 0; mi < (isMarch(k) ? o.march.size() : 1); ++mi) {
-                                    if (sc == Schedule::Persistent && reg != 0) continue;  // uncapped only
-                                    b.maxRegisters = reg;
-                                    b.schedule = sc;
-                                    cases.push_back({k, name, d, levels, b, p, isMarch(k) ? o.march[mi] : MarchSetting{}});
-                                }
+                for (RendererKind k : o.renderers) add(name, d, k, levels, p, false);
+        if (o.autoPick)  // after the dataset's fixed benchmarks, so its scene is dropped only then
+            for (Placement p : o.placements) add(name, d, kReferenceRenderer, 0, p, true);
+    }
     for (std::size_t i = 0; i < cases.size(); ++i) {
         if (int(i % std::size_t(o.shards)) != o.shard) continue;
         const Case c = cases[i];
         benchmark::RegisterBenchmark(caseName(c, o).c_str(),
-                                     [c, &o, &cache](benchmark::State& st) { runCase(st, c, o, cache); })
+                                     [c, &o, &cache, &picks](benchmark::State& st) { runCase(st, c, o, cache, picks); })
             ->UseManualTime()
             ->Iterations(o.iterations)
             ->Unit(benchmark::kMillisecond);

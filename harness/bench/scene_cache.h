@@ -47,7 +47,14 @@ public:
         return *mDevice;
     }
 
-private:
+    // Frees the device scene (the prepared volume stays), e.g. before the
+    // auto calibration uploads its own (harness/auto_select.h).
+    void dropDevice() {
+        mDevice.reset();
+        mDeviceKey.clear();
+    }
+
+    // The host volume of `name`, loaded (and resampled) once.
     std::shared_ptr<const HostVolume> volume(const std::string& dir, const std::string& name, const std::string& file) {
         auto& v = mVolumes[name];
         if (v) return v;
@@ -67,6 +74,7 @@ private:
         return v = scaled;
     }
 
+private:
     std::map<std::string, std::shared_ptr<const HostVolume>> mVolumes;
     std::string mPreparedKey, mDeviceKey;
     std::unique_ptr<PreparedVolume> mPrepared;
