@@ -14,7 +14,8 @@ Kinds (detected from the content):
   render  `octbench render|run --stats` JSON: one row per renderer.
   sweep   `octbench sweep` JSON lines: one row per line.
 Every row carries the axes renderer, dataset, iso (a string, as %g prints
-it), levels, block, reg (as "reg0"), placement, size, plus "fps" (bench: the
+it), levels, block, reg (as "reg0"), placement, size (bench rows of renderer
+"auto" also chosen_renderer, with levels the chosen L), plus "fps" (bench: the
 repetition's mean FPS; sweep: fps_avg) where there is one, and "raw", the
 record as stored. context is the bench context, or the provenance block of
 the first render/sweep record.
@@ -30,9 +31,12 @@ def _g(x):
 
 def _from_label(label):
     kv = dict(item.split("=", 1) for item in label.split() if "=" in item)
-    return {"renderer": kv["renderer"], "dataset": kv["dataset"], "iso": kv["iso"], "levels": int(kv["levels"]),
+    axes = {"renderer": kv["renderer"], "dataset": kv["dataset"], "iso": kv["iso"], "levels": int(kv["levels"]),
             "threads": kv["threads"] + "thr", "block": kv["block"], "reg": "reg" + kv["reg"],
             "placement": kv["placement"], "size": kv["size"], "schedule": kv.get("schedule", "blocks")}
+    if "chosen_renderer" in kv:  # renderer=auto: what its calibration chose (levels: the chosen L)
+        axes["chosen_renderer"] = kv["chosen_renderer"]
+    return axes
 
 
 def _from_name(name):

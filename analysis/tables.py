@@ -11,7 +11,11 @@ prints markdown:
   1. per renderer: registers, local bytes, stack bytes, occupancy, median FPS
      per dataset (the thesis' 360-frame orbit) and the speed-up over dda;
   2. FPS against macro-cell size beside the thesis' Table 6.1;
-  3. the noise: the spread (max/min - 1) of the repetitions of each row.
+  3. the noise: the spread (max/min - 1) of the repetitions of each row;
+  4. where the runs have `auto` benchmarks (octbench-bench --renderers ...,auto):
+     per dataset, auto's FPS and choice beside the best fixed renderer and L
+     among its candidates measured in the same runs (skipped when none).
+Tables 1-3 leave the auto rows out.
 Only the standard library; nothing but the result files is read.
 """
 
@@ -66,6 +70,8 @@ def main():
         agreement(args.agreement)
     runs, ctx, all_renderers = load(args.results)
     runs = [r for r in runs if r["schedule"] == args.schedule]
+    auto_runs = [r for r in runs if r["renderer"] == "auto"]
+    runs = [r for r in runs if r["renderer"] != "auto"]
     if not runs:
         sys.exit("tables.py: no benchmark runs in " + ", ".join(args.results))
     rows = defaultdict(list)
@@ -137,6 +143,41 @@ def main():
                      and dict(k)["dataset"] + ":" + dict(k)["iso"] == d]
                 vals.append(f"{m[0]:.0f}" if m else "-")
             print(f"| {d.replace(':', ' iso ')} | " + " | ".join(vals) + " |")
+    if auto_runs:
+        auto_table(auto_runs, rows)
+
+
+def auto_table(auto_runs, rows):
+    """Auto's FPS and choice against the best fixed (renderer, L) among its
+    candidates (the auto_ms token of its label) at the same dataset, iso and
+    launch configuration."""
+    print("\n`auto` (calibrated per dataset, then measured like the rest) against the best fixed renderer and L "
+          "among its candidates, median FPS over the repetitions:\n")
+    print("| dataset | launch | auto: chosen | auto FPS | best fixed | best FPS | auto / best |")
+    print("|---|---|---|---|---|---|---|")
+    groups = defaultdict(list)
+    for r in auto_runs:
+        groups[tuple(r[a] for a in ("dataset", "iso", "block", "reg", "placement", "size", "schedule"))].append(r)
+    for (ds, iso, block, reg, placement, size, sched), reps in sorted(groups.items()):
+        kv = dict(i.split("=", 1) for i in reps[0]["raw"].get("label", "").split() if "=" in i)
+        cands = {(t.split(":")[0], int(t.split(":")[1])) for t in kv.get("auto_ms", "").split(",") if t.count(":") == 2}
+        auto_fps = statistics.median(r["fps"] for r in reps)
+        best = None
+        for k, v in rows.items():
+            d = dict(k)
+            if (d["dataset"], d["iso"], d["block"], d["reg"], d["placement"], d["size"], d["schedule"]) != \
+                    (ds, iso, block, reg, placement, size, sched) or (d["renderer"], d["levels"]) not in cands:
+                continue
+            f = statistics.median(x["fps"] for x in v)
+            if best is None or f > best[0]:
+                best = (f, d["renderer"], d["levels"])
+        chosen = f"{reps[0].get('chosen_renderer', '?')} L{reps[0]['levels']}"
+        launch = f"{block} {reg} {placement} {size}"
+        if best:
+            print(f"| {ds} iso {iso} | {launch} | {chosen} | {auto_fps:.0f} | {best[1]} L{best[2]} | {best[0]:.0f} "
+                  f"| {auto_fps / best[0]:.2f} |")
+        else:
+            print(f"| {ds} iso {iso} | {launch} | {chosen} | {auto_fps:.0f} | - | - | - |")
 
 
 def agreement(paths):
