@@ -1,5 +1,6 @@
-// octbench render VOLUME --iso V [--renderer NAME|all] ...: renders with one
-// or all renderers and compares each image with the reference's.
+// octbench render VOLUME --iso V [--renderer NAME|all|auto] ...: renders with one
+// or all renderers and compares each image with the reference's; auto
+// first picks the renderer and macro-cell size (harness/auto_select.h).
 #include "harness/commands/render.h"
 
 #include "harness/auto_select.h"
@@ -269,7 +270,7 @@ void addMarchOptions(CLI::App* c, RenderOptions& o) {
 
 Command addRenderCommand(CLI::App& app) {
     auto o = std::make_shared<RenderOptions>();
-    auto* c = app.add_subcommand("render", "Render a volume with one or all renderers");
+    auto* c = app.add_subcommand("render", "Render a volume with one or all renderers, or the one a calibration finds fastest (auto)");
     c->add_option("VOLUME", o->volume, "volume file or builtin:marschner-lobb[:N]")->required();
     c->add_option("--iso", o->iso, "isovalue, in the volume's units")->required();
     c->add_option("--renderer", o->renderer,
