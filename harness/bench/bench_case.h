@@ -1,0 +1,95 @@
+// octbench-bench's benchmark cases: its options (harness/bench/bench.cpp
+// parses them), one case per benchmark, and the case's name and label (the
+// axes as text, which analysis/ reads).
+#pragma once
+
+#include "core/render.h"
+#include "core/spec.h"
+#include "gpu/launch_config.h"
+#include "gpu/placement.h"
+#include "harness/auto_select.h"
+#include "harness/datasets.h"
+#include "harness/options.h"
+#include "variants/variants.h"
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace oct::bench {
+
+// One setting of the march renderer's knobs (RenderParams::march*).
+struct MarchSetting {
+    float step = RenderParams{}.marchStep;
+    int refine = RenderParams{}.marchRefine;
+    bool skipEmpty = RenderParams{}.marchSkipEmpty;
+};
+
+struct Options {
+    std::string data;  // empty: dataDirectory()'s default
+    int shard = 0, shards = 1;
+    std::vector<RendererKind> renderers{kAllRenderers.begin(), kAllRenderers.end()};
+    std::vector<std::string> datasets;  // file stems; empty = all
+    std::vector<int> levels{2, 3, 4};
+    std::vector<LaunchConfig> blocks{LaunchConfig{}};
+    std::vector<int> regs{0};
+    std::vector<Schedule> schedules{Schedule::Blocks};
+    std::vector<KernelRequest> kernels{KernelRequest::Auto};
+    std::vector<Placement> placements{Placement{}};
+    std::vector<MarchSetting> march{MarchSetting{}};
+    int width = 512, height = 512;
+    int frames = 360, warmup = 10, iterations = 1;
+    bool counters = true;
+    bool autoPick = false;  // `auto` in --renderers
+    int autoFrames = kDefaultAutoFrames;
+};
+
+struct Case {
+    RendererKind kind;
+    std::string name;  // the dataset as named on the command line (stem, or stem@N)
+    DatasetIso dataset;
+    int levels;
+    LaunchConfig launch;
+    Placement placement;
+    MarchSetting march;  // read by the march renderer only
+    bool autoPick = false;  // `auto`: kind and levels come from the calibration
+    KernelRequest kernel = KernelRequest::Auto;
+};
+
+
+inline bool isMarch(RendererKind k) { return std::string(rendererName(k)) == "march"; }
+
+inline std::string marchSuffix(const Case& c, const char* sep, const char* eq) {
+    if (!isMarch(c.kind)) return "";
+    char b[96];
+    std::snprintf(b, sizeof b, "%smarch_step%s%g%smarch_refine%s%d%smarch_skip_empty%s%d", sep, eq, double(c.march.step),
+                  sep, eq, c.march.refine, sep, eq, c.march.skipEmpty ? 1 : 0);
+    return b;
+}
+
+inline std::string caseName(const Case& c, const Options& o) {
+    char iso[32];
+    std::snprintf(iso, sizeof iso, "%g", double(c.dataset.iso));
+    return std::string("fps/") + (c.autoPick ? "auto" : rendererName(c.kind)) + "/" + c.name + "/L" +
+           (c.autoPick ? "auto" : std::to_string(c.levels)) +
+           "/iso" + iso + "/" + launchLabel(c.launch) + "/" + placementLabel(c.placement) + "/" +
+           std::to_string(o.width) + "x" + std::to_string(o.height) +
+           (isMarch(c.kind) ? "/" + marchSuffix(c, "-", "").substr(1) : "") +
+           (c.kernel == KernelRequest::Generic ? "/generic" : "");
+}
+
+// The axes as data: "renderer=dda dataset=aneurism iso=80 levels=3
+// threads=256 block=16x16 reg=0 placement=tex3d-tex2d size=512x512".
+inline std::string caseLabel(const Case& c, const Options& o) {
+    char iso[32];
+    std::snprintf(iso, sizeof iso, "%g", double(c.dataset.iso));
+    return std::string("renderer=") + rendererName(c.kind) + " dataset=" + c.name + " iso=" + iso +
+           " levels=" + std::to_string(c.levels) + " threads=" + std::to_string(c.launch.threads()) + " block=" +
+           std::to_string(c.launch.blockX) + "x" + std::to_string(c.launch.blockY) + " reg=" +
+           std::to_string(c.launch.maxRegisters) + " schedule=" + scheduleName(c.launch.schedule) +
+           " placement=" + placementLabel(c.placement) + " size=" +
+           std::to_string(o.width) + "x" + std::to_string(o.height) + marchSuffix(c, " ", "=") +
+           " kernel_request=" + kernelRequestName(c.kernel);
+}
+
+}  // namespace oct::bench
