@@ -6,7 +6,7 @@
 # Run on the GPU host from the repository root, carrying .device/ (CLI11 and a
 # copy of ../shared/data, see device_run.sh), with the stages to run:
 #   SHA=$(git rev-parse --short HEAD) bash scripts/device_sweeps.sh build test ncu t61 ...
-# Stages: build test ncu t61 scaled s2048 sanitize t63 t64 place stability.
+# Stages: build test spec ncu t61 scaled s2048 sanitize t63 t64 place stability.
 # The build lives in $B (default /tmp/b2, outside the carried tree, so a warm
 # machine keeps it between calls); "build" is a no-op when it is up to date.
 # Each stage tars its results to $OUT/sweeps.tar.gz (Nsight reports to
@@ -34,19 +34,22 @@ test)
   timeout 150 "$B/tests/gpu_render_test" > "$W/gpu_render_test.log" 2>&1
   echo "gpu_render_test rc=$? $(grep -E '^\[  (PASSED|FAILED)' "$W/gpu_render_test.log" | tr '\n' ' ')"; pack ;;
 ncu)
-  # One frame of engine (iso 80, 512^2, L3, angle 0) per renderer: the timed
-  # kernel profiled, and the same frame's per-ray counters from --stats.
-  for r in ${RENDERERS:-${ALL//,/ }}; do
+  # One frame of engine (iso 80, 512^2, L3, angle 0) per renderer and kernel
+  # (specialised and generic, core/spec.h): the timed kernel profiled, and
+  # the same frame's per-ray counters from --stats.
+  for r in ${RENDERERS:-${ALL//,/ }}; do for kern in auto generic; do
+    t=$r-$kern
     timeout 40 ncu --kernel-name-base demangled -k 'regex:bool.0>' -c 1 --section SpeedOfLight --section Occupancy \
       --section LaunchStats --section WarpStateStats --section SchedulerStats --section SourceCounters \
       --metrics sm__cycles_active.avg,sm__cycles_elapsed.avg,smsp__thread_inst_executed.sum,smsp__inst_executed.sum \
-      -o "$W/ncu-$r" -f "$O" render "$D/engine.nrrd" --iso 80 --renderer "$r" --device gpu --size 512x512 \
-      --stats "$W/ncu-$r-stats.json" > "$W/ncu-$r.log" 2>&1
-    echo "ncu $r rc=$?"
-    ncu -i "$W/ncu-$r.ncu-rep" --csv --page details > "$W/ncu-$r-details.csv" 2>/dev/null
-    ncu -i "$W/ncu-$r.ncu-rep" --csv --page raw > "$W/ncu-$r-raw.csv" 2>/dev/null
+      -o "$W/ncu-$t" -f "$O" render "$D/engine.nrrd" --iso 80 --renderer "$r" --device gpu --size 512x512 \
+      --kernel $kern --stats "$W/ncu-$t-stats.json" > "$W/ncu-$t.log" 2>&1
+    echo "ncu $t rc=$?"
+    ncu -i "$W/ncu-$t.ncu-rep" --csv --page details > "$W/ncu-$t-details.csv" 2>/dev/null
+    ncu -i "$W/ncu-$t.ncu-rep" --csv --page raw > "$W/ncu-$t-raw.csv" 2>/dev/null
     tar -czf "$OUT/ncu.tar.gz" -C "$W" $(cd "$W" && ls ncu-*.ncu-rep); pack
-  done ;;
+  done; done ;;
+spec) bench spec 330 --levels 3 --renderers $ALL,march,auto --kernels auto,generic ;;
 t61) bench t61 150 --datasets engine,cranium@512x512x174,engine@1004x525x439 --levels 2,3,4,5 ;;
 scaled) bench scaled 120 --datasets engine@512,engine@1024,aneurism@512,aneurism@1024 --renderers $K5 --levels 3 --schedules blocks,persistent ;;
 s2048) bench s2048 90 --datasets engine,aneurism --renderers $K5 --levels 3 --schedules blocks,persistent --size 2048x2048 --frames 90 ;;

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 
 using namespace oct;
@@ -132,4 +133,51 @@ TEST(GpuRender, FpsProtocolCountsEveryFrame) {
         hits += renderGpu(kReferenceRenderer, scene, s).hitPixels;
     }
     EXPECT_EQ(r.hitPixels, hits);
+}
+
+// Specialised kernels (core/spec.h) against the generic one on the GPU, every
+// renderer, both schedules, opaque and transparent, exact and linear: the
+// same source with the scene's run-time values as constants. nvcc contracts
+// a*b+c per kernel, so the two compilations may differ in the last bits of a
+// colour; the test asks for bit-identical hit/miss and reports (and bounds)
+// the colour differences.
+TEST(GpuRender, SpecialisedKernelsMatchGeneric) {
+    OCT_REQUIRE_GPU();
+    const std::string dir = dataDirectory();
+    if (!std::filesystem::exists(dir + "/bucky.nrrd")) GTEST_SKIP() << dir << " has no bucky.nrrd";
+    for (const char* file : {"bucky.nrrd", "headsq.nrrd"})  // uint8 and int16
+        for (const DatasetIso& d : sharedDatasets()) {
+            if (std::string(d.file) != file) continue;
+            auto v = std::make_shared<HostVolume>(loadVolume(dir + "/" + file));
+            auto pv = PreparedVolume::create(v, 3);
+            DeviceScene scene(*pv);
+            for (float alpha : {1.0f, 0.4f})
+                for (IsoTest test : {IsoTest::Exact, IsoTest::Linear})
+                    for (RendererKind k : kAllRenderers) {
+                        if (needsOracleHints(k) && alpha < 1.0f) continue;
+                        for (Schedule sc : {Schedule::Blocks, Schedule::Persistent}) {
+                            LaunchConfig l{16, 8, 0};
+                            l.schedule = sc;
+                            FrameSettings s = frame(d.iso, 20.0f);
+                            s.render.alpha = alpha;
+                            s.render.isoTest = test;
+                            s.kernel = KernelRequest::Generic;
+                            const GpuFrame g = renderGpu(k, scene, s, l, false);
+                            s.kernel = KernelRequest::Auto;
+                            const GpuFrame a = renderGpu(k, scene, s, l, false);
+                            const std::string tag = std::string(file) + " " + rendererName(k) + " " +
+                                                    a.Frame::kernel.name + " " + scheduleName(sc);
+                            EXPECT_EQ(a.Frame::kernel.specialised, !(alpha < 1.0f && test == IsoTest::Linear)) << tag;
+                            const ImageDiff diff = compareImages(g, a);
+                            EXPECT_EQ(diff.hitMismatches, 0u) << tag;
+                            EXPECT_TRUE(diff.passes()) << tag << ": max colour difference " << diff.maxColourDiff;
+                            std::size_t differ = 0;
+                            for (std::size_t i = 0; i < a.rgba.size(); i += 4)
+                                differ += std::memcmp(&a.rgba[i], &g.rgba[i], 4 * sizeof(float)) != 0 ? 1 : 0;
+                            if (differ)
+                                std::printf("%s: %zu pixels differ in some bit, max colour difference %.3g\n",
+                                            tag.c_str(), differ, diff.maxColourDiff);
+                        }
+                    }
+        }
 }
