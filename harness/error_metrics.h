@@ -42,9 +42,24 @@ struct ErrorMetrics {
 // The check of ground truth against the independent brute-force caster
 // (truth/ground_truth.h) on a lattice of about `wanted` pixels of `truth`
 // (rendered with recordHits at settings `s` from volume `hv`).
+//
+// Conditioning, the criterion of tests/ground_truth_test.cpp: a pixel whose
+// hit/miss differs, or whose hit points differ by more than `tolerance`
+// cells (1e-9 for a double truth, 2e-3 for float), is re-cast by the caster
+// with the ray origin moved by +-`eps` cells along each axis (1e-9 double,
+// 1e-4 float: the rounding of the renderer's positions). It is
+// ill-conditioned when that flips the caster's hit/miss, or moves its hit by
+// at least (difference - tolerance): the true answer itself is not defined
+// to better than the difference there (tangent rays, near-plateau cells).
+// Both kinds are counted and their largest differences reported apart;
+// none is dropped.
 struct TruthCheck {
     int pixels = 0, hitMissDiffer = 0, bothHit = 0;
-    double maxDepthDiff = 0;  // cells
+    double maxDepthDiff = 0;  // cells, over every pixel both hit
+    double tolerance = 0, eps = 0;  // cells: the conditioning criterion above
+    int hitMissIllConditioned = 0;  // of hitMissDiffer
+    int depthOverTolerance = 0, depthIllConditioned = 0;  // pixels both hit
+    double maxDepthDiffWellConditioned = 0, maxDepthDiffIllConditioned = 0;  // cells
     double seconds = 0;
 };
 TruthCheck checkTruth(const HostVolume& hv, const Frame& truth, const FrameSettings& s, int wanted);

@@ -11,12 +11,17 @@
 // its hit/miss or moves its hit by more than the stated tolerance
 // (eps = 1e-4 cell for float rays, whose positions carry ~6e-5 cell of
 // rounding at the default eye distance; 1e-9 cell for double).
+#include "harness/cpu_render.h"
+#include "harness/error_metrics.h"
 #include "tests/truth_scene.h"
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <memory>
 #include <random>
 
 using namespace truth;
@@ -513,4 +518,81 @@ TEST(GroundTruth, SegmentSliverClassSharedVolumes) {
         });
     }
     if (ran == 0) GTEST_SKIP() << "tooth.nrrd / headsq.nrrd not found under '" << sharedDataDir() << "' (set OCTBENCH_DATA)";
+}
+
+// ---------------------------------------------------------------------------
+// `octbench error`'s truth check (harness/error_metrics.h, checkTruth): the
+// caster must place voxels with the renderers' float spacing. On headsq (3.2)
+// and cranium (0.957031), spacings a float cannot hold, a Release build once
+// handed it the double spacing instead (a GCC 12.2 SLP-vectorizer folding of
+// double(float(x)) into x; see rendererSpacing()), and the check reported
+// 1-2e-5 cell depth differences that no renderer had. The double reference
+// against the caster must agree to 1e-9 cell on every checked pixel here.
+namespace {
+
+HostVolume smoothHostVolume(double sx, double sy, double sz) {
+    HostVolume h;
+    h.dims[0] = 37, h.dims[1] = 31, h.dims[2] = 23;
+    h.type = VoxelType::I16;
+    h.spacing[0] = sx, h.spacing[1] = sy, h.spacing[2] = sz;
+    h.data.resize(h.byteSize());
+    std::vector<int16_t> v(h.voxelCount());
+    std::mt19937 rng(5);
+    for (int z = 0; z < 23; ++z)
+        for (int y = 0; y < 31; ++y)
+            for (int x = 0; x < 37; ++x) {
+                double r = std::sqrt(double((x - 18) * (x - 18) + (y - 13) * (y - 13) + (z - 11) * (z - 11)));
+                v[(std::size_t(z) * 31 + y) * 37 + x] = int16_t(2000 - 120 * r + int(rng() % 60));
+            }
+    std::memcpy(h.data.data(), v.data(), h.byteSize());
+    h.source = "smooth-int16";
+    return h;
+}
+
+TruthCheck truthCheckOf(const HostVolume& hv, float iso, float angle, Precision precision) {
+    auto v = std::make_shared<HostVolume>(hv);
+    auto pv = PreparedVolume::create(v, 3);
+    FrameSettings s;
+    s.width = s.height = 64;
+    s.render.iso = iso;
+    s.camera.angleDeg = angle;
+    s.precision = precision;
+    s.recordHits = true;
+    s.threads = 1;
+    Frame f = pv->renderCpu(kReferenceRenderer, s);
+    return checkTruth(hv, f, s, 64 * 64);
+}
+
+}  // namespace
+
+TEST(GroundTruth, TruthCheckUsesTheRenderersFloatSpacing) {
+    for (const auto& sp : {std::array<double, 3>{3.2, 3.2, 1.5}, std::array<double, 3>{0.957031, 0.957031, 1.5},
+                           std::array<double, 3>{0.1, 0.3, 0.7}})
+        for (float angle : {30.0f, 120.0f}) {
+            HostVolume hv = smoothHostVolume(sp[0], sp[1], sp[2]);
+            TruthCheck c = truthCheckOf(hv, 600.0f, angle, Precision::Double);
+            std::printf("spacing %g %g %g angle %g: %d px, %d both hit, %d hit/miss differ, max depth %.3g cells\n",
+                        sp[0], sp[1], sp[2], angle, c.pixels, c.bothHit, c.hitMissDiffer, c.maxDepthDiff);
+            EXPECT_EQ(c.pixels, 64 * 64);
+            EXPECT_GT(c.bothHit, 200);
+            EXPECT_EQ(c.hitMissDiffer, 0);
+            EXPECT_LE(c.maxDepthDiff, 1e-9) << "spacing " << sp[0] << " " << sp[1] << " " << sp[2];
+            EXPECT_EQ(c.depthOverTolerance, 0);
+            EXPECT_EQ(c.tolerance, 1e-9);
+        }
+}
+
+// The conditioning classification: a float truth is checked at the float
+// criterion (2e-3 cell, eps 1e-4), and every pixel over the tolerance is
+// either ill-conditioned or counted in the well-conditioned maximum.
+TEST(GroundTruth, TruthCheckConditioningFloat) {
+    HostVolume hv = smoothHostVolume(1.0, 0.7, 1.9);
+    TruthCheck c = truthCheckOf(hv, 600.0f, 40.0f, Precision::Float);
+    EXPECT_EQ(c.tolerance, 2e-3);
+    EXPECT_EQ(c.eps, 1e-4);
+    EXPECT_GT(c.bothHit, 200);
+    EXPECT_LE(c.depthIllConditioned, c.depthOverTolerance);
+    EXPECT_LE(c.maxDepthDiffWellConditioned, c.maxDepthDiff);
+    EXPECT_LE(c.maxDepthDiffWellConditioned, 2e-3) << "a well-conditioned float pixel off by more than 2e-3 cell";
+    EXPECT_EQ(c.hitMissDiffer - c.hitMissIllConditioned, 0);
 }

@@ -254,16 +254,26 @@ int runError(const ErrorOptions& o) {
             truth[t] = pv->renderCpu(kReferenceRenderer, ts);
             const TruthCheck tc = checkTruth(*v, truth[t], ts, o.checkPixels);
             std::fprintf(stderr,
-                         "  angle %g %s truth: %.0f ms; vs brute-force caster on %d pixels: %d hit/miss differ, max "
-                         "depth difference %.3g cells (%.1f s)\n",
+                         "  angle %g %s truth: %.0f ms; vs brute-force caster on %d pixels: %d hit/miss differ (%d "
+                         "ill-conditioned), max depth difference %.3g cells (well-conditioned %.3g; %d over %.0e, "
+                         "%d of them ill-conditioned, max %.3g) (%.1f s)\n",
                          double(angle), t ? "transparent" : "opaque", truth[t].milliseconds, tc.pixels,
-                         tc.hitMissDiffer, tc.maxDepthDiff, tc.seconds);
+                         tc.hitMissDiffer, tc.hitMissIllConditioned, tc.maxDepthDiff, tc.maxDepthDiffWellConditioned,
+                         tc.depthOverTolerance, tc.tolerance, tc.depthIllConditioned, tc.maxDepthDiffIllConditioned,
+                         tc.seconds);
             checks.push_back({{"angle", angle},
                               {"truth", t ? "transparent" : "opaque"},
                               {"pixels_checked", tc.pixels},
                               {"hitmiss_differ", tc.hitMissDiffer},
+                              {"hitmiss_ill_conditioned", tc.hitMissIllConditioned},
                               {"both_hit", tc.bothHit},
                               {"max_depth_difference_cells", tc.maxDepthDiff},
+                              {"depth_tolerance_cells", tc.tolerance},
+                              {"conditioning_eps_cells", tc.eps},
+                              {"depth_over_tolerance", tc.depthOverTolerance},
+                              {"depth_ill_conditioned", tc.depthIllConditioned},
+                              {"max_depth_difference_well_conditioned_cells", tc.maxDepthDiffWellConditioned},
+                              {"max_depth_difference_ill_conditioned_cells", tc.maxDepthDiffIllConditioned},
                               {"truth_ms", truth[t].milliseconds}});
         }
         for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -315,6 +325,11 @@ int runError(const ErrorOptions& o) {
     j["ground_truth"] = "reference, double precision (roots to 1e-12 in the cell parameter); transparent rows: alpha " +
                         fmt(kErtTruthAlpha) + " without early termination";
     j["truth_checks"] = checks;
+    j["truth_check_conditioning"] =
+        "a checked pixel whose hit/miss differs, or whose hit points differ by more than depth_tolerance_cells, is "
+        "re-cast by the brute-force caster with the ray origin moved by +-conditioning_eps_cells along each axis; it "
+        "is ill-conditioned when that flips the caster's hit/miss or moves its hit by at least the difference minus "
+        "the tolerance (harness/error_metrics.h). Ill-conditioned pixels are counted and reported apart, not dropped";
     j["rows"] = jrows;
     j["provenance"] = provenanceJson();
     writeJson(stem + ".json", j);
