@@ -150,6 +150,45 @@ void labelVolumesAndCheckerboards(CaseBuilder& b) {
     }
 }
 
+// Rays aimed at one plateau: a block of voxels of label 2 (x 3..7, y 3..7,
+// z 3..6) in label 0, so the cells inside the block have f = iso over the
+// whole cell at iso 2. What a hit on a plateau is (the caster's and
+// core/isosurface.h's rule, ../shared/NOTES.md's closed intervals): the first
+// point t >= 0 where f - iso is zero or changes sign, here the point where
+// the ray enters the closed plateau region -- through a face, along a face
+// or edge lying in the ray (f = iso on the whole segment), or at a corner
+// alone (f - iso < 0 before it, a touch without a sign change). The same
+// rays at iso 1 cross half-way into the block's rim cells; at 1.999 just
+// before the plateau; at 2.001 and 2.5 they miss, at 0 they hit at the box
+// entry (f = 0 over all the label-0 cells).
+void plateauRays(CaseBuilder& b) {
+    VolumePtr vol = b.add(makeVolume<uint8_t>({12, 11, 10}, [](int x, int y, int z) {
+        return x >= 3 && x <= 7 && y >= 3 && y <= 7 && z >= 3 && z <= 6 ? 2 : 0;
+    }));
+    struct R {
+        double o[3];
+        Vec3<float> d;
+        const char* what;
+    };
+    const R rays[] = {
+        {{-1, 5, 4.5}, {1, 0, 0}, "axis into a face centre"},
+        {{12, 5.5, 4.5}, {-1, 0, 0}, "-axis into the far face"},
+        {{5, 5, -1}, {0, 0, 1}, "axis through voxel lattice points"},
+        {{-1, 3, 4.5}, {1, 0, 0}, "in the plateau's face plane y=3"},
+        {{-1, 3, 3}, {1, 0, 0}, "along the plateau's edge y=z=3"},
+        {{-0.5, -0.5, -0.5}, {1, 1, 1}, "diagonal to the plateau corner (3,3,3)"},
+        {{-1, 0.5, 1.5}, {1, 0.9f, 0.6f}, "oblique into a face"},
+        {{-1, 7.5, 4.5}, {1, -0.3f, 0}, "oblique from beside the block into its side"},
+        {{-1, 8, 4.5}, {1, -1e-3f, 0}, "nearly parallel above the y=7 face"},
+        {{5, 12, 4.5}, {0, -1, -0.0f}, "-y axis with -0.0 z"},
+    };
+    for (float iso : {2.0f, 1.0f, 1.999f, 2.001f, 2.5f, 0.0f})
+        for (const R& r : rays) b.ray(vol, iso, world(vol, r.o[0], r.o[1], r.o[2]), r.d, std::string(r.what) + " iso " + num(iso));
+    for (float iso : {2.0f, 1.999f})
+        for (float angle : {0.0f, 45.0f, 200.0f})
+            b.image(vol, iso, CameraParams{angle, 45.0f, 0.0f, 30.0f}, 16, 16, "plateau block iso " + num(iso));
+}
+
 // 16-bit data at its limits: uint16 0 / 65535 and int16 -32768 / 32767, with
 // isovalues at, next to and between the extremes.
 void sixteenBitLimits(CaseBuilder& b) {
@@ -242,6 +281,10 @@ void appendVolumeCases(std::vector<Case>& out) {
     out.push_back({"label-volumes-and-checkerboards",
                    "integer labels with iso = a label (whole-cell plateaus); checkerboards (saddles, isolated voxels)",
                    def, 100, nullptr, labelVolumesAndCheckerboards});
+    out.push_back({"plateau-rays",
+                   "rays into, along and at the corner of a label block whose cells are plateaus at iso 2 (hit = "
+                   "first point where f - iso is zero or changes sign: the plateau's entry); iso 1, 1.999, 2.001, 0",
+                   def, 60, nullptr, plateauRays});
     out.push_back({"sixteen-bit-limits", "uint16 0/65535 and int16 -32768/32767 data, iso at and next to the extremes",
                    def, 100, nullptr, sixteenBitLimits});
     out.push_back({"float-large-and-denormal", "float data of +-1e30 and of denormals (1e-40)", def, 50, nullptr,
