@@ -98,12 +98,65 @@ struct MinMax {
 
 template <typename V>
 struct OctreeView {
+    using Voxel = V;
     OctreeLayout layout;
     const MinMax<V>* nodes = nullptr;  // linear index order
 
     OCT_HOSTDEV MinMax<V> node(int level, Int3 c) const { return nodes[layout.linearIndex(level, c)]; }
     // The one place a traversal reads the tree (thesis 5.4.2, "Searching for
     // non-empty child").
+    OCT_HOSTDEV bool mayContain(int level, Int3 c, float iso) const {
+        MinMax<V> n = node(level, c);
+        return float(n.lo) <= iso && iso <= float(n.hi);
+    }
+};
+
+// The top levels of the tree pre-cached (thesis 5.4.1, table 6.5: depth 3,
+// 1 + 8 + 64 = 73 nodes): on the GPU in shared memory, filled by each block
+// before its rays start (gpu/kernels.cuh); the deeper levels are read from
+// the tree as always. The cached values are the tree's own, so every
+// decision, and the image, is unchanged.
+constexpr int kCachedTopLevels = 3;
+constexpr int kCachedTopNodes = 73;
+
+// Nodes in the cache: the top min(kCachedTopLevels, depth) levels.
+OCT_HOSTDEV inline int cachedTopNodeCount(const OctreeLayout& l) {
+    return int(OctreeLayout::levelOffset(l.depth < kCachedTopLevels ? l.depth : kCachedTopLevels));
+}
+
+// Level and coordinates of node i (linear index order) of the top levels.
+OCT_HOSTDEV inline void cachedTopNode(int i, int& level, Int3& c) {
+    level = i < 1 ? 0 : i < 9 ? 1 : 2;
+    const int j = i - int(OctreeLayout::levelOffset(level)), s = 1 << level;
+    c = {j % s, (j / s) % s, j / (s * s)};
+}
+
+// Fills top[0 .. cachedTopNodeCount) from `tree`, threads `first`, first +
+// stride, ... (a block's threads on the GPU; 0 and 1 on the CPU).
+template <typename Tree, typename V>
+OCT_HOSTDEV void fillCachedTop(const Tree& tree, MinMax<V>* top, int first, int stride) {
+    const int n = cachedTopNodeCount(tree.layout);
+    for (int i = first; i < n; i += stride) {
+        int level;
+        Int3 c;
+        cachedTopNode(i, level, c);
+        top[i] = tree.node(level, c);
+    }
+}
+
+// A tree accessor whose top levels come from `top` (fillCachedTop) and the
+// rest from `tree`: the same members as OctreeView, so Scene and every
+// traversal take it unchanged.
+template <typename Tree, typename V>
+struct TopCachedTree {
+    using Voxel = V;
+    OctreeLayout layout;
+    Tree tree;
+    const MinMax<V>* top = nullptr;
+
+    OCT_HOSTDEV MinMax<V> node(int level, Int3 c) const {
+        return level < kCachedTopLevels ? top[layout.linearIndex(level, c)] : tree.node(level, c);
+    }
     OCT_HOSTDEV bool mayContain(int level, Int3 c, float iso) const {
         MinMax<V> n = node(level, c);
         return float(n.lo) <= iso && iso <= float(n.hi);

@@ -40,7 +40,9 @@ struct NoCount {
     OCT_HOSTDEV operator uint32_t() const { return 0; }
 };
 
-template <Compositing C, IsoChoice I, int MaxDepth, bool Count>
+// TopCache: the top tree levels pre-cached (core/octree.h TopCachedTree;
+// thesis 5.4.1, table 6.5).
+template <Compositing C, IsoChoice I, int MaxDepth, bool Count, bool TopCache = false>
 struct KernelSpec {
     static_assert(MaxDepth >= 1 && MaxDepth <= kMaxTreeDepth, "stacks are sized for at most kMaxTreeDepth levels");
     static constexpr Compositing kCompositing = C;
@@ -48,8 +50,9 @@ struct KernelSpec {
     // Stacks hold MaxDepth - 1 levels; the scene's tree may be no deeper.
     static constexpr int kMaxDepth = MaxDepth;
     static constexpr bool kCount = Count;
+    static constexpr bool kTopCache = TopCache;
     static constexpr bool kGeneric = C == Compositing::Runtime && I == IsoChoice::Runtime &&
-                                     MaxDepth == kMaxTreeDepth && Count;
+                                     MaxDepth == kMaxTreeDepth && Count && !TopCache;
 
     // Opaque (first crossing ends the ray) for an opacity `alpha` per crossing.
     OCT_HOSTDEV static constexpr bool opaque(float alpha) {
@@ -72,14 +75,16 @@ struct SpecKey {
     IsoChoice isoTest = IsoChoice::Runtime;
     int maxDepth = kMaxTreeDepth;
     bool count = true;
+    bool topCache = false;
     bool operator==(const SpecKey& o) const {
-        return compositing == o.compositing && isoTest == o.isoTest && maxDepth == o.maxDepth && count == o.count;
+        return compositing == o.compositing && isoTest == o.isoTest && maxDepth == o.maxDepth && count == o.count &&
+               topCache == o.topCache;
     }
 };
 
 template <typename Spec>
 constexpr SpecKey specKey() {
-    return {Spec::kCompositing, Spec::kIsoTest, Spec::kMaxDepth, Spec::kCount};
+    return {Spec::kCompositing, Spec::kIsoTest, Spec::kMaxDepth, Spec::kCount, Spec::kTopCache};
 }
 
 template <typename... Ts>
@@ -88,15 +93,18 @@ struct SpecList {};
 // The curated set: opaque with either test and transparent with the exact
 // one, stacks for trees of at most 7 levels (every shipped volume at L >= 3;
 // 256 cells on a side with 4-cell macro cells) or 9 (up to 1024 at L = 3).
-// Count is false for the GPU's timed kernels and true on the CPU, whose
-// frames report the counters.
+// The thesis' configuration (opaque, exact) also with the top tree levels
+// pre-cached (table 6.5). Count is false for the GPU's timed kernels and
+// true on the CPU, whose frames report the counters.
 template <bool Count>
 using CuratedSpecs = SpecList<KernelSpec<Compositing::Opaque, IsoChoice::Exact, 7, Count>,
                               KernelSpec<Compositing::Opaque, IsoChoice::Linear, 7, Count>,
                               KernelSpec<Compositing::Transparent, IsoChoice::Exact, 7, Count>,
                               KernelSpec<Compositing::Opaque, IsoChoice::Exact, 9, Count>,
                               KernelSpec<Compositing::Opaque, IsoChoice::Linear, 9, Count>,
-                              KernelSpec<Compositing::Transparent, IsoChoice::Exact, 9, Count>>;
+                              KernelSpec<Compositing::Transparent, IsoChoice::Exact, 9, Count>,
+                              KernelSpec<Compositing::Opaque, IsoChoice::Exact, 7, Count, true>,
+                              KernelSpec<Compositing::Opaque, IsoChoice::Exact, 9, Count, true>>;
 constexpr int kSpecDepths[] = {7, 9};
 // Voxel types with specialised kernels: those of the shipped volumes. The
 // trait and the run-time test must name the same types.
@@ -143,6 +151,7 @@ inline std::string specName(const SpecKey& k) {
                                                                 : "any-compositing";
     n += k.isoTest == IsoChoice::Exact ? "-exact" : k.isoTest == IsoChoice::Linear ? "-linear" : "-any-test";
     n += "-d" + std::to_string(k.maxDepth);
+    if (k.topCache) n += "-topcache";
     if (!k.count) n += "-nocount";
     return n;
 }
@@ -157,6 +166,7 @@ struct SpecScene {
     IsoTest isoTest = IsoTest::Exact;
     bool count = true;   // whether the kernel must count
     std::string extraReason;
+    bool topCache = false;  // the top tree levels pre-cached (--tree-cache shared)
 };
 
 inline KernelChoice chooseKernel(const SpecScene& s, KernelRequest request) {
@@ -176,8 +186,8 @@ inline KernelChoice chooseKernel(const SpecScene& s, KernelRequest request) {
     if (depth == 0) return generic("no specialised kernels for trees of " + std::to_string(s.depth) + " levels");
     const bool opaque = s.alpha >= 1.0f;
     SpecKey k{opaque ? Compositing::Opaque : Compositing::Transparent,
-              s.isoTest == IsoTest::Exact ? IsoChoice::Exact : IsoChoice::Linear, depth, s.count};
-    if (!withCuratedSpec<true>({k.compositing, k.isoTest, k.maxDepth, true}, [](auto) {}))
+              s.isoTest == IsoTest::Exact ? IsoChoice::Exact : IsoChoice::Linear, depth, s.count, s.topCache};
+    if (!withCuratedSpec<true>({k.compositing, k.isoTest, k.maxDepth, true, k.topCache}, [](auto) {}))
         return generic("no specialised kernel for " + specName(k));
     c.key = k;
     c.specialised = true;
@@ -188,6 +198,7 @@ inline KernelChoice chooseKernel(const SpecScene& s, KernelRequest request) {
         c.leftOut.push_back("stacks for trees of " + std::to_string(depth + 1) + ".." + std::to_string(kMaxTreeDepth) +
                             " levels");
     if (!k.count) c.leftOut.push_back("per-ray counters");
+    if (!k.topCache) c.leftOut.push_back("the shared-memory tree pre-cache");
     c.reason = "the curated set has a kernel for this scene";
     return c;
 }

@@ -63,6 +63,7 @@ static_assert(sizeof(uchar2) == sizeof(MinMax<uint8_t>) && sizeof(short2) == siz
 // normalised, so mayContain compares exactly what OctreeView compares.
 template <typename V>
 struct TexOctreeView {
+    using Voxel = V;
     OctreeLayout layout;
     cudaTextureObject_t tex = 0;
 

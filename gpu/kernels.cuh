@@ -63,11 +63,32 @@ __device__ inline void accumulateCounters(const RayCounters& n, bool hit, unsign
         }
 }
 
+// Calls f(scene) with the scene a block's rays see: for a spec with the top
+// tree levels pre-cached (core/spec.h, thesis 5.4.1), a copy whose tree
+// reads them from shared memory, filled by the whole block first (every
+// thread reaches the barrier: none has returned yet); otherwise the scene.
+template <typename SceneT, typename F>
+__device__ __forceinline__ void withBlockScene(const SceneT& scene, F&& f) {
+    if constexpr (SceneT::Spec::kTopCache) {
+        using Tree = decltype(scene.octree);
+        using V = typename Tree::Voxel;
+        __shared__ MinMax<V> top[kCachedTopNodes];
+        fillCachedTop(scene.octree, top, int(threadIdx.y * blockDim.x + threadIdx.x), int(blockDim.x * blockDim.y));
+        __syncthreads();
+        const Scene<decltype(scene.volume), TopCachedTree<Tree, V>, typename SceneT::Spec> cached{
+            scene.volume, {scene.octree.layout, scene.octree, top}, scene.camera, scene.params};
+        f(cached);
+    } else {
+        f(scene);
+    }
+}
+
 // One thread per pixel, pixel (x, y) from the block's position and the
 // run-time block shape; threads past the image edge only join the counting.
 template <typename Traversal, typename SceneT, bool Count>
-__device__ __forceinline__ void renderThread(const SceneT& scene, float4* __restrict__ out,
+__device__ __forceinline__ void renderThread(const SceneT& blockScene, float4* __restrict__ out,
                                              unsigned long long* __restrict__ counters) {
+  withBlockScene(blockScene, [&](const auto& scene) {
     const int x = int(blockIdx.x * blockDim.x + threadIdx.x);
     const int y = int(blockIdx.y * blockDim.y + threadIdx.y);
     const int w = scene.camera.width;
@@ -79,6 +100,7 @@ __device__ __forceinline__ void renderThread(const SceneT& scene, float4* __rest
         if constexpr (Count) n = r.counters, hit = r.hit;
     }
     if constexpr (Count) accumulateCounters(n, hit, counters);
+  });
 }
 
 // The uncapped kernels (timed, and counting): no register attribute at all,
@@ -110,7 +132,8 @@ constexpr int kTileW = 8, kTileH = 4;
 static_assert(kTileW * kTileH == 32, "a tile is one warp");
 
 template <typename Traversal, typename SceneT>
-__global__ void renderKernelPersistent(const SceneT scene, float4* __restrict__ out, unsigned* __restrict__ work) {
+__global__ void renderKernelPersistent(const SceneT blockScene, float4* __restrict__ out, unsigned* __restrict__ work) {
+  withBlockScene(blockScene, [&](const auto& scene) {
     const int w = scene.camera.width, h = scene.camera.height;
     const unsigned tilesX = unsigned(w + kTileW - 1) / unsigned(kTileW);
     const unsigned tiles = tilesX * (unsigned(h + kTileH - 1) / unsigned(kTileH));
@@ -133,6 +156,7 @@ __global__ void renderKernelPersistent(const SceneT scene, float4* __restrict__ 
         __threadfence();
         if (atomicAdd(&work[1], 1u) == warps - 1u) work[0] = 0u, work[1] = 0u;
     }
+  });
 }
 
 template <typename Traversal, typename SceneT, int Cap>

@@ -18,15 +18,20 @@ struct LaunchConfig {
     int blockX = 16, blockY = 16;
     int maxRegisters = 0;  // one of kRegisterCaps (gpu/register_caps.h)
     Schedule schedule = Schedule::Blocks;
+    // The top tree levels pre-cached in shared memory per block (thesis
+    // 5.4.1, table 6.5): the specialised opaque exact kernels (core/spec.h).
+    bool treeCache = false;
     int threads() const { return blockX * blockY; }
 };
 
 inline const char* scheduleName(Schedule s) { return s == Schedule::Persistent ? "persistent" : "blocks"; }
 
-// "256thr/16x16/reg0", with "/persistent" appended on that schedule
+// "256thr/16x16/reg0", with "/persistent" appended on that schedule and
+// "/treecache" with the shared-memory tree pre-cache
 inline std::string launchLabel(const LaunchConfig& c) {
     return std::to_string(c.threads()) + "thr/" + std::to_string(c.blockX) + "x" + std::to_string(c.blockY) + "/reg" +
-           std::to_string(c.maxRegisters) + (c.schedule == Schedule::Persistent ? "/persistent" : "");
+           std::to_string(c.maxRegisters) + (c.schedule == Schedule::Persistent ? "/persistent" : "") +
+           (c.treeCache ? "/treecache" : "");
 }
 
 }  // namespace oct

@@ -78,7 +78,7 @@ private:
     // voxel types kSpecVoxel names.
     template <typename T>
     Frame render(RendererKind kind, const FrameSettings& s) const {
-        SpecScene facts{mVolume->type, mTree.layout().depth, s.render.alpha, s.render.isoTest, true, ""};
+        SpecScene facts{mVolume->type, mTree.layout().depth, s.render.alpha, s.render.isoTest, true, "", s.treeCache};
         if (!std::is_same_v<T, float>) facts.extraReason = "double precision runs the generic kernel";
         KernelChoice choice = chooseKernel(facts, s.kernel);
         Frame f;
@@ -93,7 +93,16 @@ private:
 
     template <typename T, typename Spec>
     Frame renderWith(RendererKind kind, const FrameSettings& s) const {
-        auto scene = makeScene<Spec>(mView, mTree.view(), s.camera, s.width, s.height, s.render);
+        std::array<MinMax<V>, kCachedTopNodes> top{};  // the GPU's shared-memory copy (core/octree.h)
+        auto tree = [&] {
+            if constexpr (Spec::kTopCache) {
+                fillCachedTop(mTree.view(), top.data(), 0, 1);
+                return TopCachedTree<OctreeView<V>, V>{mTree.layout(), mTree.view(), top.data()};
+            } else {
+                return mTree.view();
+            }
+        }();
+        auto scene = makeScene<Spec>(mView, tree, s.camera, s.width, s.height, s.render);
         std::vector<uint32_t> hints;  // the oracle's per-pixel first-hit macro cells: an untimed pre-pass
         if (needsOracleHints(kind)) {
             hints = oracleHints<T>(makeScene(mView, mTree.view(), s.camera, s.width, s.height, s.render), s);

@@ -28,6 +28,10 @@ struct FrameSettings {
     // The specialised kernel for the scene when the curated set has one, or
     // always the generic one (`--kernel`, core/spec.h).
     KernelRequest kernel = KernelRequest::Auto;
+    // The top tree levels read from a pre-filled copy (on the GPU: shared
+    // memory, thesis 5.4.1; LaunchConfig::treeCache there): specialised
+    // opaque exact kernels only.
+    bool treeCache = false;
 };
 
 // Counter totals over a frame (core/render.h's OCT_RAY_COUNTERS, in that

@@ -118,6 +118,12 @@ void addGpuOptions(CLI::App* c, GpuOptions& g) {
                   "take 8x4-pixel tiles from a counter until none is left; uncapped kernels only)")
         ->check(CLI::IsMember({"blocks", "persistent"}))
         ->capture_default_str();
+    c->add_option("--tree-cache", g.treeCache,
+                  "none, or shared: each block first copies the top 3 tree levels (73 nodes) into shared memory "
+                  "and reads them there (thesis 5.4.1, table 6.5); specialised opaque exact kernels only "
+                  "(on the CPU: a copy in host memory, same image)")
+        ->check(CLI::IsMember({"none", "shared"}))
+        ->capture_default_str();
 }
 
 void addKernelOption(CLI::App* c, std::string& k) {
@@ -147,6 +153,7 @@ LaunchConfig parseLaunchOption(const std::string& flag, const GpuOptions& g) {
     if (!parseBlockShape(g.block, l)) throw CLI::ValidationError(flag, "expected WxH, got '" + g.block + "'");
     l.maxRegisters = g.regCap;
     l.schedule = g.schedule == "persistent" ? Schedule::Persistent : Schedule::Blocks;
+    l.treeCache = g.treeCache == "shared";
     if (l.schedule == Schedule::Persistent && (l.maxRegisters != 0 || l.threads() % 32 != 0))
         throw CLI::ValidationError("--schedule", "persistent needs --reg-cap 0 and whole warps per block");
     return l;

@@ -51,6 +51,7 @@ struct GpuOptions {
     int regCap = 0;
     std::string placement = "tex3d-tex2d";
     std::string schedule = "blocks";
+    std::string treeCache = "none";  // none | shared (thesis 5.4.1, table 6.5)
 };
 void addGpuOptions(CLI::App* c, GpuOptions& g);
 Placement parsePlacementOption(const std::string& flag, const std::string& s);

@@ -6,7 +6,7 @@
 # Run on the GPU host from the repository root, carrying .device/ (CLI11 and a
 # copy of ../shared/data, see device_run.sh), with the stages to run:
 #   SHA=$(git rev-parse --short HEAD) bash scripts/device_sweeps.sh build test ncu t61 ...
-# Stages: build test spec ncu t61 scaled s2048 sanitize t63 t64 place stability.
+# Stages: build test spec ncu t61 t65 scaled s2048 sanitize t63 t64 place stability.
 # The build lives in $B (default /tmp/b2, outside the carried tree, so a warm
 # machine keeps it between calls); "build" is a no-op when it is up to date.
 # Each stage tars its results to $OUT/sweeps.tar.gz (Nsight reports to
@@ -59,6 +59,7 @@ sanitize)
     timeout 40 compute-sanitizer --tool $tool --error-exitcode 9 "$O" render "$D/bucky.nrrd" --iso 128 \
       --renderer all --device gpu --size 64x64 --schedule $sc > "$W/sanitize-$tool-$sc.log" 2>&1
     echo "$tool $sc rc=$? $(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$W/sanitize-$tool-$sc.log" | tail -1)"; done; done; pack ;;
+t65) bench t65 120 --datasets engine,cranium@512x512x174,engine@1004x525x439 --renderers $K4 --levels 3 --tree-caches none,shared ;;
 t63) bench t63 40 --datasets engine --renderers $K4 --levels 3 --blocks 8x4,8x8,16x8,16x16,32x16,32x32 ;;
 t64) bench t64 40 --datasets engine --renderers $K4 --levels 3 --blocks 32x2,16x4,8x8,4x16,2x32 ;;
 place) bench place 40 --datasets engine --levels 3 --placements tex3d-tex2d,tex3d-linear ;;

@@ -66,7 +66,7 @@ TEST(Spec, ChoiceFollowsTheScene) {
     KernelChoice c = chooseKernel(s, KernelRequest::Auto);
     EXPECT_TRUE(c.specialised);
     EXPECT_EQ(c.name, "opaque-exact-d7-nocount");
-    EXPECT_EQ(c.leftOut.size(), 4u);
+    EXPECT_EQ(c.leftOut.size(), 5u);
     EXPECT_FALSE(chooseKernel(s, KernelRequest::Generic).specialised);
     EXPECT_EQ(chooseKernel(s, KernelRequest::Generic).name, "generic");
 
@@ -180,4 +180,37 @@ TEST(Spec, NoCountSpecCountsNothing) {
             b.counters.forEach([&](int, uint32_t n) { EXPECT_EQ(n, 0u); });
         }
     EXPECT_EQ(steps, counted.counters.sum[RayCounterIndex::cellsStepped]);
+}
+
+// The top tree levels from a pre-filled copy (the GPU's shared memory,
+// thesis 5.4.1): the cache holds the tree's own nodes in linear order, and
+// the specialised kernels that read it give the generic image.
+TEST(Spec, TopCacheHoldsTheTreesTopLevels) {
+    for (int depth : {1, 2, 3, 7}) {
+        OctreeLayout l;
+        l.depth = depth;
+        EXPECT_EQ(cachedTopNodeCount(l), depth >= 3 ? kCachedTopNodes : int(OctreeLayout::levelOffset(depth)));
+    }
+    OctreeLayout l;
+    l.depth = 5;
+    for (int i = 0; i < kCachedTopNodes; ++i) {
+        int level;
+        Int3 c;
+        cachedTopNode(i, level, c);
+        EXPECT_EQ(l.linearIndex(level, c), uint64_t(i)) << i;
+    }
+    auto v = blobVolume({70, 40, 44}, VoxelType::I16, 11);
+    for (int levels : {2, 3, 5}) {
+        auto pv = PreparedVolume::create(v, levels);
+        for (RendererKind k : kAllRenderers) {
+            FrameSettings s = frame(150.0f * 8 - 900, 1.0f, IsoTest::Exact, KernelRequest::Generic);
+            const Frame g = pv->renderCpu(k, s);
+            s.kernel = KernelRequest::Auto;
+            s.treeCache = true;
+            const Frame c = pv->renderCpu(k, s);
+            EXPECT_TRUE(c.kernel.key.topCache) << c.kernel.name;
+            EXPECT_TRUE(c.rgba == g.rgba) << rendererName(k) << " L" << levels << ": the tree cache changed the image";
+            EXPECT_EQ(c.counters.sum, g.counters.sum) << rendererName(k);
+        }
+    }
 }

@@ -17,7 +17,7 @@
 //   --shard i/N           keep benchmark k only if k % N == i (Slurm arrays)
 //   --renderers a,b|all|auto   --datasets stem,stem@1024,stem@XxYxZ,...|all   --levels 2,3,4
 //   --blocks 16x16,32x8   --regs 0,128,64,32        --placements tex3d-tex2d,global-linear|all
-//   --schedules blocks,persistent   --kernels auto,generic (core/spec.h)
+//   --schedules blocks,persistent   --kernels auto,generic (core/spec.h)   --tree-caches none,shared
 //   --march 0.5:4:0,0.25:4:1   the march renderer's (h, k, skip-empty) settings, one benchmark each
 //   --size 512x512        --frames 360   --warmup 10   --iterations 1   --no-counters
 //   --auto-frames 4       calibration frames per candidate of `auto`
@@ -67,7 +67,7 @@ Options parseOptions(int& argc, char** argv) {
     app.set_help_flag("--octbench-help", "print octbench-bench's own flags (--help: Google Benchmark's)");
     std::string shard = "0/1", renderers = "all", datasets = "all", levels = "2,3,4", blocks = "16x16", regs = "0",
                 placements = "tex3d-tex2d", size = "512x512", schedules = "blocks", march = "0.5:4:0",
-                kernels = "auto";
+                kernels = "auto", treeCaches = "none";
     bool noCounters = false;
     addDataOption(&app, o.data);
     app.add_option("--shard", shard, "i/N: keep benchmark k only if k % N == i");
@@ -85,6 +85,9 @@ Options parseOptions(int& argc, char** argv) {
     app.add_option("--kernels", kernels,
                    "comma-separated: auto (the scene's specialised kernel where the curated set has one, "
                    "core/spec.h), generic (the run-time generic kernel, the baseline)");
+    app.add_option("--tree-caches", treeCaches,
+                   "comma-separated: none, shared (the top 3 tree levels in shared memory per block, thesis 5.4.1; "
+                   "specialised opaque exact kernels)");
     app.add_option("--placements", placements, "comma-separated VOLUME-TREE placements, or all");
     app.add_option("--march", march, "comma-separated H:K:S settings of the march renderer (step h in cells, "
                                      "k bisection steps, skip-empty 0|1), one benchmark each");
@@ -130,6 +133,13 @@ Options parseOptions(int& argc, char** argv) {
     o.kernels.clear();
     for (const std::string& k : splitList(kernels)) o.kernels.push_back(parseKernelRequest("--kernels", k));
     if (o.kernels.empty()) throw CLI::ValidationError("--kernels", "empty list");
+    o.treeCaches.clear();
+    for (const std::string& t : splitList(treeCaches)) {
+        if (t != "none" && t != "shared")
+            throw CLI::ValidationError("--tree-caches", "expected none|shared, got '" + t + "'");
+        o.treeCaches.push_back(t == "shared");
+    }
+    if (o.treeCaches.empty()) throw CLI::ValidationError("--tree-caches", "empty list");
     o.schedules.clear();
     for (const std::string& sc : splitList(schedules)) {
         if (sc != "blocks" && sc != "persistent")
@@ -231,6 +241,7 @@ void runCase(benchmark::State& state, const Case& asked, const Options& o, Scene
         ctr["block_y"] = c.launch.blockY;
         ctr["reg_cap"] = c.launch.maxRegisters;
         ctr["persistent"] = c.launch.schedule == Schedule::Persistent ? 1 : 0;
+        ctr["tree_cache"] = c.launch.treeCache ? 1 : 0;
         ctr["specialised"] = choice.specialised ? 1 : 0;
         ctr["width"] = fs.width;
         ctr["height"] = fs.height;
@@ -315,11 +326,13 @@ int main(int argc, char** argv) {
         for (LaunchConfig b : o.blocks)
             for (int reg : o.regs)
                 for (Schedule sc : o.schedules)
+                  for (bool cache : o.treeCaches)
                     for (KernelRequest kr : o.kernels)
                         for (std::size_t mi = 0; mi < (isMarch(k) ? o.march.size() : 1); ++mi) {
                             if (sc == Schedule::Persistent && reg != 0) continue;  // uncapped only
                             b.maxRegisters = reg;
                             b.schedule = sc;
+                            b.treeCache = cache;
                             cases.push_back(
                                 {k, name, d, levels, b, p, isMarch(k) ? o.march[mi] : MarchSetting{}, pick, kr});
                         }

@@ -35,6 +35,7 @@ struct Options {
     std::vector<int> regs{0};
     std::vector<Schedule> schedules{Schedule::Blocks};
     std::vector<KernelRequest> kernels{KernelRequest::Auto};
+    std::vector<bool> treeCaches{false};
     std::vector<Placement> placements{Placement{}};
     std::vector<MarchSetting> march{MarchSetting{}};
     int width = 512, height = 512;
@@ -87,6 +88,7 @@ inline std::string caseLabel(const Case& c, const Options& o) {
            " levels=" + std::to_string(c.levels) + " threads=" + std::to_string(c.launch.threads()) + " block=" +
            std::to_string(c.launch.blockX) + "x" + std::to_string(c.launch.blockY) + " reg=" +
            std::to_string(c.launch.maxRegisters) + " schedule=" + scheduleName(c.launch.schedule) +
+           " tree_cache=" + (c.launch.treeCache ? "shared" : "none") +
            " placement=" + placementLabel(c.placement) + " size=" +
            std::to_string(o.width) + "x" + std::to_string(o.height) + marchSuffix(c, " ", "=") +
            " kernel_request=" + kernelRequestName(c.kernel);

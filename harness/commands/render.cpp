@@ -56,6 +56,7 @@ FrameSettings settingsFrom(const RenderOptions& o) {
     s.render.marchSkipEmpty = o.marchSkipEmpty;
     s.precision = parsePrecision("--precision", o.precision);
     s.kernel = parseKernelRequest("--kernel", o.kernel);
+    s.treeCache = o.gpu.treeCache == "shared";
     return s;
 }
 

@@ -165,12 +165,16 @@ DeviceInfo deviceInfo() {
 KernelChoice kernelChoice(const DeviceScene& scene, const RenderParams& p, const LaunchConfig& launch,
                           KernelRequest request) {
     const DeviceScene::Impl& s = scene.impl();
-    SpecScene facts{s.view.type, s.view.layout.depth, p.alpha, p.isoTest, false, ""};
+    SpecScene facts{s.view.type, s.view.layout.depth, p.alpha, p.isoTest, false, "", launch.treeCache};
     if (!(placementLabel(s.view.placement) == placementLabel(Placement{})))
         facts.extraReason = "placement " + placementLabel(s.view.placement) + " runs the generic kernel";
     else if (launch.maxRegisters != 0)
         facts.extraReason = "register caps run the generic kernel";
-    return chooseKernel(facts, request);
+    KernelChoice c = chooseKernel(facts, request);
+    if (launch.treeCache && !c.specialised)
+        throw GpuError("the shared-memory tree pre-cache is compiled into the specialised opaque exact kernels "
+                       "only; this scene runs the generic kernel (" + c.reason + ")");
+    return c;
 }
 
 KernelInfo kernelInfo(RendererKind kind, const DeviceScene& scene, const LaunchConfig& launch, bool counting,
