@@ -14,10 +14,16 @@ Kinds (detected from the content):
   render  `octbench render|run --stats` JSON: one row per renderer.
   sweep   `octbench sweep` JSON lines: one row per line.
 Every row carries the axes renderer, dataset, iso (a string, as %g prints
-it), levels, block, reg (as "reg0"), placement, size (bench rows of renderer
-"auto" also chosen_renderer, with levels the chosen L), plus "fps" (bench: the
-repetition's mean FPS; sweep: fps_avg) where there is one, and "raw", the
-record as stored. context is the bench context, or the provenance block of
+it), levels, block, reg (as "reg0"), placement, size, schedule, kernel_request
+("auto" | "generic": what --kernels asked for), kernel (the kernel that ran:
+"generic" or a specialised one of core/spec.h, e.g. "opaque-exact-d7-nocount"),
+specialised (bool) and tree_cache ("none" | "shared": the top tree levels in
+shared memory); bench rows of renderer "auto" also chosen_renderer, with levels
+the chosen L. Results written before an axis existed get its value of the
+time: schedule "blocks", kernel_request and kernel "generic", tree_cache
+"none" (every earlier run used the generic kernel without the cache). Plus
+"fps" (bench: the repetition's mean FPS; sweep: fps_avg) where there is one,
+and "raw", the record as stored. context is the bench context, or the provenance block of
 the first render/sweep record.
 """
 
@@ -29,11 +35,17 @@ def _g(x):
     return f"{float(x):g}"
 
 
+# The axes added after the first results, and their value in results written
+# before them (octbench-bench's label has them as "key=value").
+DEFAULTS = {"schedule": "blocks", "kernel_request": "generic", "kernel": "generic", "tree_cache": "none"}
+
+
 def _from_label(label):
     kv = dict(item.split("=", 1) for item in label.split() if "=" in item)
     axes = {"renderer": kv["renderer"], "dataset": kv["dataset"], "iso": kv["iso"], "levels": int(kv["levels"]),
             "threads": kv["threads"] + "thr", "block": kv["block"], "reg": "reg" + kv["reg"],
-            "placement": kv["placement"], "size": kv["size"], "schedule": kv.get("schedule", "blocks")}
+            "placement": kv["placement"], "size": kv["size"]}
+    axes.update({k: kv.get(k, v) for k, v in DEFAULTS.items()})
     if "chosen_renderer" in kv:  # renderer=auto: what its calibration chose (levels: the chosen L)
         axes["chosen_renderer"] = kv["chosen_renderer"]
     return axes
@@ -44,7 +56,7 @@ def _from_name(name):
     base = name.split("/repeats:")[0].split("/manual_time")[0].split("/")[:10]
     return {"renderer": base[1], "dataset": base[2], "levels": int(base[3][1:]), "iso": base[4][3:],
             "threads": base[5], "block": base[6], "reg": base[7], "placement": base[8], "size": base[9],
-            "schedule": "blocks"}
+            **DEFAULTS}
 
 
 def _bench(j):
@@ -53,6 +65,9 @@ def _bench(j):
         if b.get("run_type", "iteration") != "iteration" or b.get("error_occurred"):
             continue
         axes = _from_label(b["label"]) if "renderer=" in b.get("label", "") else _from_name(b["name"])
+        # The counter where there is one (octbench-bench: 0/1), else the kernel's name.
+        spec = b.get("specialised")
+        axes["specialised"] = bool(spec) if isinstance(spec, (int, float)) else axes["kernel"] != "generic"
         rows.append(dict(axes, fps=b.get("fps"), raw=b))
     return rows, j.get("context", {})
 
@@ -63,6 +78,17 @@ def _stem(path):
     return os.path.basename(path).split(".")[0]
 
 
+def _kernel_fields(r):
+    """render/sweep records: the kernel that ran (kernelChoiceJson's fields);
+    they do not record the request or the cache, so a specialised kernel
+    counts as asked for by `auto` and a generic one as `generic`."""
+    kernel = r.get("kernel", DEFAULTS["kernel"])
+    spec = bool(r.get("kernel_specialised", kernel != "generic"))
+    return {"kernel": kernel, "specialised": spec,
+            "kernel_request": r.get("kernel_request", "auto" if spec else "generic"),
+            "tree_cache": r.get("tree_cache", DEFAULTS["tree_cache"])}
+
+
 def _render(j):
     rows = []
     for r in j["renderers"]:
@@ -70,7 +96,7 @@ def _render(j):
                      "levels": r["macro_levels"], "block": r.get("launch", "-/-/-").split("/")[1],
                      "reg": "reg" + r.get("launch", "-/-/reg0").split("/reg")[-1],
                      "placement": r.get("placement", "cpu"), "size": f"{r['width']}x{r['height']}",
-                     "fps": None, "raw": r})
+                     **_kernel_fields(r), "fps": None, "raw": r})
     return rows, j.get("provenance", {})
 
 
@@ -81,7 +107,7 @@ def _sweep(lines):
         rows.append({"renderer": r["renderer"], "dataset": _stem(r["volume"]), "iso": _g(r["iso"]),
                      "levels": r["macro_levels"], "block": launch.split("/")[1] if "/" in launch else "-",
                      "reg": "reg" + launch.split("/reg")[-1], "placement": r.get("placement", r.get("device", "cpu")),
-                     "size": f"{r['width']}x{r['height']}", "fps": r.get("fps_avg"), "raw": r})
+                     "size": f"{r['width']}x{r['height']}", **_kernel_fields(r), "fps": r.get("fps_avg"), "raw": r})
     return rows, (lines[0].get("provenance", {}) if lines else {})
 
 
