@@ -14,8 +14,16 @@ prints markdown:
   3. the noise: the spread (max/min - 1) of the repetitions of each row;
   4. where the runs have `auto` benchmarks (octbench-bench --renderers ...,auto):
      per dataset, auto's FPS and choice beside the best fixed renderer and L
-     among its candidates measured in the same runs (skipped when none).
-Tables 1-3 leave the auto rows out.
+     among its candidates measured in the same runs (skipped when none);
+  5. where the runs have both kernels of a benchmark (octbench-bench
+     --kernels auto,generic, issue 10): per dataset x renderer the generic and
+     the specialised kernel's FPS, their ratio, registers, local bytes,
+     occupancy and the kernel's name, and the geomean ratio per renderer
+     (skipped when there are no such pairs).
+Tables 1-3 leave the auto rows out. They take one kernel: the generic one
+(--kernels generic, what every earlier result ran) wherever the runs have it,
+else `--kernels auto` (then a line says so); rows with the tree pre-cache on
+(--tree-caches shared; thesis_tables.py's table 6.5) are left out.
 Only the standard library; nothing but the result files is read.
 """
 
@@ -36,7 +44,16 @@ THESIS_TABLE_6_1 = {
 }
 
 
-AXES = ("renderer", "dataset", "levels", "iso", "block", "reg", "placement", "size", "schedule")
+AXES = ("renderer", "dataset", "levels", "iso", "block", "reg", "placement", "size", "schedule", "kernel_request",
+        "tree_cache")
+# A benchmark's axes but the kernel: a specialised run and its generic twin share them.
+PAIR_AXES = tuple(a for a in AXES if a != "kernel_request")
+
+
+def march_key(r):
+    """The march renderer's settings (label march_step=... ); () for the others."""
+    kv = dict(i.split("=", 1) for i in r["raw"].get("label", "").split() if "=" in i)
+    return tuple(sorted((k, v) for k, v in kv.items() if k.startswith("march_")))
 
 
 def load(paths):
@@ -70,8 +87,17 @@ def main():
         agreement(args.agreement)
     runs, ctx, all_renderers = load(args.results)
     runs = [r for r in runs if r["schedule"] == args.schedule]
+    cached = [r for r in runs if r["tree_cache"] != "none"]
+    runs = [r for r in runs if r["tree_cache"] == "none"]
     auto_runs = [r for r in runs if r["renderer"] == "auto"]
     runs = [r for r in runs if r["renderer"] != "auto"]
+    both_kernels = runs
+    requests = {r["kernel_request"] for r in runs}
+    kernel = "generic" if "generic" in requests or not requests else "auto"
+    runs = [r for r in runs if r["kernel_request"] == kernel]
+    # auto's own kernel as the fixed rows' where it has runs of it; else its other kernel's (matched below to
+    # fixed rows of that kernel).
+    auto_runs = [r for r in auto_runs if r["kernel_request"] == kernel] or auto_runs
     if not runs:
         sys.exit("tables.py: no benchmark runs in " + ", ".join(args.results))
     rows = defaultdict(list)
@@ -86,6 +112,19 @@ def main():
     print(f"Measured on **{card}** (driver {ctx.get('cuda_driver', '?')}, {ctx.get('gpu_sm_count', '?')} SMs, "
           f"commit {ctx.get('octbench_git_sha', '?')[:10]}{' dirty' if ctx.get('octbench_git_dirty') == '1' else ''}), "
           f"{ctx.get('octbench_protocol', '')}, {args.schedule} schedule.\n")
+    if "auto" in requests:  # runs of one kernel only (every earlier result: generic) print nothing here
+        if kernel == "generic":
+            print("Kernel: the generic one (`--kernels generic`, as every earlier result); the specialised kernels "
+                  "(`--kernels auto`) are left out here and compared with it below where a benchmark ran with "
+                  "both.\n")
+        else:
+            print("Kernel: `--kernels auto` (these runs have no generic ones): the scene's specialised kernel "
+                  "(core/spec.h) where the curated set has one, else the generic kernel; not comparable with "
+                  "generic-kernel results, and a renderer's regs, local B and occupancy are one dataset's kernel "
+                  "(they differ with its stack depth).\n")
+    if cached:
+        print(f"Left out: {len(cached)} repetitions with the tree pre-cached in shared memory (`tree_cache=shared`; "
+              f"analysis/thesis_tables.py's table 6.5 compares them).\n")
     sel = {k: v for k, v in rows.items() if dict(k)["levels"] == args.levels}
     datasets = sorted({dict(k)["dataset"] + ":" + dict(k)["iso"] for k in sel})
     renderers = [r for r in all_renderers if any(dict(k)["renderer"] == r for k in sel)]
@@ -144,40 +183,109 @@ def main():
                 vals.append(f"{m[0]:.0f}" if m else "-")
             print(f"| {d.replace(':', ' iso ')} | " + " | ".join(vals) + " |")
     if auto_runs:
-        auto_table(auto_runs, rows)
+        all_rows = defaultdict(list)
+        for r in both_kernels:
+            all_rows[tuple(sorted({a: r[a] for a in AXES}.items()))].append(dict(r["raw"], fps=r["fps"]))
+        auto_table(auto_runs, all_rows, "auto" in requests)
+    spec_table(both_kernels, all_renderers)
 
 
-def auto_table(auto_runs, rows):
+def auto_table(auto_runs, rows, show_kernel=False):
     """Auto's FPS and choice against the best fixed (renderer, L) among its
-    candidates (the auto_ms token of its label) at the same dataset, iso and
-    launch configuration."""
+    candidates (the auto_ms token of its label) at the same dataset, iso,
+    launch configuration and kernel request (named in the launch column
+    when show_kernel)."""
     print("\n`auto` (calibrated per dataset, then measured like the rest) against the best fixed renderer and L "
           "among its candidates, median FPS over the repetitions:\n")
     print("| dataset | launch | auto: chosen | auto FPS | best fixed | best FPS | auto / best |")
     print("|---|---|---|---|---|---|---|")
     groups = defaultdict(list)
     for r in auto_runs:
-        groups[tuple(r[a] for a in ("dataset", "iso", "block", "reg", "placement", "size", "schedule"))].append(r)
-    for (ds, iso, block, reg, placement, size, sched), reps in sorted(groups.items()):
+        groups[tuple(r[a] for a in ("dataset", "iso", "block", "reg", "placement", "size", "schedule",
+                                    "kernel_request"))].append(r)
+    for (ds, iso, block, reg, placement, size, sched, kreq), reps in sorted(groups.items()):
         kv = dict(i.split("=", 1) for i in reps[0]["raw"].get("label", "").split() if "=" in i)
         cands = {(t.split(":")[0], int(t.split(":")[1])) for t in kv.get("auto_ms", "").split(",") if t.count(":") == 2}
         auto_fps = statistics.median(r["fps"] for r in reps)
         best = None
         for k, v in rows.items():
             d = dict(k)
-            if (d["dataset"], d["iso"], d["block"], d["reg"], d["placement"], d["size"], d["schedule"]) != \
-                    (ds, iso, block, reg, placement, size, sched) or (d["renderer"], d["levels"]) not in cands:
+            if (d["dataset"], d["iso"], d["block"], d["reg"], d["placement"], d["size"], d["schedule"],
+                    d["kernel_request"]) != (ds, iso, block, reg, placement, size, sched, kreq) or \
+                    (d["renderer"], d["levels"]) not in cands:
                 continue
             f = statistics.median(x["fps"] for x in v)
             if best is None or f > best[0]:
                 best = (f, d["renderer"], d["levels"])
         chosen = f"{reps[0].get('chosen_renderer', '?')} L{reps[0]['levels']}"
-        launch = f"{block} {reg} {placement} {size}"
+        launch = f"{block} {reg} {placement} {size}" + (f" kernels={kreq}" if show_kernel else "")
         if best:
             print(f"| {ds} iso {iso} | {launch} | {chosen} | {auto_fps:.0f} | {best[1]} L{best[2]} | {best[0]:.0f} "
                   f"| {auto_fps / best[0]:.2f} |")
         else:
             print(f"| {ds} iso {iso} | {launch} | {chosen} | {auto_fps:.0f} | - | - | - |")
+
+
+def spec_pairs(runs):
+    """{config: {(dataset:iso, renderer): {"auto": [runs], "generic": [runs]}}} of the benchmarks measured with
+    both kernels; config = (levels, block, reg, placement, size, march settings)."""
+    groups = defaultdict(lambda: {"auto": [], "generic": []})
+    for r in runs:
+        groups[tuple(r[a] for a in PAIR_AXES) + (march_key(r),)][r["kernel_request"]].append(r)
+    out = defaultdict(dict)
+    for k, g in groups.items():
+        if not (g["auto"] and g["generic"]):
+            continue
+        d = dict(zip(PAIR_AXES, k))
+        config = (d["levels"], d["block"], d["reg"], d["placement"], d["size"], k[-1])
+        out[config][(d["dataset"] + ":" + d["iso"], d["renderer"])] = g
+    return out
+
+
+def spec_table(runs, renderers):
+    """Specialised (--kernels auto) against generic (--kernels generic) per dataset x renderer (issue 10)."""
+    pairs = spec_pairs(runs)
+    if not pairs:
+        return
+    order = {r: i for i, r in enumerate(renderers)}
+    print("\nSpecialised kernels (`--kernels auto`: compositing, iso test and stack depth fixed at compile time, no "
+          "counters; core/spec.h) against the generic kernel (`--kernels generic`) of the same benchmark, median FPS "
+          "over the repetitions; registers, local bytes and occupancy of each timed kernel (CUDA runtime), "
+          "generic / specialised. `kernel` is what `auto` ran: `generic` where the curated set has no kernel for "
+          "the scene (such rows are left out of the geomean).")
+    for config in sorted(pairs):
+        levels, block, reg, placement, size, march = config
+        cell = pairs[config]
+        print(f"\nAt {size}, {levels}-level macro cells, {block} blocks, register cap "
+              f"{reg[3:] if reg != 'reg0' else 'none'}, placement {placement}"
+              + (" (" + " ".join(f"{k}={v}" for k, v in march) + ")" if march else "") + ":\n")
+        print("| dataset | renderer | kernel | generic FPS | specialised FPS | specialised / generic | regs | local B "
+              "| occupancy |")
+        print("|---|---|---|---|---|---|---|---|---|")
+        ratios = defaultdict(list)
+
+        def attr(g, key, scale=1.0, unit=""):
+            v = g[0]["raw"].get(key)
+            return f"{scale * v:.0f}{unit}" if isinstance(v, (int, float)) else "-"
+
+        for (ds, rend) in sorted(cell, key=lambda k: (k[0], order.get(k[1], len(order)), k[1])):
+            g = cell[(ds, rend)]
+            fa = statistics.median(x["fps"] for x in g["auto"])
+            fg = statistics.median(x["fps"] for x in g["generic"])
+            name = g["auto"][0]["kernel"]
+            spec = g["auto"][0]["specialised"]
+            if spec and fg > 0:
+                ratios[rend].append(fa / fg)
+            print(f"| {ds.replace(':', ' iso ')} | {rend} | {name} | {fg:.0f} | {fa:.0f} | "
+                  f"{fa / fg:.2f}x | {attr(g['generic'], 'registers')} / {attr(g['auto'], 'registers')} | "
+                  f"{attr(g['generic'], 'local_bytes')} / {attr(g['auto'], 'local_bytes')} | "
+                  f"{attr(g['generic'], 'occupancy', 100, '%')} / {attr(g['auto'], 'occupancy', 100, '%')} |")
+        if ratios:
+            print("\n| renderer | datasets | specialised / generic (geomean) | min | max |")
+            print("|---|---|---|---|---|")
+            for rend in sorted(ratios, key=lambda r: (order.get(r, len(order)), r)):
+                x = ratios[rend]
+                print(f"| {rend} | {len(x)} | {statistics.geometric_mean(x):.2f}x | {min(x):.2f}x | {max(x):.2f}x |")
 
 
 def agreement(paths):
