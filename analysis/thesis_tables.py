@@ -19,10 +19,13 @@ Without matplotlib the plots are left out of the comparison, unless
 
 Benchmarks (see parse_axes): the axes of a benchmark come from its top-level
 keys (renderer, dataset, iso, macro_levels, block, threads_per_block,
-reg_cap, placement, size, precache), else from `label` as key=value pairs,
-else from the name, token by token by pattern (L3, iso80, 256thr, 16x16,
-reg0, tex3d-tex2d, 512x512, precache/smem ...), never by position; the
-first two tokens no pattern claims are the renderer and the dataset. Of
+reg_cap, placement, size, precache or tree_cache), else from `label` as
+key=value pairs, else from the name, token by token by pattern (L3, iso80,
+256thr, 16x16, reg0, tex3d-tex2d, 512x512, precache/smem/treecache, generic
+...), never by position; the first two tokens no pattern claims are the
+renderer and the dataset. The kernel: `kernel_request` (auto | generic,
+octbench-bench --kernels) and `kernel` (the one that ran) from the label;
+results without them ran the generic kernel (generic, generic). Of
 repeated runs the "median" aggregate is used when present, else the median
 of the repetitions (a single run as is).
 
@@ -33,6 +36,7 @@ Tables need only the standard library.
 """
 
 import argparse
+import copy
 import csv
 import filecmp
 import io
@@ -94,7 +98,8 @@ NEEDS = {
     "6.2": "octbench-bench --regs 0,128,96,64,48,40,32",
     "6.3": "octbench-bench --blocks 32x1,32x2,32x4,32x8,16x16,32x16,32x32",
     "6.4": "octbench-bench --blocks 32x2,16x4,8x8,4x16 (several shapes of one size)",
-    "6.5": "octbench-bench with the shared-memory pre-cache axis (precache off/on; not built yet)",
+    "6.5": "octbench-bench --tree-caches none,shared (the specialised opaque exact kernels only: --kernels auto, "
+           "default placement, no register cap)",
     "6.6": "octbench-bench --renderers all (dda among them)",
     "size": "octbench-bench --size 512x512, --size 1024x1024, --size 2048x2048",
     "voxels": "octbench-bench --levels 2,4 (counters on)",
@@ -119,9 +124,14 @@ RE_ISO = re.compile(r"^iso(-?\d+(?:\.\d+)?(?:e-?\d+)?)$")
 RE_WXH = re.compile(r"^(\d+)x(\d+)$")
 RE_PLACEMENT = re.compile(r"^(?:tex3d|global|linear)-(?:tex2d|linear|tex1d|global)$")
 RE_PRECACHE = re.compile(r"^(?:(no)?(?:precache|smem|pc)(?:[-_]?(\d+|on|off))?)$")
+# octbench-bench's name tokens of the kernel and tree-cache axes (bench_case.h, launchLabel).
+NAME_FLAGS = {"generic": ("kernel_request", "generic"), "treecache": ("precache", "on")}
+# octbench-bench --tree-caches shared caches this many top levels (core/octree.h kCachedTopLevels);
+# the JSON does not record it.
+TREE_CACHE_LEVELS = 3
 
 AXES = ("renderer", "dataset", "iso", "macro_levels", "threads", "block", "reg_cap", "placement", "size",
-        "precache", "precache_depth", "schedule")
+        "precache", "precache_depth", "schedule", "kernel_request", "kernel")
 # Field names accepted for each axis, as top-level keys or label keys. Google
 # Benchmark's own top-level `threads` (CPU threads) is deliberately absent.
 AXIS_KEYS = {
@@ -134,10 +144,14 @@ AXIS_KEYS = {
     "reg_cap": ("reg_cap", "regs", "reg", "maxrregcount", "register_cap"),
     "placement": ("placement",),
     "size": ("size", "image", "image_size", "resolution"),
-    "precache": ("precache", "smem", "shared_precache", "precache_on"),
+    "precache": ("precache", "smem", "shared_precache", "precache_on", "tree_cache"),
     "precache_depth": ("precache_depth",),
     "schedule": ("schedule",),
+    "kernel_request": ("kernel_request",),
+    "kernel": ("kernel",),
 }
+# What results written before an axis existed ran (every one: the generic kernel).
+KERNEL_DEFAULTS = {"kernel_request": "generic", "kernel": "generic"}
 LABEL_PAIR = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)=([^\s,;]+)")
 
 
@@ -170,7 +184,9 @@ def _norm(axis, v):
             low = s.lower()
             if low in ("0", "0.0", "off", "false", "no", "none"):
                 return "off"
-            return "on"
+            return "on"  # also tree_cache=shared
+        if axis == "kernel_request":
+            return s if s in ("auto", "generic") else None
         if axis == "precache_depth":
             return int(float(s))
     except ValueError:
@@ -208,6 +224,8 @@ def parse_name(name):
         elif RE_PLACEMENT.match(t):
             out["placement"] = t
             place_i = i
+        elif t in NAME_FLAGS:
+            out[NAME_FLAGS[t][0]] = NAME_FLAGS[t][1]
         elif RE_PRECACHE.match(t):
             m = RE_PRECACHE.match(t)
             val = m.group(2)
@@ -281,6 +299,11 @@ def parse_axes(entry):
         w, h = (int(x) for x in axes["block"].split("x"))
         axes["threads"] = w * h
     axes.setdefault("precache", BASELINE["precache"])
+    if axes["precache"] == "on" and "precache_depth" not in axes and (
+            "tree_cache" in entry or "tree_cache=" in label or "treecache" in base_name(entry).split("/")):
+        axes["precache_depth"] = TREE_CACHE_LEVELS
+    for k, v in KERNEL_DEFAULTS.items():
+        axes.setdefault(k, v)
     axes.setdefault("reg_cap", BASELINE["reg_cap"])
     axes.setdefault("schedule", BASELINE["schedule"])
     axes.setdefault("iso", "")
@@ -455,6 +478,18 @@ class Data:
         self.multi_iso = {d for d, s in isos.items() if len(s) > 1}
         self.datasets = sorted({(r["dataset"], r["iso"]) for r in records}, key=lambda d: (d[0], _isokey(d[1])))
 
+    @property
+    def requests(self):
+        """The kernel requests (octbench-bench --kernels) of the records: {"generic"} for earlier results."""
+        return {r["kernel_request"] for r in self.records}
+
+    def only(self, request):
+        """The records of one kernel request; orders and labels stay those of every record."""
+        v = copy.copy(self)
+        v.records = [r for r in self.records if r["kernel_request"] == request]
+        v.kernel_request = request
+        return v
+
     def dlabel(self, d):
         name, iso = d
         return "{} {}".format(name, iso) if name in self.multi_iso and iso != "" else name
@@ -584,6 +619,66 @@ def fps_grid(recs, axis):
 def grid_rows(data, grid):
     keys = sorted(grid, key=lambda k: (data.datasets.index(k[0]), data.renderers.index(k[1])))
     return keys
+
+
+# The axes a table varies (Data.select's vary), for the kernels its rows ran;
+# None: the table reads every record.
+TABLE_VARY = {
+    "table_6_1_macro_levels": ("macro_levels",), "table_6_2_register_caps": ("reg_cap",),
+    "table_6_3_threads_per_block": ("block", "threads"), "table_6_4_block_shapes": ("block", "threads"),
+    "table_6_5_precache": ("precache",), "table_6_6_speedup": (), "table_image_size": ("size",),
+    "internal_voxels_macro_levels": ("macro_levels",), "internal_single_child": ("macro_levels",),
+    "internal_index_2d_vs_linear": ("placement",), "internal_stack_bytes": None, "occupancy_sm90": None,
+}
+# The kernel request (octbench-bench --kernels) each table takes first: the
+# generic kernel, so that the tables compare with every earlier result (all
+# generic), except 6.5, whose pre-cache is built into the specialised kernels only.
+KERNEL_PREFERENCE = {"table_6_5_precache": ("auto", "generic")}
+DEFAULT_PREFERENCE = ("generic", "auto")
+
+
+def kernel_note(view, stem, other):
+    """The table's note on its kernel, for a folder with both requests (`other`: the request left out)."""
+    vary = TABLE_VARY.get(stem)
+    recs = view.records if vary is None else view.select(vary=vary)
+    names = sorted({r["kernel"] for r in recs})
+    if view.kernel_request == "generic":
+        return ("Kernel: the generic one (`kernel_request=generic`, what every earlier result ran), so that these "
+                "rows compare with them; this folder's `kernel_request=auto` rows (specialised kernels, core/spec.h) "
+                "are left out (analysis/tables.py compares the two kernels).")
+    note = ("Kernel: `kernel_request=auto` (the scene's specialised kernel, core/spec.h, where the curated set has "
+            "one, else the generic one){}; kernels in these rows: {}.".format(
+                "" if other is None else ", as no `kernel_request={}` rows measure this table".format(other),
+                ", ".join("`{}`".format(n) for n in names) or "—"))
+    if "generic" in names and len(names) > 1:
+        note += (" Mixed: where the curated set has no kernel for the scene (another placement, a register cap, "
+                 "the tree depth or voxel type; core/spec.h) the generic kernel ran, so a comparison across such "
+                 "rows includes the kernels' difference.")
+    return note
+
+
+def on_kernel(data, stem, build):
+    """build(view) for the view of the first request in the table's preference whose rows measure it (a table
+    with rows and sources); else the first one. Where the folder has both requests, a note says which."""
+    order = KERNEL_PREFERENCE.get(stem, DEFAULT_PREFERENCE)
+    requests = data.requests
+    first = None
+    for req in order:
+        view = data.only(req)
+        out = build(view)
+        t = out[0] if isinstance(out, tuple) else out
+        if first is None:
+            first = (view, out, t)
+        if t.measured and t.sources:
+            break
+    else:
+        view, out, t = first
+    t.view = view
+    if "auto" in requests and len(requests) > 1 or view.kernel_request == "auto" and view.records:
+        # A request preferred to the one taken that the folder has (it measured nothing here).
+        before = [q for q in order[:order.index(view.kernel_request)] if q in requests]
+        t.notes.append(kernel_note(view, stem, before[0] if before else None))
+    return out
 
 
 def table_6_1(data, values):
@@ -762,26 +857,65 @@ def table_6_4(data):
                  data.source_lines(used) if rows else [])
 
 
-def table_6_5(data):
+def thesis_6_5(values):
+    """{thesis dataset: {"fps_off", "fps_on", "gain"}} from thesis_values.json's `table_6_5` (absent: our copy of
+    the thesis ends before table 6.5), and whether our copy has the table."""
+    out = {}
+    for v in values.get("table_6_5", {}).get("values", []):
+        off, on = v.get("fps_off"), v.get("fps_on")
+        out[v["dataset"]] = {"fps_off": off, "fps_on": on,
+                             "gain": v.get("gain", on / off if off and on else None)}
+    entry = [t for t in values.get("list_of_tables", []) if t.get("table") == "6.5"]
+    return out, (entry[0] if entry else {})
+
+
+def table_6_5(data, values):
     recs = data.select(vary=("precache",))
     grid = fps_grid(recs, "precache")
+    t65, listed = thesis_6_5(values)
     rows, crows, used = [], [], []
     for k in grid_rows(data, grid):
         g = grid[k]
         if "off" in g and "on" in g:
             off, on = g["off"].get("fps"), g["on"].get("fps")
-            rows.append([data.dlabel(k[0]), k[1], ffps(off), ffps(on), fx(on / off if off else None),
-                         fnum(g["on"]["precache_depth"]) if g["on"]["precache_depth"] is not None else "—"])
+            depth = g["on"]["precache_depth"]
+            tree_depth = g["on"].get("tree_depth")
+            nodes = occ.tree_nodes(min(depth, int(tree_depth)) if tree_depth else depth) if depth is not None else None
+            smem = g["on"].get("static_smem_bytes")
+            if smem is not None:
+                smem += g["on"].get("dynamic_smem_bytes", 0) or 0
+            th_name = thesis_dataset(k[0][0]) if k[1].startswith(THESIS_RENDERER) else None
+            th = t65.get(th_name) if th_name else None
+            kernels = "{} → {}".format(g["off"]["kernel"], g["on"]["kernel"])
+            rows.append([data.dlabel(k[0]), k[1], kernels, ffps(off), ffps(on), fx(on / off if off else None),
+                         "{} ({} nodes)".format(depth, nodes) if depth is not None else "—",
+                         fnum(smem), fx(th["gain"]) if th else "—"])
             crows.append([k[0][0], k[0][1], k[1], fcsv(off), fcsv(on), fcsv(on / off if off else None, 4),
-                          g["on"]["precache_depth"] if g["on"]["precache_depth"] is not None else ""])
+                          depth if depth is not None else "", nodes if nodes is not None else "",
+                          fcsv(smem, 0), g["off"]["kernel"], g["on"]["kernel"],
+                          fcsv(th["fps_off"]) if th else "", fcsv(th["fps_on"]) if th else "",
+                          fcsv(th["gain"], 4) if th else "", th_name if th else ""])
             used += [g["off"], g["on"]]
-    notes = ["FPS with the top tree levels pre-cached in shared memory off and on (thesis 5.4.1: depth 3, 73 nodes, "
-             "584 B); other axes at the baseline."]
+    notes = ["FPS with the top tree levels pre-cached in shared memory off and on (`octbench-bench --tree-caches "
+             "none,shared`: each block copies the top {} levels, at most 73 nodes, into shared memory before its "
+             "rays start; thesis 5.4.1: depth 3, 73 nodes, 584 B of float min/max, where ours keep the tree's own "
+             "voxel type, so `shared B`, the timed kernel's static shared memory, is smaller for 8- and 16-bit "
+             "data). The cache is built into the specialised opaque exact kernels only, so both rows of a pair are "
+             "`kernel_request=auto` (kernel: off → on); other axes at the baseline. Depth: the JSON does not "
+             "record it; {} is octbench's fixed value (core/octree.h kCachedTopLevels), nodes "
+             "(8^d − 1)/7 of the scene's min(d, tree depth).".format(TREE_CACHE_LEVELS, TREE_CACHE_LEVELS),
+             "The thesis' gain is beside our `{}*` rows for the stand-ins where analysis/thesis_values.json has "
+             "it{}. {}".format(THESIS_RENDERER, "" if t65 or listed.get("in_our_copy", True) else
+                               " (none: our copy of the thesis ends before table 6.5, p. {})".format(
+                                   listed.get("table_page", "?")), standin_note())]
     if rows:
         notes.append(noise_note(used))
     return Table("table_6_5_precache", "Table 6.5: performance gain for tree pre-cached in shared memory", notes,
-                 ["dataset", "renderer", "off fps", "on fps", "gain", "depth"], rows,
-                 ["dataset", "iso", "renderer", "fps_off", "fps_on", "gain", "precache_depth"], crows, NEEDS["6.5"],
+                 ["dataset", "renderer", "kernel", "off fps", "on fps", "gain", "depth", "shared B", "thesis gain"],
+                 rows,
+                 ["dataset", "iso", "renderer", "fps_off", "fps_on", "gain", "precache_depth", "precache_nodes",
+                  "shared_bytes_on", "kernel_off", "kernel_on", "thesis_fps_off", "thesis_fps_on", "thesis_gain",
+                  "thesis_dataset"], crows, NEEDS["6.5"],
                  data.source_lines(used) if rows else [])
 
 
@@ -1229,7 +1363,14 @@ def _claim_precache(c, data, ctx):
     d = c["value"]["depth"]
     n, b = occ.tree_nodes(d), occ.precache_bytes(d)
     ok = n == c["value"]["nodes"] and b == c["value"]["bytes"]
-    ours = "{} nodes, {} B (arithmetic); gain: {}".format(n, b, "table 6.5" if ctx["t65"].measured else "not measured yet")
+    gains = [float(r[5]) for r in ctx["t65"].csv_rows if r[5] != ""]
+    if not gains:
+        gain = "not measured yet"
+    elif len(gains) == 1:
+        gain = "{:.2f}× (1 pair, table 6.5)".format(gains[0])
+    else:
+        gain = "{:.2f}–{:.2f}× over {} pairs (table 6.5)".format(min(gains), max(gains), len(gains))
+    ours = "{} nodes, {} B (arithmetic); gain: {}".format(n, b, gain)
     return ours, CONFIRMED if ok else REFUTED, rule
 
 
@@ -1335,6 +1476,11 @@ def thesis_value_str(c):
     return str(v)
 
 
+def default_view(data):
+    """The records of one kernel request: generic where there are any (every earlier result), else auto."""
+    return data.only("generic" if "generic" in data.requests or not data.records else "auto")
+
+
 def table_claims(data, values, ctx):
     rows, crows = [], []
     json_srcs = ", ".join("`{}`".format(s) for s in sorted(data.files)) or "—"
@@ -1342,7 +1488,9 @@ def table_claims(data, values, ctx):
         cid = c["id"]
         if cid in CLAIM_RULES:
             fn, evidence = CLAIM_RULES[cid]
-            ours, verdict, rule = fn(c, data, ctx)
+            # The rows of the table the claim cites (the same kernel), else the generic kernel's where there are any.
+            view = ctx.get("views", {}).get(os.path.splitext(evidence)[0]) or default_view(data)
+            ours, verdict, rule = fn(c, view, ctx)
         else:
             evidence = "—"
             ours, verdict, rule = "—", NA, NOT_MEASURABLE.get(cid, "no rule defined")
@@ -1429,11 +1577,19 @@ def _panels(plt, data, series, xs, xticklabels, xlabel, ylabel, title, path, nee
     _save(plt, fig, path)
 
 
-def write_plots(data, out):
+def write_plots(data, out, views=None):
+    """The plots, each from the records (kernel request) of its table (`views`: stem -> Data, build_tables')."""
     plt, err = import_matplotlib()
     if plt is None:
         return None, err
+    views = views or {}
+    full = data
+
+    def view(stem):
+        return views.get(stem) or default_view(full)
+
     # fps vs macro-cell level
+    data = view("table_6_1_macro_levels")
     recs = data.select(vary=("macro_levels",))
     s = {}
     for r in recs:
@@ -1444,6 +1600,7 @@ def write_plots(data, out):
     _panels(plt, data, s, xs, ["L{}".format(x) for x in xs], "macro-cell levels", "fps",
             "fps vs macro-cell levels (baseline otherwise)", os.path.join(out, PLOTS[0]), NEEDS["6.1"])
     # fps vs register cap
+    data = view("table_6_2_register_caps")
     recs = data.select(vary=("reg_cap",))
     s = {}
     for r in recs:
@@ -1459,6 +1616,7 @@ def write_plots(data, out):
     _panels(plt, data, s3, list(range(len(xs))), [reg_label(x) for x in xs], "register cap", "fps",
             "fps vs register cap (baseline otherwise)", os.path.join(out, PLOTS[1]), NEEDS["6.2"])
     # fps vs threads per block (fastest shape per count)
+    data = view("table_6_3_threads_per_block")
     recs = data.select(vary=("block", "threads"))
     best = {}
     for r in recs:
@@ -1473,6 +1631,7 @@ def write_plots(data, out):
     _panels(plt, data, s, xs, [str(x) for x in xs], "threads per block", "fps",
             "fps vs threads per block (fastest shape; baseline otherwise)", os.path.join(out, PLOTS[2]), NEEDS["6.3"])
     # speed-up bars
+    data = view("table_6_6_speedup")
     sp, _ = speedups(data)
     path = os.path.join(out, PLOTS[3])
     ds = [d for d in data.datasets if d in sp]
@@ -1504,13 +1663,19 @@ def write_plots(data, out):
 # Driver.
 
 def build_tables(data, values):
-    t61 = table_6_1(data, values)
-    t65 = table_6_5(data)
-    tv, reds = table_voxels(data)
-    tables = [t61, table_6_2(data), table_6_3(data), table_6_4(data), t65, table_6_6(data), table_image_size(data),
-              tv, table_single_child(data), table_index(data), table_stack_bytes(data, values),
-              table_occupancy_cc13(values), table_occupancy_sm90(data)]
-    tables.append(table_claims(data, values, {"voxel_reds": reds, "t65": t65}))
+    t61 = on_kernel(data, "table_6_1_macro_levels", lambda d: table_6_1(d, values))
+    t65 = on_kernel(data, "table_6_5_precache", lambda d: table_6_5(d, values))
+    tv, reds = on_kernel(data, "internal_voxels_macro_levels", table_voxels)
+    tables = [t61, on_kernel(data, "table_6_2_register_caps", table_6_2),
+              on_kernel(data, "table_6_3_threads_per_block", table_6_3),
+              on_kernel(data, "table_6_4_block_shapes", table_6_4), t65,
+              on_kernel(data, "table_6_6_speedup", table_6_6), on_kernel(data, "table_image_size", table_image_size),
+              tv, on_kernel(data, "internal_single_child", table_single_child),
+              on_kernel(data, "internal_index_2d_vs_linear", table_index),
+              on_kernel(data, "internal_stack_bytes", lambda d: table_stack_bytes(d, values)),
+              table_occupancy_cc13(values), on_kernel(data, "occupancy_sm90", table_occupancy_sm90)]
+    views = {t.stem: t.view for t in tables if getattr(t, "view", None) is not None}
+    tables.append(table_claims(data, values, {"voxel_reds": reds, "t65": t65, "views": views}))
     searched = "Searched: " + (", ".join("`{}` (commit {})".format(f, str(c.get("octbench_git_sha", "?"))[:7])
                                          for f, c in sorted(data.files.items())) or "no bench JSON") + \
         ": no benchmarks vary this axis."
@@ -1540,6 +1705,7 @@ def generate(results_dir, out, values_path=occ.THESIS_VALUES, plots=True):
     data = Data(records, files)
     values = occ.load_thesis_values(values_path)
     tables = build_tables(data, values)
+    views = {t.stem: t.view for t in tables if getattr(t, "view", None) is not None}
     os.makedirs(out, exist_ok=True)
     written = []
     for t in tables:
@@ -1550,7 +1716,7 @@ def generate(results_dir, out, values_path=occ.THESIS_VALUES, plots=True):
             written.append(name)
     msg = None
     if plots:
-        got, err = write_plots(data, out)
+        got, err = write_plots(data, out, views)
         if got is None:
             msg = "matplotlib is missing ({}): plots skipped; install python3-matplotlib and run under " \
                   "/usr/bin/python3".format(err)
