@@ -50,6 +50,8 @@ add_test(NAME stability_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability_c
 add_test(NAME occupancy_model COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/occupancy_test.py)
 add_test(NAME thesis_tables COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/thesis_tables_test.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME spec_tables COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/spec_tables_test.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # --renderer auto (issue 10): the calibration's rules and choice
 # (harness/auto_select.h), and `render --renderer auto --stats` end to end.
