@@ -50,7 +50,7 @@ ncu)
     tar -czf "$OUT/ncu.tar.gz" -C "$W" $(cd "$W" && ls ncu-*.ncu-rep); pack
   done; done ;;
 spec) bench spec 330 --levels 3 --renderers $ALL,march,auto --kernels auto,generic ;;
-t61) bench t61 150 --datasets engine,cranium@512x512x174,engine@1004x525x439 --levels 2,3,4,5 ;;
+t61) bench t61 150 --datasets engine,cranium@512x512x174,engine@1004x525x439 --levels 2,3,4,5 --kernels generic ;;
 scaled) bench scaled 120 --datasets engine@512,engine@1024,aneurism@512,aneurism@1024 --renderers $K5 --levels 3 --schedules blocks,persistent ;;
 s2048) bench s2048 90 --datasets engine,aneurism --renderers $K5 --levels 3 --schedules blocks,persistent --size 2048x2048 --frames 90 ;;
 sanitize)
@@ -60,9 +60,9 @@ sanitize)
       --renderer all --device gpu --size 64x64 --schedule $sc > "$W/sanitize-$tool-$sc.log" 2>&1
     echo "$tool $sc rc=$? $(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$W/sanitize-$tool-$sc.log" | tail -1)"; done; done; pack ;;
 t65) bench t65 120 --datasets engine,cranium@512x512x174,engine@1004x525x439 --renderers $K4 --levels 3 --tree-caches none,shared ;;
-t63) bench t63 40 --datasets engine --renderers $K4 --levels 3 --blocks 8x4,8x8,16x8,16x16,32x16,32x32 ;;
-t64) bench t64 40 --datasets engine --renderers $K4 --levels 3 --blocks 32x2,16x4,8x8,4x16,2x32 ;;
-place) bench place 40 --datasets engine --levels 3 --placements tex3d-tex2d,tex3d-linear ;;
+t63) bench t63 40 --datasets engine --renderers $K4 --levels 3 --blocks 8x4,8x8,16x8,16x16,32x16,32x32 --kernels generic ;;
+t64) bench t64 40 --datasets engine --renderers $K4 --levels 3 --blocks 32x2,16x4,8x8,4x16,2x32 --kernels generic ;;
+place) bench place 40 --datasets engine --levels 3 --placements tex3d-tex2d,tex3d-linear --kernels generic ;;
 stability)
   timeout 90 "$O" stability --device gpu --json "$W/stability-gpu.json" > "$W/stability-gpu.log" 2>&1
   echo "stability gpu rc=$?"; tail -3 "$W/stability-gpu.log"; pack ;;
