@@ -92,8 +92,8 @@ __device__ __forceinline__ void renderThread(const SceneT& blockScene, float4* _
     const int x = int(blockIdx.x * blockDim.x + threadIdx.x);
     const int y = int(blockIdx.y * blockDim.y + threadIdx.y);
     const int w = scene.camera.width;
-    RayCounters n{};
-    bool hit = false;
+    [[maybe_unused]] RayCounters n{};
+    [[maybe_unused]] bool hit = false;
     if (x < w && y < scene.camera.height) {
         PixelResult<float> r = renderPixel<Traversal, float>(scene, x, y);
         out[std::size_t(y) * std::size_t(w) + std::size_t(x)] = make_float4(r.color.r, r.color.g, r.color.b, r.color.a);
