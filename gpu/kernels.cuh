@@ -132,7 +132,8 @@ constexpr int kTileW = 8, kTileH = 4;
 static_assert(kTileW * kTileH == 32, "a tile is one warp");
 
 template <typename Traversal, typename SceneT>
-__global__ void renderKernelPersistent(const SceneT blockScene, float4* __restrict__ out, unsigned* __restrict__ work) {
+__device__ __forceinline__ void persistentTiles(const SceneT& blockScene, float4* __restrict__ out,
+                                                unsigned* __restrict__ work) {
   withBlockScene(blockScene, [&](const auto& scene) {
     const int w = scene.camera.width, h = scene.camera.height;
     const unsigned tilesX = unsigned(w + kTileW - 1) / unsigned(kTileW);
@@ -157,6 +158,24 @@ __global__ void renderKernelPersistent(const SceneT blockScene, float4* __restri
         if (atomicAdd(&work[1], 1u) == warps - 1u) work[0] = 0u, work[1] = 0u;
     }
   });
+}
+
+template <typename Traversal, typename SceneT>
+__global__ void renderKernelPersistent(const SceneT scene, float4* __restrict__ out, unsigned* __restrict__ work) {
+    persistentTiles<Traversal>(scene, out, work);
+}
+
+// The specialised kernels (core/spec.h) are capped at 128 registers: two
+// 256-thread blocks per SM (25% occupancy), the cliff a specialisation must
+// not fall over. Uncapped, the specialised reference kernel took 130
+// registers against the generic one's 124, halved its occupancy at 16x16
+// blocks and ran at 0.81-0.95x the generic kernel (H100, 11 volumes).
+constexpr int kSpecMaxRegisters = 128;
+
+template <typename Traversal, typename SceneT>
+__global__ void __maxnreg__(kSpecMaxRegisters)
+    renderKernelPersistentSpec(const SceneT scene, float4* __restrict__ out, unsigned* __restrict__ work) {
+    persistentTiles<Traversal>(scene, out, work);
 }
 
 template <typename Traversal, typename SceneT, int Cap>
@@ -225,9 +244,10 @@ template <typename Traversal, typename SceneT>
 const void* kernelFor(int maxRegisters, KernelRole role) {
     if constexpr (!SceneT::Spec::kGeneric) {  // a curated spec: its timed kernels only
         if (role == KernelRole::Counting || maxRegisters != 0)
-            throw GpuError("specialised kernels are uncapped and never count (core/spec.h)");
-        if (role == KernelRole::Persistent) return reinterpret_cast<const void*>(&renderKernelPersistent<Traversal, SceneT>);
-        return reinterpret_cast<const void*>(&renderKernel<Traversal, SceneT, false>);
+            throw GpuError("specialised kernels take no --reg-cap and never count (core/spec.h)");
+        if (role == KernelRole::Persistent)
+            return reinterpret_cast<const void*>(&renderKernelPersistentSpec<Traversal, SceneT>);
+        return reinterpret_cast<const void*>(&renderKernelCapped<Traversal, SceneT, kSpecMaxRegisters>);
     } else {
         return kernelFor<Traversal, SceneT>(maxRegisters, role, std::make_index_sequence<std::size(kRegisterCaps)>{});
     }
