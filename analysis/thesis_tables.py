@@ -342,8 +342,10 @@ def find_bench_files(results_dir, skip_dir=None):
     found = []
     for root, dirs, files in os.walk(results_dir):
         # baseline/ holds earlier commits' runs kept for before/after ratios: the
-        # tables describe the current kernels only.
-        dirs[:] = sorted(d for d in dirs if d != "baseline" and
+        # tables describe the current kernels only. spec/ holds the kernel
+        # specialisation study (issue 10: every renderer, specialised and
+        # generic), which analysis/tables.py reports.
+        dirs[:] = sorted(d for d in dirs if d not in ("baseline", "spec") and
                          not (skip_dir and os.path.abspath(os.path.join(root, d)) == skip_dir))
         for f in sorted(files):
             if f.endswith(".json"):

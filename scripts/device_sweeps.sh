@@ -5,7 +5,9 @@
 # compute-sanitizer on both schedules and the stability suite on the GPU.
 # Run on the GPU host from the repository root, carrying .device/ (CLI11 and a
 # copy of ../shared/data, see device_run.sh), with the stages to run:
-#   SHA=$(git rev-parse --short HEAD) bash scripts/device_sweeps.sh build test ncu t61 ...
+#   SHA=<commit> bash scripts/device_sweeps.sh build test ncu t61 ...
+# with the commit written out here (the host's copy has no usable .git: a
+# $(git rev-parse) evaluated there recorded a stale commit once).
 # Stages: build test spec ncu t61 t65 scaled s2048 sanitize t63 t64 place stability.
 # The build lives in $B (default /tmp/b2, outside the carried tree, so a warm
 # machine keeps it between calls); "build" is a no-op when it is up to date.
@@ -39,7 +41,10 @@ ncu)
   # the same frame's per-ray counters from --stats.
   for r in ${RENDERERS:-${ALL//,/ }}; do for kern in auto generic; do
     t=$r-$kern
-    timeout 40 ncu --kernel-name-base demangled -k 'regex:bool.0>' -c 1 --section SpeedOfLight --section Occupancy \
+    # The timed kernel, not the counting one launched first: nvcc 13 demangles
+    # the Count argument as ", 0>" / ", 1>" (the spec's own bools print as
+    # digits too), and specialised kernels are renderKernelCapped (128 cap).
+    timeout 40 ncu --kernel-name-base demangled -k 'regex:(>>, 0>\(|renderKernelCapped<)' -c 1 --section SpeedOfLight --section Occupancy \
       --section LaunchStats --section WarpStateStats --section SchedulerStats --section SourceCounters \
       --metrics sm__cycles_active.avg,sm__cycles_elapsed.avg,smsp__thread_inst_executed.sum,smsp__inst_executed.sum \
       -o "$W/ncu-$t" -f "$O" render "$D/engine.nrrd" --iso 80 --renderer "$r" --device gpu --size 512x512 \
