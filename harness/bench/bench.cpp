@@ -327,13 +327,13 @@ int main(int argc, char** argv) {
         for (LaunchConfig b : o.blocks)
             for (int reg : o.regs)
                 for (Schedule sc : o.schedules)
-                  for (bool cache : o.treeCaches)
+                  for (bool treeCache : o.treeCaches)
                     for (KernelRequest kr : o.kernels)
                         for (std::size_t mi = 0; mi < (isMarch(k) ? o.march.size() : 1); ++mi) {
                             if (sc == Schedule::Persistent && reg != 0) continue;  // uncapped only
                             b.maxRegisters = reg;
                             b.schedule = sc;
-                            b.treeCache = cache;
+                            b.treeCache = treeCache;
                             cases.push_back(
                                 {k, name, d, levels, b, p, isMarch(k) ? o.march[mi] : MarchSetting{}, pick, kr});
                         }
