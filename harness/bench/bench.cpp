@@ -132,14 +132,12 @@ Options parseOptions(int& argc, char** argv) {
     }
     o.kernels.clear();
     for (const std::string& k : splitList(kernels)) o.kernels.push_back(parseKernelRequest("--kernels", k));
-    if (o.kernels.empty()) throw CLI::ValidationError("--kernels", "empty list");
     o.treeCaches.clear();
     for (const std::string& t : splitList(treeCaches)) {
         if (t != "none" && t != "shared")
             throw CLI::ValidationError("--tree-caches", "expected none|shared, got '" + t + "'");
         o.treeCaches.push_back(t == "shared");
     }
-    if (o.treeCaches.empty()) throw CLI::ValidationError("--tree-caches", "empty list");
     o.schedules.clear();
     for (const std::string& sc : splitList(schedules)) {
         if (sc != "blocks" && sc != "persistent")
@@ -164,8 +162,9 @@ Options parseOptions(int& argc, char** argv) {
     if (o.march.empty()) throw CLI::ValidationError("--march", "empty list");
     parseSize("--size", size, o.width, o.height);
     o.counters = !noCounters;
-    if (o.blocks.empty() || o.regs.empty() || o.placements.empty() || o.schedules.empty())
-        throw CLI::ValidationError("--blocks/--regs/--placements/--schedules", "empty list");
+    if (o.blocks.empty() || o.regs.empty() || o.placements.empty() || o.schedules.empty() || o.kernels.empty() ||
+        o.treeCaches.empty())
+        throw CLI::ValidationError("--blocks/--regs/--placements/--schedules/--kernels/--tree-caches", "empty list");
 
     const std::vector<std::string> rest = app.remaining();
     argc = 1;

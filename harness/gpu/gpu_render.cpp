@@ -166,7 +166,8 @@ KernelChoice kernelChoice(const DeviceScene& scene, const RenderParams& p, const
                           KernelRequest request) {
     const DeviceScene::Impl& s = scene.impl();
     SpecScene facts{s.view.type, s.view.layout.depth, p.alpha, p.isoTest, false, "", launch.treeCache};
-    if (!(placementLabel(s.view.placement) == placementLabel(Placement{})))
+    const Placement def{};
+    if (s.view.placement.volume != def.volume || s.view.placement.tree != def.tree)
         facts.extraReason = "placement " + placementLabel(s.view.placement) + " runs the generic kernel";
     else if (launch.maxRegisters != 0)
         facts.extraReason = "register caps run the generic kernel";
