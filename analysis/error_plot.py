@@ -12,9 +12,14 @@ error`) and, where given or found under RESULTS_DIR (*.json with a
                              depth error); CPU time, and GPU time where a
                              benchmark matches; the Pareto front of the CPU
                              points drawn as a line
+  error_time-<volume>-<iso>.csv
+                             per volume: every configuration's errors beside
+                             its CPU and (where a benchmark matches) GPU ms
+                             per frame, the table the plot draws
   error_summary.md           per configuration: its errors and time on every
                              volume, and what it buys and costs against the
-                             float reference (geometric means over volumes)
+                             float reference (geometric means over volumes),
+                             with the GPU benchmarks' card, commit and size
 
 A GPU benchmark matches a configuration when its label's renderer, dataset
 and iso are the configuration's and every knob the label names equals the
@@ -74,8 +79,9 @@ def config_knobs(row):
     return k
 
 
-def read_bench(paths):
-    """[(label dict, frame_ms_median)] of every benchmark repetition."""
+def read_bench(paths, sources=None):
+    """[(label dict, frame_ms_median)] of every benchmark repetition; appends to `sources` one line per file
+    that had any (its card, commit, protocol and image sizes)."""
     out = []
     for p in paths:
         try:
@@ -85,12 +91,20 @@ def read_bench(paths):
             continue
         if not isinstance(j, dict) or "benchmarks" not in j:
             continue
+        sizes, n = set(), 0
         for b in j["benchmarks"]:
             if b.get("run_type", "iteration") != "iteration" or b.get("error_occurred"):
                 continue
             kv = dict(item.split("=", 1) for item in b.get("label", "").split() if "=" in item)
             if "renderer" in kv and "frame_ms_median" in b:
                 out.append((kv, float(b["frame_ms_median"])))
+                sizes.add(kv.get("size", "?"))
+                n += 1
+        if n and sources is not None:
+            c = j.get("context", {}) if isinstance(j.get("context"), dict) else {}
+            sources.append(f"`{os.path.basename(p)}`: {n} benchmarks, {c.get('gpu', 'GPU unknown')}, octbench commit "
+                           f"{str(c.get('octbench_git_sha', '?'))[:7]}, {c.get('octbench_protocol', 'protocol unknown')}, "
+                           f"image {', '.join(sorted(sizes))}; GPU ms = the median frame time")
     return out
 
 
@@ -200,12 +214,28 @@ def plot_volume(plt, rows, bench, title, path):
     plt.close(fig)
 
 
+CSV_COLUMNS = ["config", "group", "renderer", "precision", "iso_test", "stackless_threshold", "march_step",
+               "march_refine", "march_skip_empty", "alpha", "ert_alpha", "hitmiss_share", "colour_rmse",
+               "colour_max", "depth_median_cells", "depth_max_cells", "cpu_ms_per_frame", "gpu_ms_per_frame"]
+
+
+def write_time_csv(rows, bench, path):
+    """One volume's configurations: errors, CPU ms and GPU ms (empty where no benchmark matches)."""
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f, lineterminator="\n")
+        w.writerow(["volume", "iso"] + CSV_COLUMNS)
+        for r in rows:
+            ms = gpu_ms(bench, r)
+            w.writerow([r["volume"], r["iso"]] + [r[c] for c in CSV_COLUMNS[:-1]] +
+                       ["" if ms is None else f"{ms:.6g}"])
+
+
 def geomean(xs):
     xs = [x for x in xs if x > 0]
     return math.exp(sum(math.log(x) for x in xs) / len(xs)) if xs else 0.0
 
 
-def summary(tables, bench):
+def summary(tables, bench, sources=()):
     names, by = [], {}
     for path, rows in tables:
         for r in rows:
@@ -226,7 +256,13 @@ def summary(tables, bench):
         "Columns per configuration: hit/miss = share of pixels whose hit/miss differs (mean over volumes, and "
         "the worst volume); colour = RMSE over the RGB of pixels both hit (mean); depth = median hit-depth error "
         "in cells (geometric mean over volumes) and the largest on any volume; time = CPU ms per frame as a "
-        "ratio to the float reference (geometric mean over volumes); GPU ms where octbench-bench results match.",
+        "ratio to the float reference (geometric mean over volumes); GPU ms = the geometric mean over volumes "
+        "of the matching octbench-bench benchmarks' median frame times (a configuration's knobs equal; "
+        "double-precision rows have none).",
+        "",
+    ]
+    out += ["GPU source: " + s for s in sources] or ["GPU source: none (no octbench-bench results given)."]
+    out += [
         "",
         "| config | hit/miss mean | hit/miss worst | colour RMSE | depth median (geo) | depth max | "
         "time / reference (CPU) | samples/ray | GPU ms |",
@@ -252,8 +288,9 @@ def summary(tables, bench):
     out += ["## march against the exact test, per volume", "",
             "The largest h (k = 4, skip-empty) whose hit/miss share is within 0.01 percentage points of the float "
             "reference's, and its CPU time against the reference's.", "",
-            "| volume | reference hit/miss | reference ms | h | march hit/miss | march depth median | march ms |",
-            "|---|---|---|---|---|---|---|"]
+            "| volume | reference hit/miss | reference ms | h | march hit/miss | march depth median | march ms | "
+            "reference GPU ms | march GPU ms |",
+            "|---|---|---|---|---|---|---|---|---|"]
     for path, rows in tables:
         ref_row = next((r for r in rows if r["config"] == "reference"), None)
         if ref_row is None:
@@ -263,13 +300,17 @@ def summary(tables, bench):
         cands.sort(key=lambda r: -float(r["march_step"]))
         hit = next((r for r in cands if float(r["hitmiss_share"]) <= target), None)
         vol = f"{rows[0]['volume']} {rows[0]['iso']}"
+        ref_gpu = gpu_ms(bench, ref_row)
+        ref_gpu = "-" if ref_gpu is None else f"{ref_gpu:.3f}"
         if hit is None:
             out.append(f"| {vol} | {100 * float(ref_row['hitmiss_share']):.4f}% | {float(ref_row['cpu_ms_per_frame']):.1f} | "
-                       f"none down to {cands[-1]['march_step'] if cands else '-'} | - | - | - |")
+                       f"none down to {cands[-1]['march_step'] if cands else '-'} | - | - | - | {ref_gpu} | - |")
         else:
+            hit_gpu = gpu_ms(bench, hit)
             out.append(f"| {vol} | {100 * float(ref_row['hitmiss_share']):.4f}% | {float(ref_row['cpu_ms_per_frame']):.1f} | "
                        f"{hit['march_step']} | {100 * float(hit['hitmiss_share']):.4f}% | "
-                       f"{float(hit['depth_median_cells']):.2e} | {float(hit['cpu_ms_per_frame']):.1f} |")
+                       f"{float(hit['depth_median_cells']):.2e} | {float(hit['cpu_ms_per_frame']):.1f} | {ref_gpu} | "
+                       f"{'-' if hit_gpu is None else f'{hit_gpu:.3f}'} |")
     return "\n".join(out) + "\n"
 
 
@@ -288,9 +329,13 @@ def main(argv=None):
     os.makedirs(out, exist_ok=True)
     bench_paths = a.bench if a.bench is not None else sorted(glob.glob(os.path.join(a.results, "**", "*.json"),
                                                                        recursive=True))
-    bench = read_bench(bench_paths)
+    sources = []
+    bench = read_bench(bench_paths, sources)
     plt, err = import_matplotlib()
-    text = summary(tables, bench)
+    text = summary(tables, bench, sources)
+    for path, rows in tables:
+        stem = os.path.basename(path)[len("error-"):-len(".csv")]
+        write_time_csv(rows, bench, os.path.join(out, f"error_time-{stem}.csv"))
     if plt is None:
         text += f"\n(plots skipped: matplotlib is missing: {err}; run under /usr/bin/python3 with python3-matplotlib)\n"
     else:

@@ -67,6 +67,11 @@ BASELINE = {
     "size": "512x512",
     "precache": "off",
     "schedule": "blocks",  # one thread per pixel in blocks (the thesis' launch); "persistent": tile-pulling warps
+    # Issue 12's quality knobs (octbench-bench --iso-tests, --stackless-thresholds, --compositing): the
+    # thesis' tables measure the exact test, opaque, at the default threshold of stackless-thesis.
+    "iso_test": "exact",
+    "stackless_threshold": "0.001",
+    "alpha": "1",
 }
 
 # Our stand-ins for the thesis' datasets (table 6.1). A dataset matches when
@@ -131,7 +136,8 @@ NAME_FLAGS = {"generic": ("kernel_request", "generic"), "treecache": ("precache"
 TREE_CACHE_LEVELS = 3
 
 AXES = ("renderer", "dataset", "iso", "macro_levels", "threads", "block", "reg_cap", "placement", "size",
-        "precache", "precache_depth", "schedule", "kernel_request", "kernel")
+        "precache", "precache_depth", "schedule", "kernel_request", "kernel", "iso_test", "stackless_threshold",
+        "alpha")
 # Field names accepted for each axis, as top-level keys or label keys. Google
 # Benchmark's own top-level `threads` (CPU threads) is deliberately absent.
 AXIS_KEYS = {
@@ -149,6 +155,9 @@ AXIS_KEYS = {
     "schedule": ("schedule",),
     "kernel_request": ("kernel_request",),
     "kernel": ("kernel",),
+    "iso_test": ("iso_test",),
+    "stackless_threshold": ("stackless_threshold",),
+    "alpha": ("alpha",),
 }
 # What results written before an axis existed ran (every one: the generic kernel).
 KERNEL_DEFAULTS = {"kernel_request": "generic", "kernel": "generic"}
@@ -189,6 +198,8 @@ def _norm(axis, v):
             return s if s in ("auto", "generic") else None
         if axis == "precache_depth":
             return int(float(s))
+        if axis in ("stackless_threshold", "alpha"):
+            return "{:g}".format(float(s))
     except ValueError:
         return None
     return s
@@ -306,6 +317,11 @@ def parse_axes(entry):
         axes.setdefault(k, v)
     axes.setdefault("reg_cap", BASELINE["reg_cap"])
     axes.setdefault("schedule", BASELINE["schedule"])
+    # Results written before octbench-bench labelled the quality knobs ran them at their defaults.
+    axes.setdefault("iso_test", BASELINE["iso_test"])
+    axes.setdefault("alpha", BASELINE["alpha"])
+    if axes.get("renderer") == "stackless-thesis":
+        axes.setdefault("stackless_threshold", BASELINE["stackless_threshold"])
     axes.setdefault("iso", "")
     return axes
 
@@ -345,7 +361,8 @@ def find_bench_files(results_dir, skip_dir=None):
         # tables describe the current kernels only. spec/ holds the kernel
         # specialisation study (issue 10: every renderer, specialised and
         # generic), which analysis/tables.py reports.
-        dirs[:] = sorted(d for d in dirs if d not in ("baseline", "spec") and
+        # error/ holds issue 12's quality configurations (analysis/error_plot.py).
+        dirs[:] = sorted(d for d in dirs if d not in ("baseline", "spec", "error") and
                          not (skip_dir and os.path.abspath(os.path.join(root, d)) == skip_dir))
         for f in sorted(files):
             if f.endswith(".json"):

@@ -8,7 +8,8 @@
 #   SHA=<commit> bash scripts/device_sweeps.sh build test ncu t61 ...
 # with the commit written out here (the host's copy has no usable .git: a
 # $(git rev-parse) evaluated there recorded a stale commit once).
-# Stages: build test spec ncu t61 t65 scaled s2048 sanitize t63 t64 place stability.
+# Stages: build test spec ncu t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error.
+# t62 needs a build with the caps: CAPS="0;32;40;48;64;96;128" B=/tmp/b3.
 # The build lives in $B (default /tmp/b2, outside the carried tree, so a warm
 # machine keeps it between calls); "build" is a no-op when it is up to date.
 # Each stage tars its results to $OUT/sweeps.tar.gz (Nsight reports to
@@ -24,6 +25,12 @@ bench() { local tag=$1 lim=$2; shift 2; local s=$(date +%s)
   echo "$tag rc=$? $(( $(date +%s)-s )) s $(grep -ci 'error' "$W/bench-$tag.log") error lines"; pack; }
 K4=dda,reference,fullstack,stackless; K5=$K4,oracle
 ALL=dda,reference,fullstack,parentstore,skipstore,stackless,stackless-thesis,oracle
+EXACT=dda,reference,fullstack,parentstore,skipstore,stackless,oracle
+# The thesis' datasets: engine as shipped and the two stand-ins (README, table 6.1).
+THESIS=engine,cranium@512x512x174,engine@1004x525x439
+# octbench error's configurations (harness/commands/error.cpp), for their GPU
+# times at its image size (analysis/error_plot.py matches them by label).
+MARCH=$(for h in 2 1 0.5 0.25 0.125 0.0625; do for k in 0 4; do for s in 0 1; do printf '%s:%s:%s,' $h $k $s; done; done; done)
 for stage in "$@"; do case $stage in
 build)
   nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm,temperature.gpu --format=csv | tee "$W/gpu.csv"
@@ -65,9 +72,21 @@ sanitize)
       --renderer all --device gpu --size 64x64 --schedule $sc > "$W/sanitize-$tool-$sc.log" 2>&1
     echo "$tool $sc rc=$? $(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$W/sanitize-$tool-$sc.log" | tail -1)"; done; done; pack ;;
 t65) bench t65 120 --datasets engine,cranium@512x512x174,engine@1004x525x439 --renderers $K4 --levels 3 --tree-caches none,shared ;;
-t63) bench t63 40 --datasets engine --renderers $K4 --levels 3 --blocks 8x4,8x8,16x8,16x16,32x16,32x32 --kernels generic ;;
-t64) bench t64 40 --datasets engine --renderers $K4 --levels 3 --blocks 32x2,16x4,8x8,4x16,2x32 --kernels generic ;;
-place) bench place 40 --datasets engine --levels 3 --placements tex3d-tex2d,tex3d-linear --kernels generic ;;
+t62) bench t62 200 --datasets $THESIS --renderers $ALL --levels 3 --regs 0,32,40,48,64,96,128 --kernels generic ;;
+t63) bench t63 150 --datasets $THESIS --renderers $ALL --levels 3 --blocks 32x1,8x4,8x8,16x8,16x16,32x16,32x32 --kernels generic ;;
+t64) bench t64 150 --datasets $THESIS --renderers $ALL --levels 3 --blocks 32x2,16x4,8x8,4x16,2x32,64x4,32x8,16x16,8x32 --kernels generic ;;
+place) bench place 120 --datasets $THESIS --renderers $ALL --levels 3 --placements tex3d-tex2d,tex3d-linear --kernels generic ;;
+sizes)
+  bench size1024 150 --datasets $THESIS --renderers $ALL --levels 3 --size 1024x1024 --kernels generic
+  bench size2048 200 --datasets $THESIS --renderers $ALL --levels 3 --size 2048x2048 --kernels generic --frames 90 ;;
+error)
+  # 256x256 (octbench error's size), 360 x 1 deg, L3, the specialised kernels where the curated set has one.
+  E="--levels 3 --size 256x256 --no-counters"
+  bench err-exact 120 $E --renderers $EXACT
+  bench err-linear 60 $E --renderers reference --iso-tests linear
+  bench err-thesis 60 $E --renderers stackless-thesis --stackless-thresholds 0.0001,0.001,0.01,0.1
+  bench err-ert 60 $E --renderers reference --compositing 0.3:0.9,0.3:0.95,0.3:0.99,0.3:1
+  bench err-march 300 $E --renderers march --march "${MARCH%,}" ;;
 stability)
   timeout 90 "$O" stability --device gpu --json "$W/stability-gpu.json" > "$W/stability-gpu.log" 2>&1
   echo "stability gpu rc=$?"; tail -3 "$W/stability-gpu.log"; pack ;;

@@ -19,6 +19,8 @@
 //   --blocks 16x16,32x8   --regs 0,128,64,32        --placements tex3d-tex2d,global-linear|all
 //   --schedules blocks,persistent   --kernels auto,generic (core/spec.h)   --tree-caches none,shared
 //   --march 0.5:4:0,0.25:4:1   the march renderer's (h, k, skip-empty) settings, one benchmark each
+//   --iso-tests exact,linear   --stackless-thresholds 0.001,0.1 (stackless-thesis)
+//   --compositing opaque,0.3:0.95   issue 12's quality knobs (alpha:ert-alpha = transparent)
 //   --size 512x512        --frames 360   --warmup 10   --iterations 1   --no-counters
 //   --auto-frames 4       calibration frames per candidate of `auto`
 // `auto` in --renderers adds fps/auto/<dataset>/Lauto/... per launch and
@@ -67,7 +69,7 @@ Options parseOptions(int& argc, char** argv) {
     app.set_help_flag("--octbench-help", "print octbench-bench's own flags (--help: Google Benchmark's)");
     std::string shard = "0/1", renderers = "all", datasets = "all", levels = "2,3,4", blocks = "16x16", regs = "0",
                 placements = "tex3d-tex2d", size = "512x512", schedules = "blocks", march = "0.5:4:0",
-                kernels = "auto", treeCaches = "none";
+                kernels = "auto", treeCaches = "none", isoTests = "exact", thresholds, compositing = "opaque";
     bool noCounters = false;
     addDataOption(&app, o.data);
     app.add_option("--shard", shard, "i/N: keep benchmark k only if k % N == i");
@@ -91,6 +93,12 @@ Options parseOptions(int& argc, char** argv) {
     app.add_option("--placements", placements, "comma-separated VOLUME-TREE placements, or all");
     app.add_option("--march", march, "comma-separated H:K:S settings of the march renderer (step h in cells, "
                                      "k bisection steps, skip-empty 0|1), one benchmark each");
+    app.add_option("--iso-tests", isoTests, "comma-separated: exact, linear (every renderer but march)");
+    app.add_option("--stackless-thresholds", thresholds,
+                   "comma-separated thresholds in cells of the stackless-thesis renderer (default: RenderParams')");
+    app.add_option("--compositing", compositing,
+                   "comma-separated: opaque (the first hit), or A:E (transparent: alpha A in (0,1) per crossing, "
+                   "early termination at accumulated opacity E in (0,1], 1 = none)");
     app.add_option("--size", size, "image size WxH");
     app.add_option("--frames", o.frames, "frames per orbit")->check(CLI::Range(1, 100000));
     app.add_option("--warmup", o.warmup, "warm-up frames")->check(CLI::Range(0, 100000));
@@ -160,11 +168,41 @@ Options parseOptions(int& argc, char** argv) {
         o.march.push_back(ms);
     }
     if (o.march.empty()) throw CLI::ValidationError("--march", "empty list");
+    o.isoTests.clear();
+    for (const std::string& t : splitList(isoTests)) {
+        if (t != "exact" && t != "linear")
+            throw CLI::ValidationError("--iso-tests", "expected exact|linear, got '" + t + "'");
+        o.isoTests.push_back(t == "linear" ? IsoTest::Linear : IsoTest::Exact);
+    }
+    if (!thresholds.empty()) {
+        o.thresholds.clear();
+        for (const std::string& t : splitList(thresholds)) {
+            float v = 0;
+            int used = 0;
+            if (std::sscanf(t.c_str(), "%f%n", &v, &used) != 1 || used != int(t.size()) || !(v >= 0) || !(v < 1e30f))
+                throw CLI::ValidationError("--stackless-thresholds", "expected a finite number >= 0, got '" + t + "'");
+            o.thresholds.push_back(v);
+        }
+        if (o.thresholds.empty()) throw CLI::ValidationError("--stackless-thresholds", "empty list");
+    }
+    o.compositing.clear();
+    for (const std::string& m : splitList(compositing)) {
+        CompositingSetting cm;
+        int used = 0;
+        if (m != "opaque" &&
+            (std::sscanf(m.c_str(), "%f:%f%n", &cm.alpha, &cm.ertAlpha, &used) != 2 || used != int(m.size()) ||
+             !(cm.alpha > 0 && cm.alpha < 1) || !(cm.ertAlpha > 0 && cm.ertAlpha <= 1)))
+            throw CLI::ValidationError("--compositing",
+                                       "expected opaque or A:E (0 < A < 1, 0 < E <= 1), got '" + m + "'");
+        o.compositing.push_back(cm);
+    }
     parseSize("--size", size, o.width, o.height);
     o.counters = !noCounters;
     if (o.blocks.empty() || o.regs.empty() || o.placements.empty() || o.schedules.empty() || o.kernels.empty() ||
-        o.treeCaches.empty())
-        throw CLI::ValidationError("--blocks/--regs/--placements/--schedules/--kernels/--tree-caches", "empty list");
+        o.treeCaches.empty() || o.isoTests.empty() || o.compositing.empty())
+        throw CLI::ValidationError(
+            "--blocks/--regs/--placements/--schedules/--kernels/--tree-caches/--iso-tests/--compositing",
+            "empty list");
 
     const std::vector<std::string> rest = app.remaining();
     argc = 1;
@@ -194,6 +232,10 @@ void runCase(benchmark::State& state, const Case& asked, const Options& o, Scene
         fs.render.marchStep = c.march.step;
         fs.render.marchRefine = c.march.refine;
         fs.render.marchSkipEmpty = c.march.skipEmpty;
+        fs.render.isoTest = c.isoTest;
+        fs.render.stacklessThreshold = c.threshold;
+        fs.render.alpha = c.compositing.alpha;
+        fs.render.ertAlpha = c.compositing.ertAlpha;
         fs.kernel = c.kernel;
         const KernelChoice choice = kernelChoice(scene, fs.render, c.launch, c.kernel);
         const KernelInfo k = kernelInfo(c.kind, scene, c.launch, false, choice.key);
@@ -328,14 +370,21 @@ int main(int argc, char** argv) {
                 for (Schedule sc : o.schedules)
                   for (bool treeCache : o.treeCaches)
                     for (KernelRequest kr : o.kernels)
-                        for (std::size_t mi = 0; mi < (isMarch(k) ? o.march.size() : 1); ++mi) {
-                            if (sc == Schedule::Persistent && reg != 0) continue;  // uncapped only
-                            b.maxRegisters = reg;
-                            b.schedule = sc;
-                            b.treeCache = treeCache;
-                            cases.push_back(
-                                {k, name, d, levels, b, p, isMarch(k) ? o.march[mi] : MarchSetting{}, pick, kr});
-                        }
+                      for (std::size_t mi = 0; mi < (isMarch(k) ? o.march.size() : 1); ++mi)
+                        for (std::size_t ti = 0; ti < (isMarch(k) ? 1 : o.isoTests.size()); ++ti)
+                          for (std::size_t hi = 0; hi < (isThesisStackless(k) ? o.thresholds.size() : 1); ++hi)
+                            for (const CompositingSetting& cm : o.compositing) {
+                                if (sc == Schedule::Persistent && reg != 0) continue;  // uncapped only
+                                b.maxRegisters = reg;
+                                b.schedule = sc;
+                                b.treeCache = treeCache;
+                                cases.push_back({k, name, d, levels, b, p,
+                                                 isMarch(k) ? o.march[mi] : MarchSetting{}, pick, kr,
+                                                 isMarch(k) ? IsoTest::Exact : o.isoTests[ti],
+                                                 isThesisStackless(k) ? o.thresholds[hi]
+                                                                      : RenderParams{}.stacklessThreshold,
+                                                 cm});
+                            }
     };
     for (const auto& [name, d] : sets) {
         for (int levels : o.levels)

@@ -25,6 +25,15 @@ struct MarchSetting {
     bool skipEmpty = RenderParams{}.marchSkipEmpty;
 };
 
+// One compositing setting (RenderParams::alpha, ertAlpha): alpha 1 is the
+// opaque first hit; below 1 each crossing adds alpha and the ray stops once
+// its accumulated opacity reaches ertAlpha (1: no early termination).
+struct CompositingSetting {
+    float alpha = RenderParams{}.alpha;
+    float ertAlpha = RenderParams{}.ertAlpha;
+    bool transparent() const { return alpha < 1.0f; }
+};
+
 struct Options {
     std::string data;  // empty: dataDirectory()'s default
     int shard = 0, shards = 1;
@@ -38,6 +47,11 @@ struct Options {
     std::vector<bool> treeCaches{false};
     std::vector<Placement> placements{Placement{}};
     std::vector<MarchSetting> march{MarchSetting{}};
+    // Issue 12's image-quality axes: the iso test (every renderer but march),
+    // the thesis' stackless threshold (stackless-thesis only), compositing.
+    std::vector<IsoTest> isoTests{IsoTest::Exact};
+    std::vector<float> thresholds{RenderParams{}.stacklessThreshold};
+    std::vector<CompositingSetting> compositing{CompositingSetting{}};
     int width = 512, height = 512;
     int frames = 360, warmup = 10, iterations = 1;
     bool counters = true;
@@ -55,16 +69,48 @@ struct Case {
     MarchSetting march;  // read by the march renderer only
     bool autoPick = false;  // `auto`: kind and levels come from the calibration
     KernelRequest kernel = KernelRequest::Auto;
+    IsoTest isoTest = IsoTest::Exact;  // march: always Exact (it has no iso test)
+    float threshold = RenderParams{}.stacklessThreshold;  // read by stackless-thesis only
+    CompositingSetting compositing;
 };
 
 
 inline bool isMarch(RendererKind k) { return std::string(rendererName(k)) == "march"; }
+inline bool isThesisStackless(RendererKind k) { return std::string(rendererName(k)) == "stackless-thesis"; }
 
 inline std::string marchSuffix(const Case& c, const char* sep, const char* eq) {
     if (!isMarch(c.kind)) return "";
     char b[96];
     std::snprintf(b, sizeof b, "%smarch_step%s%g%smarch_refine%s%d%smarch_skip_empty%s%d", sep, eq, double(c.march.step),
                   sep, eq, c.march.refine, sep, eq, c.march.skipEmpty ? 1 : 0);
+    return b;
+}
+
+// The quality knobs that differ from the defaults, for the name
+// ("/linear/thr0.01/a0.3-ert0.9"), and all of them for the label
+// (" iso_test=exact alpha=1", plus stackless_threshold and ert_alpha where
+// they apply), the keys analysis/error_plot.py matches against octbench
+// error's CSV columns.
+inline std::string qualityName(const Case& c) {
+    char b[96] = "";
+    int n = 0;
+    if (c.isoTest == IsoTest::Linear) n += std::snprintf(b + n, sizeof b - std::size_t(n), "/linear");
+    if (isThesisStackless(c.kind) && c.threshold != RenderParams{}.stacklessThreshold)
+        n += std::snprintf(b + n, sizeof b - std::size_t(n), "/thr%g", double(c.threshold));
+    if (c.compositing.transparent())
+        std::snprintf(b + n, sizeof b - std::size_t(n), "/a%g-ert%g", double(c.compositing.alpha),
+                      double(c.compositing.ertAlpha));
+    return b;
+}
+
+inline std::string qualityLabel(const Case& c) {
+    char b[128];
+    int n = std::snprintf(b, sizeof b, " iso_test=%s", c.isoTest == IsoTest::Linear ? "linear" : "exact");
+    if (isThesisStackless(c.kind))
+        n += std::snprintf(b + n, sizeof b - std::size_t(n), " stackless_threshold=%g", double(c.threshold));
+    n += std::snprintf(b + n, sizeof b - std::size_t(n), " alpha=%g", double(c.compositing.alpha));
+    if (c.compositing.transparent())
+        std::snprintf(b + n, sizeof b - std::size_t(n), " ert_alpha=%g", double(c.compositing.ertAlpha));
     return b;
 }
 
@@ -75,7 +121,7 @@ inline std::string caseName(const Case& c, const Options& o) {
            (c.autoPick ? "auto" : std::to_string(c.levels)) +
            "/iso" + iso + "/" + launchLabel(c.launch) + "/" + placementLabel(c.placement) + "/" +
            std::to_string(o.width) + "x" + std::to_string(o.height) +
-           (isMarch(c.kind) ? "/" + marchSuffix(c, "-", "").substr(1) : "") +
+           (isMarch(c.kind) ? "/" + marchSuffix(c, "-", "").substr(1) : "") + qualityName(c) +
            (c.kernel == KernelRequest::Generic ? "/generic" : "");
 }
 
@@ -90,7 +136,7 @@ inline std::string caseLabel(const Case& c, const Options& o) {
            std::to_string(c.launch.maxRegisters) + " schedule=" + scheduleName(c.launch.schedule) +
            " tree_cache=" + (c.launch.treeCache ? "shared" : "none") +
            " placement=" + placementLabel(c.placement) + " size=" +
-           std::to_string(o.width) + "x" + std::to_string(o.height) + marchSuffix(c, " ", "=") +
+           std::to_string(o.width) + "x" + std::to_string(o.height) + marchSuffix(c, " ", "=") + qualityLabel(c) +
            " kernel_request=" + kernelRequestName(c.kernel);
 }
 
