@@ -8,7 +8,7 @@
 #   SHA=<commit> bash scripts/device_sweeps.sh build test ncu t61 ...
 # with the commit written out here (the host's copy has no usable .git: a
 # $(git rev-parse) evaluated there recorded a stale commit once).
-# Stages: build test spec ncu t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error.
+# Stages: build test spec ncu t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad.
 # t62 needs a build with the caps: CAPS="0;32;40;48;64;96;128" B=/tmp/b3.
 # The build lives in $B (default /tmp/b2, outside the carried tree, so a warm
 # machine keeps it between calls); "build" is a no-op when it is up to date.
@@ -90,5 +90,29 @@ error)
 stability)
   timeout 90 "$O" stability --device gpu --json "$W/stability-gpu.json" > "$W/stability-gpu.log" 2>&1
   echo "stability gpu rc=$?"; tail -3 "$W/stability-gpu.log"; pack ;;
+fmad)
+  # Issue 12: the kernels without FMA contraction (-DOCTBENCH_CUDA_FMAD=OFF, its own build in $B4) against the
+  # default build: GPU/CPU agreement on the 11 shared pairs (512^2, angle 0), the stability suite through the
+  # GPU kernels, and the speed of both builds in one call.
+  B4=${B4:-/tmp/b4}
+  [ -f "$B4/build.ninja" ] || cmake -S "$R" -B "$B4" -G Ninja -DCMAKE_BUILD_TYPE=Release -DOCTBENCH_WITH_OIIO=OFF \
+    -DCMAKE_PREFIX_PATH="$R/.device/cli11" -DOCTBENCH_GIT_SHA="${SHA:-unknown}" -DOCTBENCH_GIT_DIRTY=0 \
+    -DOCTBENCH_CUDA_FMAD=OFF -DOCTBENCH_CUDA_SPLIT_COMPILE=2 > "$W/conf-fmad.log" 2>&1 || tail "$W/conf-fmad.log"
+  s=$(date +%s); ninja -C "$B4" octbench octbench-bench > "$W/build-fmad.log" 2>&1
+  echo "build fmad=off rc=$? $(( $(date +%s)-s )) s"
+  for fm in on off; do
+    bin=$B; [ $fm = off ] && bin=$B4; mkdir -p "$W/agree-fmad-$fm"
+    for p in bucky:128 tooth:160 engine:80 bonsai:40 aneurism:80 headsq:500 headsq:1150 cranium:226 cranium:-142 \
+             stent:300 brain1:1000; do
+      n=${p%%:*} i=${p##*:}
+      timeout 60 "$bin/harness/octbench" render "$D/$n.nrrd" --iso "$i" --renderer all --device gpu \
+        --stats "$W/agree-fmad-$fm/agree-$n-$i.json" > "$W/agree-fmad-$fm/agree-$n-$i.log" 2>&1 || echo "agree $fm $n $i rc=$?"
+    done
+    timeout 90 "$bin/harness/octbench" stability --device gpu --json "$W/stability-gpu-fmad-$fm.json" \
+      > "$W/stability-gpu-fmad-$fm.log" 2>&1
+    echo "stability gpu fmad=$fm rc=$? $(tail -1 "$W/stability-gpu-fmad-$fm.log")"
+    BENCH=$bin/harness/octbench-bench bench fmad-$fm 120 --datasets engine,bonsai,headsq,aneurism --renderers $EXACT \
+      --levels 3 --no-counters
+  done ;;
 *) echo "unknown stage $stage"; exit 2 ;;
 esac; done
