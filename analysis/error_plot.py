@@ -45,7 +45,8 @@ import sys
 
 # RenderParams' defaults (core/render.h): what a label without a knob means.
 DEFAULTS = {"iso_test": "exact", "stackless_threshold": "0.001", "march_step": "0.5", "march_refine": "4",
-            "march_skip_empty": "0", "alpha": "1", "ert_alpha": "0.95"}
+            "march_skip_empty": "0", "alpha": "1", "ert_alpha": "0.95",
+            "shading": "lit"}
 METRICS = [("hitmiss_share", "hit/miss differ (share of pixels)"), ("colour_rmse", "colour RMSE (hit pixels)"),
            ("depth_median_cells", "median hit-depth error (cells)")]
 FLOOR = {"hitmiss_share": 1e-6, "colour_rmse": 1e-7, "depth_median_cells": 1e-9}

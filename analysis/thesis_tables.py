@@ -67,11 +67,12 @@ BASELINE = {
     "size": "512x512",
     "precache": "off",
     "schedule": "blocks",  # one thread per pixel in blocks (the thesis' launch); "persistent": tile-pulling warps
-    # Issue 12's quality knobs (octbench-bench --iso-tests, --stackless-thresholds, --compositing): the
-    # thesis' tables measure the exact test, opaque, at the default threshold of stackless-thesis.
+    # Issue 12's quality knobs (octbench-bench --iso-tests, --stackless-thresholds, --compositing, --shadings):
+    # the thesis' tables measure the exact test, opaque, lit, at the default threshold of stackless-thesis.
     "iso_test": "exact",
     "stackless_threshold": "0.001",
     "alpha": "1",
+    "shading": "lit",
 }
 
 # Our stand-ins for the thesis' datasets (table 6.1). A dataset matches when
@@ -137,7 +138,7 @@ TREE_CACHE_LEVELS = 3
 
 AXES = ("renderer", "dataset", "iso", "macro_levels", "threads", "block", "reg_cap", "placement", "size",
         "precache", "precache_depth", "schedule", "kernel_request", "kernel", "iso_test", "stackless_threshold",
-        "alpha")
+        "alpha", "shading")
 # Field names accepted for each axis, as top-level keys or label keys. Google
 # Benchmark's own top-level `threads` (CPU threads) is deliberately absent.
 AXIS_KEYS = {
@@ -158,6 +159,7 @@ AXIS_KEYS = {
     "iso_test": ("iso_test",),
     "stackless_threshold": ("stackless_threshold",),
     "alpha": ("alpha",),
+    "shading": ("shading",),
 }
 # What results written before an axis existed ran (every one: the generic kernel).
 KERNEL_DEFAULTS = {"kernel_request": "generic", "kernel": "generic"}
@@ -320,6 +322,7 @@ def parse_axes(entry):
     # Results written before octbench-bench labelled the quality knobs ran them at their defaults.
     axes.setdefault("iso_test", BASELINE["iso_test"])
     axes.setdefault("alpha", BASELINE["alpha"])
+    axes.setdefault("shading", BASELINE["shading"])
     if axes.get("renderer") == "stackless-thesis":
         axes.setdefault("stackless_threshold", BASELINE["stackless_threshold"])
     axes.setdefault("iso", "")

@@ -226,8 +226,10 @@ struct RayContext {
     // Every renderer's crossings end here, exact or marched.
     OCT_HOSTDEV bool shadeCrossing(Vec3<T> q) {
         const RenderParams& p = scene.params;
-        Vec3<T> grad = scene.volume.gradient(q);
-        compositeOver(color, shadeHeadlight(grad, ray.d, p.shading), Spec::alpha(p.alpha));
+        // Flat: the surface colour, and no gradient read (--shading flat).
+        const Vec3<T> c = Spec::lit(p.shading.lit) ? shadeHeadlight(scene.volume.gradient(q), ray.d, p.shading)
+                                                   : vcast<T>(p.shading.color);
+        compositeOver(color, c, Spec::alpha(p.alpha));
         if (!anyHit) firstHit = q;
         anyHit = true;
         if (color.a >= p.ertAlpha) {

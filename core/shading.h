@@ -9,6 +9,10 @@
 namespace oct {
 
 struct ShadingParams {
+    // false: every crossing takes `color` unlit, and no gradient is read (a
+    // mask of the surface: what a traversal-only benchmark needs; `--shading
+    // flat`). Its specialised kernels carry no gradient code (core/spec.h).
+    bool lit = true;
     Vec3<float> color{0.90f, 0.82f, 0.70f};
     float ambient = 0.12f, diffuse = 0.78f, specular = 0.35f, shininess = 32.0f;
 };

@@ -31,6 +31,9 @@ namespace oct {
 enum class Compositing : uint8_t { Runtime, Opaque, Transparent };
 // Which isosurface test: fixed, or RenderParams::isoTest at run time.
 enum class IsoChoice : uint8_t { Runtime, Exact, Linear };
+// Shading: fixed lit (headlight Blinn-Phong of the gradient), fixed flat (the
+// surface colour, no gradient read), or ShadingParams::lit at run time.
+enum class ShadeChoice : uint8_t { Runtime, Lit, Flat };
 
 // A counter that counts nothing: the field type of a specialised kernel's
 // per-ray counters when they are left out (core/render.h, BasicRayCounters).
@@ -42,7 +45,8 @@ struct NoCount {
 
 // TopCache: the top tree levels pre-cached (core/octree.h TopCachedTree;
 // thesis 5.4.1, table 6.5).
-template <Compositing C, IsoChoice I, int MaxDepth, bool Count, bool TopCache = false>
+template <Compositing C, IsoChoice I, int MaxDepth, bool Count, bool TopCache = false,
+          ShadeChoice S = ShadeChoice::Runtime>
 struct KernelSpec {
     static_assert(MaxDepth >= 1 && MaxDepth <= kMaxTreeDepth, "stacks are sized for at most kMaxTreeDepth levels");
     static constexpr Compositing kCompositing = C;
@@ -51,8 +55,9 @@ struct KernelSpec {
     static constexpr int kMaxDepth = MaxDepth;
     static constexpr bool kCount = Count;
     static constexpr bool kTopCache = TopCache;
+    static constexpr ShadeChoice kShading = S;
     static constexpr bool kGeneric = C == Compositing::Runtime && I == IsoChoice::Runtime &&
-                                     MaxDepth == kMaxTreeDepth && Count && !TopCache;
+                                     MaxDepth == kMaxTreeDepth && Count && !TopCache && S == ShadeChoice::Runtime;
 
     // Opaque (first crossing ends the ray) for an opacity `alpha` per crossing.
     OCT_HOSTDEV static constexpr bool opaque(float alpha) {
@@ -62,6 +67,10 @@ struct KernelSpec {
     OCT_HOSTDEV static constexpr float alpha(float a) { return C == Compositing::Opaque ? 1.0f : a; }
     OCT_HOSTDEV static constexpr IsoTest isoTest(IsoTest t) {
         return I == IsoChoice::Exact ? IsoTest::Exact : I == IsoChoice::Linear ? IsoTest::Linear : t;
+    }
+    // Whether a crossing is shaded (reads the gradient), for ShadingParams::lit.
+    OCT_HOSTDEV static constexpr bool lit(bool l) {
+        return S == ShadeChoice::Lit ? true : S == ShadeChoice::Flat ? false : l;
     }
 };
 
@@ -76,15 +85,16 @@ struct SpecKey {
     int maxDepth = kMaxTreeDepth;
     bool count = true;
     bool topCache = false;
+    ShadeChoice shading = ShadeChoice::Runtime;
     bool operator==(const SpecKey& o) const {
         return compositing == o.compositing && isoTest == o.isoTest && maxDepth == o.maxDepth && count == o.count &&
-               topCache == o.topCache;
+               topCache == o.topCache && shading == o.shading;
     }
 };
 
 template <typename Spec>
 constexpr SpecKey specKey() {
-    return {Spec::kCompositing, Spec::kIsoTest, Spec::kMaxDepth, Spec::kCount, Spec::kTopCache};
+    return {Spec::kCompositing, Spec::kIsoTest, Spec::kMaxDepth, Spec::kCount, Spec::kTopCache, Spec::kShading};
 }
 
 template <typename... Ts>
@@ -92,19 +102,23 @@ struct SpecList {};
 
 // The curated set: opaque with either test and transparent with the exact
 // one, stacks for trees of at most 7 levels (every shipped volume at L >= 3;
-// 256 cells on a side with 4-cell macro cells) or 9 (up to 1024 at L = 3).
-// The thesis' configuration (opaque, exact) also with the top tree levels
-// pre-cached (table 6.5). Count is false for the GPU's timed kernels and
-// true on the CPU, whose frames report the counters.
+// 256 cells on a side with 4-cell macro cells) or 9 (up to 1024 at L = 3),
+// all lit. The thesis' configuration (opaque, exact, lit) also with the top
+// tree levels pre-cached (table 6.5), and opaque exact also flat (no
+// gradient: a traversal-only frame). Count is false for the GPU's timed
+// kernels and true on the CPU, whose frames report the counters.
+constexpr ShadeChoice kLit = ShadeChoice::Lit, kFlat = ShadeChoice::Flat;
 template <bool Count>
-using CuratedSpecs = SpecList<KernelSpec<Compositing::Opaque, IsoChoice::Exact, 7, Count>,
-                              KernelSpec<Compositing::Opaque, IsoChoice::Linear, 7, Count>,
-                              KernelSpec<Compositing::Transparent, IsoChoice::Exact, 7, Count>,
-                              KernelSpec<Compositing::Opaque, IsoChoice::Exact, 9, Count>,
-                              KernelSpec<Compositing::Opaque, IsoChoice::Linear, 9, Count>,
-                              KernelSpec<Compositing::Transparent, IsoChoice::Exact, 9, Count>,
-                              KernelSpec<Compositing::Opaque, IsoChoice::Exact, 7, Count, true>,
-                              KernelSpec<Compositing::Opaque, IsoChoice::Exact, 9, Count, true>>;
+using CuratedSpecs = SpecList<KernelSpec<Compositing::Opaque, IsoChoice::Exact, 7, Count, false, kLit>,
+                              KernelSpec<Compositing::Opaque, IsoChoice::Linear, 7, Count, false, kLit>,
+                              KernelSpec<Compositing::Transparent, IsoChoice::Exact, 7, Count, false, kLit>,
+                              KernelSpec<Compositing::Opaque, IsoChoice::Exact, 9, Count, false, kLit>,
+                              KernelSpec<Compositing::Opaque, IsoChoice::Linear, 9, Count, false, kLit>,
+                              KernelSpec<Compositing::Transparent, IsoChoice::Exact, 9, Count, false, kLit>,
+                              KernelSpec<Compositing::Opaque, IsoChoice::Exact, 7, Count, true, kLit>,
+                              KernelSpec<Compositing::Opaque, IsoChoice::Exact, 9, Count, true, kLit>,
+                              KernelSpec<Compositing::Opaque, IsoChoice::Exact, 7, Count, false, kFlat>,
+                              KernelSpec<Compositing::Opaque, IsoChoice::Exact, 9, Count, false, kFlat>>;
 constexpr int kSpecDepths[] = {7, 9};
 // Voxel types with specialised kernels: those of the shipped volumes. The
 // trait and the run-time test must name the same types.
@@ -152,6 +166,8 @@ inline std::string specName(const SpecKey& k) {
     n += k.isoTest == IsoChoice::Exact ? "-exact" : k.isoTest == IsoChoice::Linear ? "-linear" : "-any-test";
     n += "-d" + std::to_string(k.maxDepth);
     if (k.topCache) n += "-topcache";
+    if (k.shading == ShadeChoice::Flat) n += "-flat";
+    if (k.shading == ShadeChoice::Runtime) n += "-any-shading";
     if (!k.count) n += "-nocount";
     return n;
 }
@@ -167,6 +183,7 @@ struct SpecScene {
     bool count = true;   // whether the kernel must count
     std::string extraReason;
     bool topCache = false;  // the top tree levels pre-cached (--tree-cache shared)
+    bool lit = true;        // ShadingParams::lit
 };
 
 inline KernelChoice chooseKernel(const SpecScene& s, KernelRequest request) {
@@ -186,8 +203,9 @@ inline KernelChoice chooseKernel(const SpecScene& s, KernelRequest request) {
     if (depth == 0) return generic("no specialised kernels for trees of " + std::to_string(s.depth) + " levels");
     const bool opaque = s.alpha >= 1.0f;
     SpecKey k{opaque ? Compositing::Opaque : Compositing::Transparent,
-              s.isoTest == IsoTest::Exact ? IsoChoice::Exact : IsoChoice::Linear, depth, s.count, s.topCache};
-    if (!withCuratedSpec<true>({k.compositing, k.isoTest, k.maxDepth, true, k.topCache}, [](auto) {}))
+              s.isoTest == IsoTest::Exact ? IsoChoice::Exact : IsoChoice::Linear, depth, s.count, s.topCache,
+              s.lit ? ShadeChoice::Lit : ShadeChoice::Flat};
+    if (!withCuratedSpec<true>({k.compositing, k.isoTest, k.maxDepth, true, k.topCache, k.shading}, [](auto) {}))
         return generic("no specialised kernel for " + specName(k));
     c.key = k;
     c.specialised = true;
@@ -199,6 +217,7 @@ inline KernelChoice chooseKernel(const SpecScene& s, KernelRequest request) {
                             " levels");
     if (!k.count) c.leftOut.push_back("per-ray counters");
     if (!k.topCache) c.leftOut.push_back("the shared-memory tree pre-cache");
+    c.leftOut.push_back(s.lit ? "the unlit (flat) path" : "shading (the gradient's fetches and Blinn-Phong per crossing)");
     c.reason = "the curated set has a kernel for this scene";
     return c;
 }

@@ -78,7 +78,8 @@ private:
     // voxel types kSpecVoxel names.
     template <typename T>
     Frame render(RendererKind kind, const FrameSettings& s) const {
-        SpecScene facts{mVolume->type, mTree.layout().depth, s.render.alpha, s.render.isoTest, true, "", s.treeCache};
+        SpecScene facts{mVolume->type, mTree.layout().depth, s.render.alpha, s.render.isoTest, true, "", s.treeCache,
+                        s.render.shading.lit};
         if (!std::is_same_v<T, float>) facts.extraReason = "double precision runs the generic kernel";
         KernelChoice choice = chooseKernel(facts, s.kernel);
         Frame f;

@@ -103,6 +103,7 @@ nlohmann::json frameJson(const Frame& f, RendererKind kind, const std::string& d
         j["march_skip_empty"] = s.render.marchSkipEmpty;
     }
     j["alpha"] = s.render.alpha;
+    j["shading"] = s.render.shading.lit ? "lit" : "flat";
     j["angle"] = s.camera.angleDeg;
     j["elevation"] = s.camera.elevationDeg;
     j["macro_levels"] = macroLevels;

@@ -153,6 +153,7 @@ TEST(GpuRender, SpecialisedKernelsMatchGeneric) {
             DeviceScene scene(*pv);
             for (float alpha : {1.0f, 0.4f})
                 for (IsoTest test : {IsoTest::Exact, IsoTest::Linear})
+                  for (bool lit : {true, false})  // flat: curated for opaque exact only
                     for (RendererKind k : kAllRenderers) {
                         if (needsOracleHints(k) && alpha < 1.0f) continue;
                         for (Schedule sc : {Schedule::Blocks, Schedule::Persistent}) {
@@ -161,13 +162,17 @@ TEST(GpuRender, SpecialisedKernelsMatchGeneric) {
                             FrameSettings s = frame(d.iso, 20.0f);
                             s.render.alpha = alpha;
                             s.render.isoTest = test;
+                            s.render.shading.lit = lit;
                             s.kernel = KernelRequest::Generic;
                             const GpuFrame g = renderGpu(k, scene, s, l, false);
                             s.kernel = KernelRequest::Auto;
                             const GpuFrame a = renderGpu(k, scene, s, l, false);
                             const std::string tag = std::string(file) + " " + rendererName(k) + " " +
                                                     a.Frame::kernel.name + " " + scheduleName(sc);
-                            EXPECT_EQ(a.Frame::kernel.specialised, !(alpha < 1.0f && test == IsoTest::Linear)) << tag;
+                            EXPECT_EQ(a.Frame::kernel.specialised,
+                                      lit ? !(alpha < 1.0f && test == IsoTest::Linear)
+                                          : alpha >= 1.0f && test == IsoTest::Exact)
+                                << tag;
                             const ImageDiff diff = compareImages(g, a);
                             EXPECT_EQ(diff.hitMismatches, 0u) << tag;
                             EXPECT_TRUE(diff.passes()) << tag << ": max colour difference " << diff.maxColourDiff;

@@ -66,7 +66,7 @@ TEST(Spec, ChoiceFollowsTheScene) {
     KernelChoice c = chooseKernel(s, KernelRequest::Auto);
     EXPECT_TRUE(c.specialised);
     EXPECT_EQ(c.name, "opaque-exact-d7-nocount");
-    EXPECT_EQ(c.leftOut.size(), 5u);
+    EXPECT_EQ(c.leftOut.size(), 6u);
     EXPECT_FALSE(chooseKernel(s, KernelRequest::Generic).specialised);
     EXPECT_EQ(chooseKernel(s, KernelRequest::Generic).name, "generic");
 
@@ -88,6 +88,13 @@ TEST(Spec, ChoiceFollowsTheScene) {
     EXPECT_NE(c.reason.find("transparent-linear"), std::string::npos) << c.reason;
     s.isoTest = IsoTest::Exact;
     EXPECT_EQ(chooseKernel(s, KernelRequest::Auto).name, "transparent-exact-d7-nocount");
+    s.alpha = 1.0f;
+    s.lit = false;  // flat: curated for opaque exact only
+    EXPECT_EQ(chooseKernel(s, KernelRequest::Auto).name, "opaque-exact-d7-flat-nocount");
+    s.isoTest = IsoTest::Linear;
+    c = chooseKernel(s, KernelRequest::Auto);
+    EXPECT_FALSE(c.specialised);
+    EXPECT_NE(c.reason.find("opaque-linear-d7-flat"), std::string::npos) << c.reason;
     s.extraReason = "placement global-linear runs the generic kernel";
     EXPECT_EQ(chooseKernel(s, KernelRequest::Auto).reason, s.extraReason);
 }
@@ -98,8 +105,10 @@ TEST(Spec, EveryChosenSpecIsCompiled) {
         for (int depth = 1; depth <= kMaxTreeDepth; ++depth)
             for (float alpha : {1.0f, 0.4f})
                 for (IsoTest test : {IsoTest::Exact, IsoTest::Linear})
-                    for (bool count : {false, true}) {
-                        KernelChoice c = chooseKernel({t, depth, alpha, test, count, ""}, KernelRequest::Auto);
+                    for (bool count : {false, true})
+                      for (bool lit : {true, false}) {
+                        KernelChoice c =
+                            chooseKernel({t, depth, alpha, test, count, "", false, lit}, KernelRequest::Auto);
                         if (!c.specialised) continue;
                         EXPECT_GE(c.key.maxDepth, depth);
                         EXPECT_TRUE(count ? withCuratedSpec<true>(c.key, [](auto) {})
@@ -212,5 +221,38 @@ TEST(Spec, TopCacheHoldsTheTreesTopLevels) {
             EXPECT_TRUE(c.rgba == g.rgba) << rendererName(k) << " L" << levels << ": the tree cache changed the image";
             EXPECT_EQ(c.counters.sum, g.counters.sum) << rendererName(k);
         }
+    }
+}
+
+// Flat shading (ShadingParams::lit false, `--shading flat`): the specialised
+// kernel that reads no gradient gives the generic kernel's flat image bit for
+// bit, hits the same pixels as the lit image, and every opaque hit takes the
+// surface colour exactly.
+TEST(Spec, FlatShadingLeavesOutTheGradient) {
+    auto v = blobVolume({70, 40, 44}, VoxelType::U8, 5);
+    auto pv = PreparedVolume::create(v, 3);
+    for (RendererKind k : kAllRenderers) {
+        FrameSettings s = frame(150.0f, 1.0f, IsoTest::Exact, KernelRequest::Generic);
+        const Frame lit = pv->renderCpu(k, s);
+        s.render.shading.lit = false;
+        const Frame g = pv->renderCpu(k, s);
+        s.kernel = KernelRequest::Auto;
+        const Frame a = pv->renderCpu(k, s);
+        const std::string what = std::string(rendererName(k)) + " " + a.kernel.name;
+        EXPECT_TRUE(a.kernel.specialised) << what;
+        EXPECT_EQ(a.kernel.key.shading, ShadeChoice::Flat) << what;
+        EXPECT_TRUE(a.rgba == g.rgba) << what << ": specialised flat image differs from generic";
+        EXPECT_EQ(a.counters.sum, g.counters.sum) << what;
+        ASSERT_GT(g.hitPixels, 0u) << what;
+        EXPECT_EQ(g.hitPixels, lit.hitPixels) << what;
+        const Vec3<float> c = s.render.shading.color;
+        int differs = 0;
+        for (std::size_t i = 0; i + 3 < g.rgba.size(); i += 4) {
+            const float* p = &g.rgba[i];
+            if (p[3] == 0.0f) continue;
+            EXPECT_TRUE(p[0] == c.x && p[1] == c.y && p[2] == c.z && p[3] == 1.0f) << what << " pixel " << i / 4;
+            differs += !(p[0] == lit.rgba[i]);
+        }
+        EXPECT_GT(differs, 0) << what << ": the flat image should not be the lit one";
     }
 }

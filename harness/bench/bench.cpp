@@ -21,6 +21,7 @@
 //   --march 0.5:4:0,0.25:4:1   the march renderer's (h, k, skip-empty) settings, one benchmark each
 //   --iso-tests exact,linear   --stackless-thresholds 0.001,0.1 (stackless-thesis)
 //   --compositing opaque,0.3:0.95   issue 12's quality knobs (alpha:ert-alpha = transparent)
+//   --shadings lit,flat   flat: the surface colour, no gradient (core/shading.h)
 //   --size 512x512        --frames 360   --warmup 10   --iterations 1   --no-counters
 //   --auto-frames 4       calibration frames per candidate of `auto`
 // `auto` in --renderers adds fps/auto/<dataset>/Lauto/... per launch and
@@ -69,7 +70,8 @@ Options parseOptions(int& argc, char** argv) {
     app.set_help_flag("--octbench-help", "print octbench-bench's own flags (--help: Google Benchmark's)");
     std::string shard = "0/1", renderers = "all", datasets = "all", levels = "2,3,4", blocks = "16x16", regs = "0",
                 placements = "tex3d-tex2d", size = "512x512", schedules = "blocks", march = "0.5:4:0",
-                kernels = "auto", treeCaches = "none", isoTests = "exact", thresholds, compositing = "opaque";
+                kernels = "auto", treeCaches = "none", isoTests = "exact", thresholds, compositing = "opaque",
+                shadings = "lit";
     bool noCounters = false;
     addDataOption(&app, o.data);
     app.add_option("--shard", shard, "i/N: keep benchmark k only if k % N == i");
@@ -99,6 +101,8 @@ Options parseOptions(int& argc, char** argv) {
     app.add_option("--compositing", compositing,
                    "comma-separated: opaque (the first hit), or A:E (transparent: alpha A in (0,1) per crossing, "
                    "early termination at accumulated opacity E in (0,1], 1 = none)");
+    app.add_option("--shadings", shadings,
+                   "comma-separated: lit (headlight Blinn-Phong), flat (the surface colour; no gradient is read)");
     app.add_option("--size", size, "image size WxH");
     app.add_option("--frames", o.frames, "frames per orbit")->check(CLI::Range(1, 100000));
     app.add_option("--warmup", o.warmup, "warm-up frames")->check(CLI::Range(0, 100000));
@@ -196,12 +200,18 @@ Options parseOptions(int& argc, char** argv) {
                                        "expected opaque or A:E (0 < A < 1, 0 < E <= 1), got '" + m + "'");
         o.compositing.push_back(cm);
     }
+    o.shadings.clear();
+    for (const std::string& sh : splitList(shadings)) {
+        if (sh != "lit" && sh != "flat") throw CLI::ValidationError("--shadings", "expected lit|flat, got '" + sh + "'");
+        o.shadings.push_back(sh == "lit");
+    }
     parseSize("--size", size, o.width, o.height);
     o.counters = !noCounters;
     if (o.blocks.empty() || o.regs.empty() || o.placements.empty() || o.schedules.empty() || o.kernels.empty() ||
-        o.treeCaches.empty() || o.isoTests.empty() || o.compositing.empty())
+        o.treeCaches.empty() || o.isoTests.empty() || o.compositing.empty() ||
+        o.shadings.empty())
         throw CLI::ValidationError(
-            "--blocks/--regs/--placements/--schedules/--kernels/--tree-caches/--iso-tests/--compositing",
+            "--blocks/--regs/--placements/--schedules/--kernels/--tree-caches/--iso-tests/--compositing/--shadings",
             "empty list");
 
     const std::vector<std::string> rest = app.remaining();
@@ -236,6 +246,7 @@ void runCase(benchmark::State& state, const Case& asked, const Options& o, Scene
         fs.render.stacklessThreshold = c.threshold;
         fs.render.alpha = c.compositing.alpha;
         fs.render.ertAlpha = c.compositing.ertAlpha;
+        fs.render.shading.lit = c.lit;
         fs.kernel = c.kernel;
         const KernelChoice choice = kernelChoice(scene, fs.render, c.launch, c.kernel);
         const KernelInfo k = kernelInfo(c.kind, scene, c.launch, false, choice.key);
@@ -364,26 +375,46 @@ int main(int argc, char** argv) {
     for (const std::string& name : o.datasets)
         for (const DatasetIso& d : sharedDatasets())
             if (fileStem(d.file) == name.substr(0, name.find('@'))) sets.push_back({name, d});
+    // The renderer's knob settings: the product of the axes it reads (march
+    // its own settings, every other renderer the iso tests, stackless-thesis
+    // the thresholds; all of them compositing and shading).
+    auto knobs = [&](RendererKind k) {
+        std::vector<Case> out;
+        for (std::size_t mi = 0; mi < (isMarch(k) ? o.march.size() : 1); ++mi)
+            for (std::size_t ti = 0; ti < (isMarch(k) ? 1 : o.isoTests.size()); ++ti)
+                for (std::size_t hi = 0; hi < (isThesisStackless(k) ? o.thresholds.size() : 1); ++hi)
+                    for (const CompositingSetting& cm : o.compositing)
+                        for (bool lit : o.shadings) {
+                            Case c{};
+                            if (isMarch(k)) c.march = o.march[mi];
+                            if (!isMarch(k)) c.isoTest = o.isoTests[ti];
+                            if (isThesisStackless(k)) c.threshold = o.thresholds[hi];
+                            c.compositing = cm;
+                            c.lit = lit;
+                            out.push_back(c);
+                        }
+        return out;
+    };
     auto add = [&](const std::string& name, const DatasetIso& d, RendererKind k, int levels, Placement p, bool pick) {
         for (LaunchConfig b : o.blocks)
             for (int reg : o.regs)
                 for (Schedule sc : o.schedules)
-                  for (bool treeCache : o.treeCaches)
-                    for (KernelRequest kr : o.kernels)
-                      for (std::size_t mi = 0; mi < (isMarch(k) ? o.march.size() : 1); ++mi)
-                        for (std::size_t ti = 0; ti < (isMarch(k) ? 1 : o.isoTests.size()); ++ti)
-                          for (std::size_t hi = 0; hi < (isThesisStackless(k) ? o.thresholds.size() : 1); ++hi)
-                            for (const CompositingSetting& cm : o.compositing) {
+                    for (bool treeCache : o.treeCaches)
+                        for (KernelRequest kr : o.kernels)
+                            for (Case c : knobs(k)) {
                                 if (sc == Schedule::Persistent && reg != 0) continue;  // uncapped only
                                 b.maxRegisters = reg;
                                 b.schedule = sc;
                                 b.treeCache = treeCache;
-                                cases.push_back({k, name, d, levels, b, p,
-                                                 isMarch(k) ? o.march[mi] : MarchSetting{}, pick, kr,
-                                                 isMarch(k) ? IsoTest::Exact : o.isoTests[ti],
-                                                 isThesisStackless(k) ? o.thresholds[hi]
-                                                                      : RenderParams{}.stacklessThreshold,
-                                                 cm});
+                                c.kind = k;
+                                c.name = name;
+                                c.dataset = d;
+                                c.levels = levels;
+                                c.launch = b;
+                                c.placement = p;
+                                c.autoPick = pick;
+                                c.kernel = kr;
+                                cases.push_back(c);
                             }
     };
     for (const auto& [name, d] : sets) {

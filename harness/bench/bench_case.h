@@ -52,6 +52,7 @@ struct Options {
     std::vector<IsoTest> isoTests{IsoTest::Exact};
     std::vector<float> thresholds{RenderParams{}.stacklessThreshold};
     std::vector<CompositingSetting> compositing{CompositingSetting{}};
+    std::vector<bool> shadings{true};  // ShadingParams::lit
     int width = 512, height = 512;
     int frames = 360, warmup = 10, iterations = 1;
     bool counters = true;
@@ -72,6 +73,7 @@ struct Case {
     IsoTest isoTest = IsoTest::Exact;  // march: always Exact (it has no iso test)
     float threshold = RenderParams{}.stacklessThreshold;  // read by stackless-thesis only
     CompositingSetting compositing;
+    bool lit = true;  // ShadingParams::lit
 };
 
 
@@ -87,8 +89,8 @@ inline std::string marchSuffix(const Case& c, const char* sep, const char* eq) {
 }
 
 // The quality knobs that differ from the defaults, for the name
-// ("/linear/thr0.01/a0.3-ert0.9"), and all of them for the label
-// (" iso_test=exact alpha=1", plus stackless_threshold and ert_alpha where
+// ("/linear/thr0.01/a0.3-ert0.9/flat"), and all of them for the label
+// (" iso_test=exact alpha=1 shading=lit", plus stackless_threshold and ert_alpha where
 // they apply), the keys analysis/error_plot.py matches against octbench
 // error's CSV columns.
 inline std::string qualityName(const Case& c) {
@@ -98,8 +100,9 @@ inline std::string qualityName(const Case& c) {
     if (isThesisStackless(c.kind) && c.threshold != RenderParams{}.stacklessThreshold)
         n += std::snprintf(b + n, sizeof b - std::size_t(n), "/thr%g", double(c.threshold));
     if (c.compositing.transparent())
-        std::snprintf(b + n, sizeof b - std::size_t(n), "/a%g-ert%g", double(c.compositing.alpha),
-                      double(c.compositing.ertAlpha));
+        n += std::snprintf(b + n, sizeof b - std::size_t(n), "/a%g-ert%g", double(c.compositing.alpha),
+                           double(c.compositing.ertAlpha));
+    if (!c.lit) std::snprintf(b + n, sizeof b - std::size_t(n), "/flat");
     return b;
 }
 
@@ -110,7 +113,8 @@ inline std::string qualityLabel(const Case& c) {
         n += std::snprintf(b + n, sizeof b - std::size_t(n), " stackless_threshold=%g", double(c.threshold));
     n += std::snprintf(b + n, sizeof b - std::size_t(n), " alpha=%g", double(c.compositing.alpha));
     if (c.compositing.transparent())
-        std::snprintf(b + n, sizeof b - std::size_t(n), " ert_alpha=%g", double(c.compositing.ertAlpha));
+        n += std::snprintf(b + n, sizeof b - std::size_t(n), " ert_alpha=%g", double(c.compositing.ertAlpha));
+    std::snprintf(b + n, sizeof b - std::size_t(n), " shading=%s", c.lit ? "lit" : "flat");
     return b;
 }
 

@@ -46,6 +46,9 @@ FrameSettings settingsFrom(const RenderOptions& o) {
     s.camera.elevationDeg = o.elevation;
     s.render.iso = o.iso;
     s.render.isoTest = parseIsoTest("--iso-test", o.isoTest);
+    if (o.shading != "lit" && o.shading != "flat")
+        throw CLI::ValidationError("--shading", "expected lit|flat, got '" + o.shading + "'");
+    s.render.shading.lit = o.shading == "lit";
     if (o.transparent < 0.0f || o.transparent > 1.0f)
         throw CLI::ValidationError("--transparent", "alpha must be in (0, 1]");
     s.render.alpha = o.transparent > 0.0f ? o.transparent : 1.0f;
@@ -297,6 +300,9 @@ Command addRenderCommand(CLI::App& app) {
         ->check(CLI::Range(1, 360))
         ->capture_default_str();
     c->add_option("--iso-test", o->isoTest, "exact | linear")->capture_default_str();
+    c->add_option("--shading", o->shading,
+                  "lit (headlight Blinn-Phong of the gradient) | flat (the surface colour; no gradient is read)")
+        ->capture_default_str();
     c->add_option("--transparent", o->transparent, "opacity per isosurface crossing (omit for opaque)");
     addDeviceOption(c, o->device);
     c->add_option("--out", o->out, "image path (.png 8-bit or .exr float); with --renderer all, -NAME is appended");

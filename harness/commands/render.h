@@ -20,6 +20,7 @@ struct RenderOptions {
     bool macroLevelsGiven = false;  // on the command line: restricts --renderer auto to it
     int autoFrames = kDefaultAutoFrames;
     std::string isoTest = "exact";
+    std::string shading = "lit";  // lit | flat (ShadingParams::lit)
     float transparent = 0.0f;  // 0 = opaque
     std::string device = "auto";
     std::string out, stats;

@@ -165,7 +165,8 @@ DeviceInfo deviceInfo() {
 KernelChoice kernelChoice(const DeviceScene& scene, const RenderParams& p, const LaunchConfig& launch,
                           KernelRequest request) {
     const DeviceScene::Impl& s = scene.impl();
-    SpecScene facts{s.view.type, s.view.layout.depth, p.alpha, p.isoTest, false, "", launch.treeCache};
+    SpecScene facts{s.view.type, s.view.layout.depth, p.alpha, p.isoTest, false, "", launch.treeCache,
+                    p.shading.lit};
     const Placement def{};
     if (s.view.placement.volume != def.volume || s.view.placement.tree != def.tree)
         facts.extraReason = "placement " + placementLabel(s.view.placement) + " runs the generic kernel";
