@@ -11,8 +11,9 @@ them (harness/bench/bench_case.h caseLabel + qualityLabel, bench.cpp's
 1. Matching: each configuration's gpu_ms_per_frame in error_time-*.csv is
    the median of the benchmarks whose renderer, dataset, iso and knobs
    equal its own (two matching reference runs: the median of two is their
-   mean); decoys differing in one knob (iso_test, stackless_threshold,
-   march_skip_empty, ert_alpha, alpha), dataset or run_type do not match;
+   mean, one of them without a shading key as older results are); decoys
+   differing in one knob (iso_test, stackless_threshold, march_skip_empty,
+   ert_alpha, alpha, shading), dataset, iso or run_type do not match;
    the double-precision row has no GPU time.
 2. Summary: error_summary.md names the JSON file and its GPU on a
    "GPU source:" line, and the GPU ms column follows the matches.
@@ -71,8 +72,9 @@ BENCH_NAME = "bench-error-test.json"
 
 
 def label(renderer, dataset="engine", iso="80", march=None, iso_test="exact", threshold=None, alpha="1",
-          ert_alpha=None, kernel="opaque-exact-d7-nocount"):
-    """A label as octbench-bench writes it: caseLabel (marchSuffix, qualityLabel) + " kernel=NAME"."""
+          ert_alpha=None, shading="lit", kernel="opaque-exact-d7-nocount"):
+    """A label as octbench-bench writes it: caseLabel (marchSuffix, qualityLabel) + " kernel=NAME"
+    (shading=None: as written before --shadings, no shading key)."""
     s = ("renderer={} dataset={} iso={} levels=3 threads=256 block=16x16 reg=0 schedule=blocks tree_cache=none "
          "placement=tex3d-tex2d size=256x256".format(renderer, dataset, iso))
     if march is not None:
@@ -83,6 +85,8 @@ def label(renderer, dataset="engine", iso="80", march=None, iso_test="exact", th
     s += " alpha=" + alpha
     if ert_alpha is not None:
         s += " ert_alpha=" + ert_alpha
+    if shading is not None:
+        s += " shading=" + shading
     return s + " kernel_request=auto kernel=" + kernel
 
 
@@ -98,9 +102,12 @@ def run(lbl, ms, run_type="iteration", rep=0):
 
 
 BENCHMARKS = [
-    # reference, exact, alpha 1: two matches, median of two = their mean 2.5 (not 3, the upper one).
+    # reference, exact, alpha 1, lit: two matches, median of two = their mean 2.5 (not 3, the upper one);
+    # one label as written before --shadings (no shading key: lit by default).
     run(label("reference"), 2.0, rep=0),
-    run(label("reference"), 3.0, rep=1),
+    run(label("reference", shading=None), 3.0, rep=1),
+    # Flat shading: not the CSV's (lit) reference.
+    run(label("reference", shading="flat", kernel="opaque-exact-d7-flat-nocount"), 300.0),
     # An aggregate row: not an iteration, ignored (would move the reference's median).
     run(label("reference"), 1000.0, run_type="aggregate"),
     # reference with the linear test: reference-linear's only, not reference's.
