@@ -19,7 +19,7 @@ std::vector<RendererKind> autoRenderers() {
 
 std::vector<float> autoAngles(float startDeg, int frames) {
     std::vector<float> out;
-    for (int i = 0; i < frames; ++i) out.push_back(startDeg + 360.0f * float(i) / float(frames));
+    for (int i = 0; i < frames; ++i) out.push_back(startDeg + 360.0f * (float(i) + 0.5f) / float(frames));
     return out;
 }
 
@@ -37,24 +37,24 @@ std::size_t fastestCandidate(const std::vector<AutoCandidate>& c) {
     if (c.empty()) throw std::logic_error("auto: no candidates");
     std::size_t best = 0;
     for (std::size_t i = 1; i < c.size(); ++i)
-        if (c[i].medianMs < c[best].medianMs) best = i;  // strict: the first one keeps a tie
+        if (c[i].meanMs < c[best].meanMs) best = i;  // strict: the first one keeps a tie
     return best;
 }
 
 std::string AutoChoice::reason() const {
     char b[256];
-    std::snprintf(b, sizeof b, "fastest of %zu candidates over %d frames on %s (median frame time, %dx%d)",
+    std::snprintf(b, sizeof b, "fastest of %zu candidates over %d frames on %s (mean frame time, %dx%d)",
                   candidates.size(), frames(), deviceName(device), width, height);
     std::string r = b;
     // The runner-up says how close the call was.
     std::size_t second = candidates.size();
     for (std::size_t i = 0; i < candidates.size(); ++i)
-        if (i != chosen && (second == candidates.size() || candidates[i].medianMs < candidates[second].medianMs))
+        if (i != chosen && (second == candidates.size() || candidates[i].meanMs < candidates[second].meanMs))
             second = i;
-    if (second < candidates.size() && best().medianMs > 0) {
+    if (second < candidates.size() && best().meanMs > 0) {
         const AutoCandidate& s = candidates[second];
         std::snprintf(b, sizeof b, "; runner-up %s L%d %.1f%% slower", rendererName(s.kind), s.levels,
-                      100.0 * (s.medianMs / best().medianMs - 1.0));
+                      100.0 * (s.meanMs / best().meanMs - 1.0));
         r += b;
     }
     return r;
@@ -133,7 +133,9 @@ AutoChoice calibrate(std::shared_ptr<const HostVolume> volume, const FrameSettin
                                          std::to_string(levels[li]) + " returned " +
                                          std::to_string(cand.frameMs.size()) + " frame times, expected " +
                                          std::to_string(c.angles.size()));
-            cand.medianMs = fpsStats(cand.frameMs, double(f.width) * double(f.height)).medianMs;
+            double sum = 0;
+            for (double ms : cand.frameMs) sum += ms;
+            cand.meanMs = sum / double(cand.frameMs.size());
         }
     }
     c.chosen = fastestCandidate(c.candidates);
@@ -146,7 +148,7 @@ AutoChoice calibrate(std::shared_ptr<const HostVolume> volume, const FrameSettin
 void printAutoTable(const AutoChoice& c, std::FILE* out) {
     std::fprintf(out, "auto: calibrating %zu candidates, %d frames each at %dx%d on %s (%.1f s)\n",
                  c.candidates.size(), c.frames(), c.width, c.height, deviceName(c.device), c.seconds);
-    std::fprintf(out, "  %-16s %2s %10s  %s\n", "renderer", "L", "median_ms", "frame_ms");
+    std::fprintf(out, "  %-16s %2s %10s  %s\n", "renderer", "L", "mean_ms", "frame_ms");
     for (std::size_t i = 0; i < c.candidates.size(); ++i) {
         const AutoCandidate& a = c.candidates[i];
         std::string frames;
@@ -155,7 +157,7 @@ void printAutoTable(const AutoChoice& c, std::FILE* out) {
             std::snprintf(b, sizeof b, "%s%.3f", frames.empty() ? "" : " ", ms);
             frames += b;
         }
-        std::fprintf(out, "  %-16s %2d %10.3f  %s%s\n", rendererName(a.kind), a.levels, a.medianMs, frames.c_str(),
+        std::fprintf(out, "  %-16s %2d %10.3f  %s%s\n", rendererName(a.kind), a.levels, a.meanMs, frames.c_str(),
                      i == c.chosen ? "  <- chosen" : "");
     }
     std::fprintf(out, "auto: chose %s with %d-level macro cells: %s\n", rendererName(c.kind()), c.levels(),
@@ -169,13 +171,13 @@ nlohmann::json autoJson(const AutoChoice& c) {
         cands.push_back({{"renderer", rendererName(a.kind)},
                          {"macro_levels", a.levels},
                          {"frame_ms", a.frameMs},
-                         {"median_ms", a.medianMs}});
+                         {"mean_ms", a.meanMs}});
     return {{"device", deviceName(c.device)},
             {"frames", c.frames()},
             {"angles", c.angles},
             {"width", c.width},
             {"height", c.height},
-            {"score", "median frame time, lowest wins, ties to the earlier candidate"},
+            {"score", "mean frame time, lowest wins, ties to the earlier candidate"},
             {"candidates", cands},
             {"chosen_renderer", rendererName(c.kind())},
             {"chosen_macro_levels", c.levels()},
@@ -187,7 +189,7 @@ std::string autoTimesToken(const AutoChoice& c) {
     std::string t;
     for (const AutoCandidate& a : c.candidates) {
         char b[64];
-        std::snprintf(b, sizeof b, "%s%s:%d:%.4g", t.empty() ? "" : ",", rendererName(a.kind), a.levels, a.medianMs);
+        std::snprintf(b, sizeof b, "%s%s:%d:%.4g", t.empty() ? "" : ",", rendererName(a.kind), a.levels, a.meanMs);
         t += b;
     }
     return t;

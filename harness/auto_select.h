@@ -6,15 +6,20 @@
 // Candidates: every exact renderer of the registry (variants/variants.h
 // isExact(); the oracle needs an untimed reference pre-pass, so it is left
 // out) x every candidate macro-cell size L (2..5 unless restricted). Each
-// candidate renders `frames` frames spread evenly over the orbit, starting
-// at the requested angle (4 frames: +0, 90, 180, 270 degrees):
+// candidate renders `frames` frames spread evenly over the orbit, half a
+// step past the requested angle (8 frames: +22.5, 67.5, ..., 337.5 degrees;
+// 4 would be +45, 135, 225, 315), so that no frame is an axis-aligned view,
+// where rays run along one axis and cross one plane per cell: the dda's best
+// case, which the old +0/90/180/270 schedule sampled exclusively and so
+// chose dda on stent and tooth (H100, results/h100-80gb-hbm3/spec/) where
+// reference was 16% and 7% faster over the orbit:
 //   gpu  at the requested image size, through GpuSession::orbit (the
 //        thesis' FPS protocol, CUDA-event frame times, warm-up untimed);
 //   cpu  at a reduced size: the requested one scaled down, aspect kept, to
 //        at most kAutoCpuMaxPixels (128x128) pixels, never up, so that the
-//        whole calibration (6 renderers x 4 L x 4 frames) takes seconds.
-// A candidate's score is its median frame time (fpsStats' median: robust to
-// one slow frame, e.g. the first touch of a tree); the lowest score wins,
+//        whole calibration (6 renderers x 4 L x 8 frames) takes seconds.
+// A candidate's score is its mean frame time, the statistic the FPS
+// protocol reports (frames / total time); the lowest score wins,
 // and a tie goes to the earlier candidate (registry order, then smaller L),
 // so the choice is a deterministic function of the measured times.
 #pragma once
@@ -32,14 +37,14 @@
 
 namespace oct {
 
-constexpr int kDefaultAutoFrames = 4;
+constexpr int kDefaultAutoFrames = 8;
 constexpr int kAutoCpuMaxPixels = 128 * 128;
 
 struct AutoCandidate {
     RendererKind kind{};
     int levels = 0;
     std::vector<double> frameMs;  // one per calibration angle, in order
-    double medianMs = 0;          // the score
+    double meanMs = 0;            // the score
 };
 
 struct AutoSettings {
@@ -64,17 +69,18 @@ struct AutoChoice {
     RendererKind kind() const { return best().kind; }
     int levels() const { return best().levels; }
     int frames() const { return int(angles.size()); }
-    // "fastest of 24 candidates over 4 frames on gpu (median frame time; ...)".
+    // "fastest of 24 candidates over 8 frames on gpu (mean frame time, ...)".
     std::string reason() const;
 };
 
 // The candidate renderers: exact ones, registry order, without the oracle.
 std::vector<RendererKind> autoRenderers();
-// `frames` angles spread evenly over 360 degrees from `startDeg`.
+// `frames` angles spread evenly over 360 degrees, the first half a step
+// (180 / frames degrees) past `startDeg`.
 std::vector<float> autoAngles(float startDeg, int frames);
 // The calibration image size for a requested w x h (see the header comment).
 void autoFrameSize(Device device, int w, int h, int& cw, int& ch);
-// The index of the lowest median; the first one on a tie. Candidates must
+// The index of the lowest mean; the first one on a tie. Candidates must
 // not be empty.
 std::size_t fastestCandidate(const std::vector<AutoCandidate>& c);
 
@@ -94,13 +100,13 @@ AutoChoice calibrate(std::shared_ptr<const HostVolume> volume, const FrameSettin
 AutoChoice calibrate(std::shared_ptr<const HostVolume> volume, const FrameSettings& s, const AutoSettings& a,
                      const CandidateTimer& timer);
 
-// The table (renderer, L, median ms, frame times) and the choice with its reason.
+// The table (renderer, L, mean ms, frame times) and the choice with its reason.
 void printAutoTable(const AutoChoice& c, std::FILE* out);
 // The stats JSON "auto" block: device, frames, angles, width, height,
-// score, candidates [{renderer, macro_levels, frame_ms, median_ms}],
+// score, candidates [{renderer, macro_levels, frame_ms, mean_ms}],
 // chosen_renderer, chosen_macro_levels, reason, seconds.
 nlohmann::json autoJson(const AutoChoice& c);
-// "dda:2:1.234,reference:2:0.987,...": the candidates' medians in one
+// "dda:2:1.234,reference:2:0.987,...": the candidates' means in one
 // whitespace-free token (octbench-bench's label).
 std::string autoTimesToken(const AutoChoice& c);
 

@@ -25,8 +25,8 @@ assert sorted({x["macro_levels"] for x in c}) == want_levels, c
 names = {x["renderer"] for x in c}
 assert "reference" in names and "oracle" not in names and "march" not in names, names
 assert len(c) == len(names) * len(want_levels), len(c)
-assert all(len(x["frame_ms"]) == 2 and x["median_ms"] > 0 for x in c), c
-best = min(c, key=lambda x: x["median_ms"])
+assert all(len(x["frame_ms"]) == 2 and x["mean_ms"] > 0 for x in c), c
+best = min(c, key=lambda x: x["mean_ms"])
 assert a["chosen_renderer"] == best["renderer"] and a["chosen_macro_levels"] == best["macro_levels"], (a, best)
 assert a["reason"].startswith(f"fastest of {len(c)} candidates over 2 frames on cpu"), a["reason"]
 r = j["renderers"]

@@ -51,9 +51,11 @@ TEST(AutoSelect, CandidatesAreTheExactRenderersWithoutTheOracle) {
 }
 
 TEST(AutoSelect, AnglesAndFrameSize) {
-    EXPECT_EQ(autoAngles(0.0f, 4), (std::vector<float>{0.0f, 90.0f, 180.0f, 270.0f}));
-    EXPECT_EQ(autoAngles(30.0f, 2), (std::vector<float>{30.0f, 210.0f}));
-    EXPECT_EQ(autoAngles(0.0f, 1), (std::vector<float>{0.0f}));
+    // Half a step past the start: no axis-aligned view (the dda's best case).
+    EXPECT_EQ(autoAngles(0.0f, 4), (std::vector<float>{45.0f, 135.0f, 225.0f, 315.0f}));
+    EXPECT_EQ(autoAngles(30.0f, 2), (std::vector<float>{120.0f, 300.0f}));
+    EXPECT_EQ(autoAngles(0.0f, 1), (std::vector<float>{180.0f}));
+    EXPECT_EQ(autoAngles(0.0f, kDefaultAutoFrames).front(), 22.5f);
     int w = 0, h = 0;
     autoFrameSize(Device::Cpu, 512, 512, w, h);
     EXPECT_EQ(w, 128);
@@ -71,17 +73,18 @@ TEST(AutoSelect, AnglesAndFrameSize) {
     EXPECT_EQ(h, 2048);
 }
 
-TEST(AutoSelect, ChoosesTheLowestMedianFirstOnTies) {
+TEST(AutoSelect, ChoosesTheLowestMeanFirstOnTies) {
     std::vector<AutoCandidate> c(3);
-    c[0].medianMs = 2.0, c[1].medianMs = 1.0, c[2].medianMs = 1.0;
+    c[0].meanMs = 2.0, c[1].meanMs = 1.0, c[2].meanMs = 1.0;
     EXPECT_EQ(fastestCandidate(c), 1u);
-    c[2].medianMs = 0.5;
+    c[2].meanMs = 0.5;
     EXPECT_EQ(fastestCandidate(c), 2u);
     EXPECT_THROW(fastestCandidate({}), std::logic_error);
 }
 
-// Known times: a timer whose medians are a fixed function of (renderer, L),
-// with one slow outlier frame that a mean (not the median) would count.
+// Known times: a timer whose means are a fixed function of (renderer, L).
+// One decoy has the lowest median but one slow frame: the mean, the FPS
+// protocol's statistic, counts that frame, so the decoy loses.
 TEST(AutoSelect, CalibrationPicksTheMinimumOfInjectedTimes) {
     const RendererKind want = autoRenderers()[2];
     const int wantL = 4;
@@ -91,8 +94,11 @@ TEST(AutoSelect, CalibrationPicksTheMinimumOfInjectedTimes) {
         EXPECT_EQ(s.width, 48);
         EXPECT_EQ(angles.size(), 3u);
         ++calls[{int(k), pv.layout().macroLevels}];
-        const double base = (k == want && pv.layout().macroLevels == wantL) ? 1.0 : 2.0 + 0.1 * int(k);
-        return std::vector<double>{base, base, 100.0 * base};  // median = base
+        if (k == want && pv.layout().macroLevels == wantL) return std::vector<double>{0.9, 1.0, 1.1};  // mean 1
+        if (k == autoRenderers()[0] && pv.layout().macroLevels == 2)
+            return std::vector<double>{0.5, 0.5, 100.0};  // median 0.5, mean 33.67
+        const double base = 2.0 + 0.1 * int(k);
+        return std::vector<double>{base, base, base};
     };
     AutoSettings a;
     a.frames = 3;
@@ -103,7 +109,7 @@ TEST(AutoSelect, CalibrationPicksTheMinimumOfInjectedTimes) {
     for (const auto& [key, count] : calls) EXPECT_EQ(count, 1);
     EXPECT_EQ(c.kind(), want);
     EXPECT_EQ(c.levels(), wantL);
-    EXPECT_DOUBLE_EQ(c.best().medianMs, 1.0);
+    EXPECT_DOUBLE_EQ(c.best().meanMs, 1.0);
     ASSERT_TRUE(c.prepared);
     EXPECT_EQ(c.prepared->layout().macroLevels, wantL);
     EXPECT_EQ(c.frames(), 3);
@@ -142,10 +148,10 @@ TEST(AutoSelect, CpuCalibrationOnASmallVolume) {
     for (const AutoCandidate& x : c.candidates) {
         ASSERT_EQ(x.frameMs.size(), 2u);
         for (double ms : x.frameMs) EXPECT_GT(ms, 0.0);
-        EXPECT_DOUBLE_EQ(x.medianMs, 0.5 * (x.frameMs[0] + x.frameMs[1]));
-        lowest = std::min(lowest, x.medianMs);
+        EXPECT_DOUBLE_EQ(x.meanMs, 0.5 * (x.frameMs[0] + x.frameMs[1]));
+        lowest = std::min(lowest, x.meanMs);
     }
-    EXPECT_EQ(c.best().medianMs, lowest);
+    EXPECT_EQ(c.best().meanMs, lowest);
     EXPECT_EQ(c.chosen, fastestCandidate(c.candidates));
     EXPECT_TRUE(isExact(c.kind()));
     ASSERT_TRUE(c.prepared);

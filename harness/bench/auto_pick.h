@@ -3,10 +3,10 @@
 // iteration of that auto benchmark. Every exact renderer but the oracle at
 // every --levels L renders --auto-frames frames on the GPU at --size (the
 // fixed benchmarks of the same run are exactly auto's candidates); the
-// lowest median frame time's renderer and L are then measured under the
+// lowest mean frame time's renderer and L are then measured under the
 // same protocol as every other benchmark. The benchmark's label has
 // "renderer=auto chosen_renderer=NAME ... levels=L ... auto_frames=K
-// auto_ms=NAME:L:MS,..." (every candidate's median), its counters
+// auto_ms=NAME:L:MS,..." (every candidate's mean), its counters
 // auto_chosen_renderer (the registry index), auto_candidates, auto_frames
 // and auto_calibration_s.
 #pragma once

@@ -328,7 +328,7 @@ void addContext(const Options& o) {
     if (o.autoPick)
         benchmark::AddCustomContext("octbench_auto", std::to_string(o.autoFrames) +
                                                          " calibration frames per candidate on the GPU at --size, "
-                                                         "exact renderers but the oracle x --levels, lowest median "
+                                                         "exact renderers but the oracle x --levels, lowest mean "
                                                          "frame time (harness/auto_select.h)");
     benchmark::AddCustomContext("octbench_shard", std::to_string(o.shard) + "/" + std::to_string(o.shards));
     benchmark::AddCustomContext("octbench_protocol", std::to_string(o.frames) + " frames x 1 deg about y, " +

@@ -288,7 +288,7 @@ Command addRenderCommand(CLI::App& app) {
     c->add_option("--renderer", o->renderer,
                   "renderer name, all, or auto: calibrate every exact renderer (not the oracle) x L 2..5 over "
                   "--auto-frames frames on the device that renders (the GPU at --size; the CPU at --size scaled "
-                  "down to at most 128x128 pixels), then render with the one of lowest median frame time")
+                  "down to at most 128x128 pixels), then render with the one of lowest mean frame time")
         ->capture_default_str();
     addFrameOptions(c, *o);
     auto* levels = c->add_option("--macro-levels", o->macroLevels,
