@@ -8,7 +8,7 @@
 #   SHA=<commit> bash scripts/device_sweeps.sh build test ncu t61 ...
 # with the commit written out here (the host's copy has no usable .git: a
 # $(git rev-parse) evaluated there recorded a stale commit once).
-# Stages: build test spec ncu t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad.
+# Stages: build test spec autocheck ncu t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad.
 # t62 needs a build with the caps: CAPS="0;32;40;48;64;96;128" B=/tmp/b3.
 # The build lives in $B (default /tmp/b2, outside the carried tree, so a warm
 # machine keeps it between calls); "build" is a no-op when it is up to date.
@@ -61,6 +61,7 @@ ncu)
     ncu -i "$W/ncu-$t.ncu-rep" --csv --page raw > "$W/ncu-$t-raw.csv" 2>/dev/null
     tar -czf "$OUT/ncu.tar.gz" -C "$W" $(cd "$W" && ls ncu-*.ncu-rep); pack
   done; done ;;
+autocheck) bench autocheck 150 --datasets stent,tooth,engine,headsq,aneurism,bonsai --renderers ${EXACT%,oracle},auto --levels 3 ;;
 spec) bench spec 330 --levels 3 --renderers $ALL,march,auto --kernels auto,generic ;;
 t61) bench t61 150 --datasets engine,cranium@512x512x174,engine@1004x525x439 --levels 2,3,4,5 --kernels generic ;;
 scaled) bench scaled 120 --datasets engine@512,engine@1024,aneurism@512,aneurism@1024 --renderers $K5 --levels 3 --schedules blocks,persistent ;;
