@@ -638,8 +638,11 @@ def fps_grid(recs, axis):
     return g
 
 
-def grid_rows(data, grid):
-    keys = sorted(grid, key=lambda k: (data.datasets.index(k[0]), data.renderers.index(k[1])))
+def grid_rows(data, grid, min_values=1):
+    """The grid's (dataset, renderer) keys in table order; with min_values=2, only those measured at two or more
+    values of the table's axis (a row at the baseline alone, e.g. from bench-L3.json, says nothing of the axis)."""
+    keys = sorted((k for k in grid if len(grid[k]) >= min_values),
+                  key=lambda k: (data.datasets.index(k[0]), data.renderers.index(k[1])))
     return keys
 
 
@@ -713,7 +716,7 @@ def table_6_1(data, values):
     cols = ["dataset", "renderer"] + ["L{}".format(l) for l in levels] + ["fastest"] + \
         ["thesis L{}".format(l) for l in tl] + ["thesis dataset"]
     rows, crows = [], []
-    for k in grid_rows(data, grid):
+    for k in grid_rows(data, grid, 2):
         d, rend = k
         g = grid[k]
         th = thesis_dataset(d[0]) if rend.startswith(THESIS_RENDERER) else None
@@ -783,7 +786,7 @@ def table_6_2(data):
     grid = fps_grid(recs, "reg_cap")
     cols = ["dataset", "renderer"] + ["cap {}".format(reg_label(c)) for c in caps]
     rows, crows = [], []
-    for k in grid_rows(data, grid):
+    for k in grid_rows(data, grid, 2):
         g = grid[k]
         rows.append([data.dlabel(k[0]), k[1]] + [ffps(g[c].get("fps")) if c in g else "—" for c in caps])
         for c in caps:
@@ -827,7 +830,7 @@ def table_6_3(data):
             cell[r["threads"]] = r
     cols = ["dataset", "renderer"] + ["{} thr".format(c) for c in counts] + ["best"]
     rows, crows = [], []
-    for k in grid_rows(data, g):
+    for k in grid_rows(data, g, 2):
         cell = g[k]
         best = max(cell, key=lambda c: (cell[c].get("fps"), -c))
         rows.append([data.dlabel(k[0]), k[1]] + [ffps(cell[c].get("fps")) if c in cell else "—" for c in counts]
@@ -990,7 +993,7 @@ def table_image_size(data):
     grid = fps_grid(recs, "size")
     cols = ["dataset", "renderer"] + ["{} fps".format(s) for s in sizes] + ["{} Mrays/s".format(s) for s in sizes]
     rows, crows = [], []
-    for k in grid_rows(data, grid):
+    for k in grid_rows(data, grid, 2):
         g = grid[k]
         rows.append([data.dlabel(k[0]), k[1]] + [ffps(g[s].get("fps")) if s in g else "—" for s in sizes] +
                     [fnum(g[s].get("mrays_per_s")) if s in g else "—" for s in sizes])

@@ -48,10 +48,11 @@ ncu)
   # the same frame's per-ray counters from --stats.
   for r in ${RENDERERS:-${ALL//,/ }}; do for kern in auto generic; do
     t=$r-$kern
-    # The timed kernel, not the counting one launched first: nvcc 13 demangles
-    # the Count argument as ", 0>" / ", 1>" (the spec's own bools print as
-    # digits too), and specialised kernels are renderKernelCapped (128 cap).
-    timeout 40 ncu --kernel-name-base demangled -k 'regex:(>>, 0>\(|renderKernelCapped<)' -c 1 --section SpeedOfLight --section Occupancy \
+    # The timed kernel, not the counting one launched first: ncu demangles the
+    # generic kernels' Count argument as "(bool)0>(" / "(bool)1>(" (a run at
+    # 4f8fb60 with the pattern ">>, 0>(" matched none of them), and the
+    # specialised kernels are renderKernelCapped (128 cap).
+    timeout 40 ncu --kernel-name-base demangled -k 'regex:(\(bool\)0>\(|renderKernelCapped<)' -c 1 --section SpeedOfLight --section Occupancy \
       --section LaunchStats --section WarpStateStats --section SchedulerStats --section SourceCounters \
       --metrics sm__cycles_active.avg,sm__cycles_elapsed.avg,smsp__thread_inst_executed.sum,smsp__inst_executed.sum \
       -o "$W/ncu-$t" -f "$O" render "$D/engine.nrrd" --iso 80 --renderer "$r" --device gpu --size 512x512 \
