@@ -80,13 +80,6 @@ std::string hexHash(uint64_t h) {
     return buf;
 }
 
-void kernelChoiceJson(const KernelChoice& c, nlohmann::json& j) {
-    j["kernel"] = c.name;
-    j["kernel_specialised"] = c.specialised;
-    j["kernel_left_out"] = c.leftOut;
-    j["kernel_reason"] = c.reason;
-}
-
 nlohmann::json frameJson(const Frame& f, RendererKind kind, const std::string& device, const FrameSettings& s,
                          int macroLevels, int depth) {
     nlohmann::json j;

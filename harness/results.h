@@ -40,8 +40,17 @@ void addFpsJson(nlohmann::json& j, const FpsStats& s);
 std::vector<std::pair<std::string, double>> perRayValues(const CounterTotals& t, double rays);
 nlohmann::json perRayJson(const CounterTotals& t, double rays);
 // Adds the kernel that ran (core/spec.h) to j: "kernel" (its name),
-// "kernel_specialised", "kernel_left_out" and "kernel_reason".
-void kernelChoiceJson(const KernelChoice& c, nlohmann::json& j);
+// "kernel_specialised", "kernel_left_out" and "kernel_reason". Inline: the
+// GPU backend (octbench_backend, a layer below this file's octbench_app)
+// writes it too, and a static library must not call up into the one that
+// links it (a test linking only auto_select.o from octbench_app failed to
+// link when nothing else pulled results.o in).
+inline void kernelChoiceJson(const KernelChoice& c, nlohmann::json& j) {
+    j["kernel"] = c.name;
+    j["kernel_specialised"] = c.specialised;
+    j["kernel_left_out"] = c.leftOut;
+    j["kernel_reason"] = c.reason;
+}
 
 std::string hexHash(uint64_t h);  // 16 hex digits
 
