@@ -133,9 +133,9 @@ AutoChoice calibrate(std::shared_ptr<const HostVolume> volume, const FrameSettin
                                          std::to_string(levels[li]) + " returned " +
                                          std::to_string(cand.frameMs.size()) + " frame times, expected " +
                                          std::to_string(c.angles.size()));
-            double sum = 0;
-            for (double ms : cand.frameMs) sum += ms;
-            cand.meanMs = sum / double(cand.frameMs.size());
+            // 1000 / avgFps: the statistic the FPS protocol reports.
+            const FpsStats st = fpsStats(cand.frameMs, double(f.width) * double(f.height));
+            cand.meanMs = st.totalMs / double(st.frames);
         }
     }
     c.chosen = fastestCandidate(c.candidates);

@@ -80,6 +80,11 @@ IsoTest parseIsoTest(const std::string& flag, const std::string& s) {
     return s == "exact" ? IsoTest::Exact : IsoTest::Linear;
 }
 
+bool parseShading(const std::string& flag, const std::string& s) {
+    if (s != "lit" && s != "flat") throw CLI::ValidationError(flag, "expected lit or flat, got '" + s + "'");
+    return s == "lit";
+}
+
 Precision parsePrecision(const std::string& flag, const std::string& s) {
     if (s != "float" && s != "double") throw CLI::ValidationError(flag, "expected float or double, got '" + s + "'");
     return s == "float" ? Precision::Float : Precision::Double;

@@ -35,6 +35,8 @@ void parseShard(const std::string& flag, const std::string& s, int& index, int& 
 IsoTest parseIsoTest(const std::string& flag, const std::string& s);
 // float | double (CPU only: the GPU kernels are float).
 Precision parsePrecision(const std::string& flag, const std::string& s);
+// lit | flat: ShadingParams::lit (core/shading.h).
+bool parseShading(const std::string& flag, const std::string& s);
 const char* precisionName(Precision p);
 
 // --device cpu|gpu|auto; resolveDevice gives cpu or gpu: "gpu" needs a usable

@@ -173,11 +173,7 @@ Options parseOptions(int& argc, char** argv) {
     }
     if (o.march.empty()) throw CLI::ValidationError("--march", "empty list");
     o.isoTests.clear();
-    for (const std::string& t : splitList(isoTests)) {
-        if (t != "exact" && t != "linear")
-            throw CLI::ValidationError("--iso-tests", "expected exact|linear, got '" + t + "'");
-        o.isoTests.push_back(t == "linear" ? IsoTest::Linear : IsoTest::Exact);
-    }
+    for (const std::string& t : splitList(isoTests)) o.isoTests.push_back(parseIsoTest("--iso-tests", t));
     if (!thresholds.empty()) {
         o.thresholds.clear();
         for (const std::string& t : splitList(thresholds)) {
@@ -201,10 +197,7 @@ Options parseOptions(int& argc, char** argv) {
         o.compositing.push_back(cm);
     }
     o.shadings.clear();
-    for (const std::string& sh : splitList(shadings)) {
-        if (sh != "lit" && sh != "flat") throw CLI::ValidationError("--shadings", "expected lit|flat, got '" + sh + "'");
-        o.shadings.push_back(sh == "lit");
-    }
+    for (const std::string& sh : splitList(shadings)) o.shadings.push_back(parseShading("--shadings", sh));
     parseSize("--size", size, o.width, o.height);
     o.counters = !noCounters;
     if (o.blocks.empty() || o.regs.empty() || o.placements.empty() || o.schedules.empty() || o.kernels.empty() ||

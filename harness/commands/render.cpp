@@ -46,9 +46,7 @@ FrameSettings settingsFrom(const RenderOptions& o) {
     s.camera.elevationDeg = o.elevation;
     s.render.iso = o.iso;
     s.render.isoTest = parseIsoTest("--iso-test", o.isoTest);
-    if (o.shading != "lit" && o.shading != "flat")
-        throw CLI::ValidationError("--shading", "expected lit|flat, got '" + o.shading + "'");
-    s.render.shading.lit = o.shading == "lit";
+    s.render.shading.lit = parseShading("--shading", o.shading);
     if (o.transparent < 0.0f || o.transparent > 1.0f)
         throw CLI::ValidationError("--transparent", "alpha must be in (0, 1]");
     s.render.alpha = o.transparent > 0.0f ? o.transparent : 1.0f;
