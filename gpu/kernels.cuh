@@ -21,6 +21,7 @@
 #include "gpu/accessors.cuh"
 #include "gpu/cuda_check.h"
 #include "gpu/kernels.h"
+#include "gpu/tile_time.h"
 
 #include <algorithm>
 #include <iterator>
@@ -83,11 +84,39 @@ __device__ __forceinline__ void withBlockScene(const SceneT& scene, F&& f) {
     }
 }
 
+// The span of one unit of work when the launch records them (times != null,
+// gpu/tile_time.h; harness/tile_times.h summarises): lane 0 stamps the start
+// before the work and the end after the whole warp is done. Nothing is held
+// in registers across the work: the start goes to memory at once.
+__device__ __forceinline__ unsigned long long globalTimerNs() {
+    unsigned long long t;
+    asm volatile("mov.u64 %0, %%globaltimer;" : "=l"(t));
+    return t;
+}
+__device__ __forceinline__ void stampStart(TileTime* rec, unsigned block) {
+    unsigned sm;
+    asm volatile("mov.u32 %0, %%smid;" : "=r"(sm));
+    rec->startClock = (unsigned long long)clock64();
+    rec->startNs = globalTimerNs();
+    rec->sm = sm;
+    rec->block = block;
+}
+__device__ __forceinline__ void stampEnd(TileTime* rec) {
+    rec->endNs = globalTimerNs();
+    rec->endClock = (unsigned long long)clock64();
+}
+
 // One thread per pixel, pixel (x, y) from the block's position and the
 // run-time block shape; threads past the image edge only join the counting.
+// With `times`, each warp's span is record block * warpsPerBlock + warp.
 template <typename Traversal, typename SceneT, bool Count>
 __device__ __forceinline__ void renderThread(const SceneT& blockScene, float4* __restrict__ out,
-                                             unsigned long long* __restrict__ counters) {
+                                             unsigned long long* __restrict__ counters, TileTime* times) {
+  const int tid = int(threadIdx.y * blockDim.x + threadIdx.x);
+  const int threads = int(blockDim.x * blockDim.y);
+  const unsigned blockId = blockIdx.y * gridDim.x + blockIdx.x;
+  const unsigned record = blockId * unsigned((threads + 31) / 32) + unsigned(tid >> 5);
+  if (times != nullptr && (tid & 31) == 0) stampStart(times + record, blockId);
   withBlockScene(blockScene, [&](const auto& scene) {
     const int x = int(blockIdx.x * blockDim.x + threadIdx.x);
     const int y = int(blockIdx.y * blockDim.y + threadIdx.y);
@@ -101,13 +130,19 @@ __device__ __forceinline__ void renderThread(const SceneT& blockScene, float4* _
     }
     if constexpr (Count) accumulateCounters(n, hit, counters);
   });
+  if (times != nullptr) {
+      const int lanes = min(32, threads - (tid & ~31));  // the last warp may be partial
+      __syncwarp(lanes == 32 ? 0xffffffffu : (1u << lanes) - 1u);
+      if ((tid & 31) == 0) stampEnd(times + record);
+  }
 }
 
 // The uncapped kernels (timed, and counting): no register attribute at all,
 // so ptxas allocates as it would for any kernel.
 template <typename Traversal, typename SceneT, bool Count>
-__global__ void renderKernel(const SceneT scene, float4* __restrict__ out, unsigned long long* __restrict__ counters) {
-    renderThread<Traversal, SceneT, Count>(scene, out, counters);
+__global__ void renderKernel(const SceneT scene, float4* __restrict__ out, unsigned long long* __restrict__ counters,
+                             TileTime* times) {
+    renderThread<Traversal, SceneT, Count>(scene, out, counters, times);
 }
 
 // A capped timed kernel (thesis 6.1.2). __maxnreg__ caps registers per kernel
@@ -116,8 +151,9 @@ __global__ void renderKernel(const SceneT scene, float4* __restrict__ out, unsig
 // own, 6.1.3).
 template <typename Traversal, typename SceneT, int MaxRegisters>
 __global__ void __maxnreg__(MaxRegisters)
-    renderKernelCapped(const SceneT scene, float4* __restrict__ out, unsigned long long* __restrict__ counters) {
-    renderThread<Traversal, SceneT, false>(scene, out, counters);
+    renderKernelCapped(const SceneT scene, float4* __restrict__ out, unsigned long long* __restrict__ counters,
+                       TileTime* times) {
+    renderThread<Traversal, SceneT, false>(scene, out, counters, times);
 }
 
 // Persistent warps (Aila & Laine, "Understanding the efficiency of ray
@@ -127,13 +163,14 @@ __global__ void __maxnreg__(MaxRegisters)
 // assigned block does: the SMs stay busy while the slow tiles finish, which
 // at 512x512 (about one wave of threads) is most of a frame. work[0] is the
 // next tile, work[1] counts finished warps; the last warp resets both, so
-// the next launch on the stream starts from zero with no memset.
+// the next launch on the stream starts from zero with no memset. With
+// `times`, each tile's span is record `tile`.
 constexpr int kTileW = 8, kTileH = 4;
 static_assert(kTileW * kTileH == 32, "a tile is one warp");
 
 template <typename Traversal, typename SceneT>
 __device__ __forceinline__ void persistentTiles(const SceneT& blockScene, float4* __restrict__ out,
-                                                unsigned* __restrict__ work) {
+                                                unsigned* __restrict__ work, TileTime* times) {
   withBlockScene(blockScene, [&](const auto& scene) {
     const int w = scene.camera.width, h = scene.camera.height;
     const unsigned tilesX = unsigned(w + kTileW - 1) / unsigned(kTileW);
@@ -144,12 +181,18 @@ __device__ __forceinline__ void persistentTiles(const SceneT& blockScene, float4
         if (lane == 0) tile = atomicAdd(&work[0], 1u);
         tile = __shfl_sync(0xffffffffu, tile, 0);
         if (tile >= tiles) break;
+        if (times != nullptr && lane == 0)
+            stampStart(times + tile, blockIdx.x * (blockDim.x / 32u) + threadIdx.x / 32u);
         const int x = int(tile % tilesX) * kTileW + lane % kTileW;
         const int y = int(tile / tilesX) * kTileH + lane / kTileW;
         if (x < w && y < h) {
             PixelResult<float> r = renderPixel<Traversal, float>(scene, x, y);
             out[std::size_t(y) * std::size_t(w) + std::size_t(x)] =
                 make_float4(r.color.r, r.color.g, r.color.b, r.color.a);
+        }
+        if (times != nullptr) {
+            __syncwarp();
+            if (lane == 0) stampEnd(times + tile);
         }
     }
     if (lane == 0) {
@@ -161,8 +204,9 @@ __device__ __forceinline__ void persistentTiles(const SceneT& blockScene, float4
 }
 
 template <typename Traversal, typename SceneT>
-__global__ void renderKernelPersistent(const SceneT scene, float4* __restrict__ out, unsigned* __restrict__ work) {
-    persistentTiles<Traversal>(scene, out, work);
+__global__ void renderKernelPersistent(const SceneT scene, float4* __restrict__ out, unsigned* __restrict__ work,
+                                       TileTime* times) {
+    persistentTiles<Traversal>(scene, out, work, times);
 }
 
 // The specialised kernels (core/spec.h) are capped at 128 registers: two
@@ -174,8 +218,9 @@ constexpr int kSpecMaxRegisters = 128;
 
 template <typename Traversal, typename SceneT>
 __global__ void __maxnreg__(kSpecMaxRegisters)
-    renderKernelPersistentSpec(const SceneT scene, float4* __restrict__ out, unsigned* __restrict__ work) {
-    persistentTiles<Traversal>(scene, out, work);
+    renderKernelPersistentSpec(const SceneT scene, float4* __restrict__ out, unsigned* __restrict__ work,
+                               TileTime* times) {
+    persistentTiles<Traversal>(scene, out, work, times);
 }
 
 template <typename Traversal, typename SceneT, int Cap>
@@ -287,7 +332,7 @@ const void* RendererKernels<Traversal>::function(const DeviceSceneView& s, int m
 template <typename Traversal>
 void RendererKernels<Traversal>::launch(const DeviceSceneView& s, cudaStream_t stream, const FrameSpec& frame,
                                         dim3 block, int maxRegisters, float4* out, unsigned long long* counters,
-                                        unsigned* work) {
+                                        unsigned* work, TileTime* times) {
     const KernelRole role =
         counters != nullptr ? KernelRole::Counting : (work != nullptr ? KernelRole::Persistent : KernelRole::Timed);
     withAccessors(s, [&](auto vol, auto tree) {
@@ -303,14 +348,14 @@ void RendererKernels<Traversal>::launch(const DeviceSceneView& s, cudaStream_t s
             OCT_CUDA_CHECK(cudaGetDevice(&device));
             OCT_CUDA_CHECK(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, device));
             OCT_CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&perSm, fn, threads, 0));
-            void* args[] = {&scene, &out, &work};
+            void* args[] = {&scene, &out, &work, &times};
             OCT_CUDA_CHECK(cudaLaunchKernel(fn, dim3(unsigned(sms * std::max(perSm, 1))), dim3(unsigned(threads)), args,
                                             0, stream));
             return;
         }
         dim3 grid(unsigned((frame.width + int(block.x) - 1) / int(block.x)),
                   unsigned((frame.height + int(block.y) - 1) / int(block.y)));
-        void* args[] = {&scene, &out, &counters};
+        void* args[] = {&scene, &out, &counters, &times};
         OCT_CUDA_CHECK(cudaLaunchKernel(fn, grid, block, args, 0, stream));
       });
     });

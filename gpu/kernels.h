@@ -8,6 +8,7 @@
 #include "core/spec.h"
 #include "gpu/register_caps.h"
 #include "gpu/scene_view.h"
+#include "gpu/tile_time.h"
 
 #include <cuda_runtime.h>
 
@@ -51,9 +52,12 @@ struct RendererKernels {
     // Enqueues one frame on `stream`: counting when counters (kCounterSlots)
     // is given, else timed (frame.spec's kernel), on the persistent schedule
     // when work (2 zeroed unsigneds, gpu/kernels.cuh) is given, else in
-    // blocks of `block`.
+    // blocks of `block`. With `times` (timed launches only), every warp's
+    // (blocks) or tile's (persistent) span is recorded (gpu/tile_time.h):
+    // ceil(threads / 32) records per block, or one per 8x4 tile.
     static void launch(const DeviceSceneView& s, cudaStream_t stream, const FrameSpec& frame, dim3 block,
-                       int maxRegisters, float4* out, unsigned long long* counters, unsigned* work);
+                       int maxRegisters, float4* out, unsigned long long* counters, unsigned* work,
+                       TileTime* times = nullptr);
 };
 
 // The oracle's pre-pass (variants/oracle/oracle.cu): per pixel, the macro

@@ -1,12 +1,13 @@
 # The host harness, in layers:
 #   octbench_harness  CPU rendering of every renderer, scenes, verification,
-#                     the sweep log, the data directory
+#                     the sweep log, the data directory, the launch timeline's
+#                     summary
 #   octbench_backend  the GPU seam (backend.h): harness/gpu/ over the kernels
 #                     where nvcc was found, else the CPU-only stub
 #   octbench_app      options, results and the subcommands (commands/)
 #   octbench          main.cpp: the wiring; octbench-bench: bench/bench.cpp
 add_library(octbench_harness STATIC cpu_render.cpp error_metrics.cpp scenes.cpp sweep.cpp verify.cpp data_dir.cpp
-            stability.cpp stability_cases_rays.cpp stability_cases_volumes.cpp)
+            stability.cpp stability_cases_rays.cpp stability_cases_volumes.cpp tile_times.cpp)
 target_link_libraries(octbench_harness PUBLIC octbench_io octbench_core nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_options(octbench_harness PRIVATE ${OCTBENCH_WARNINGS})
 # The fallback of repositoryRoot() (data_dir.h) where the executable is not

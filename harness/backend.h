@@ -8,6 +8,7 @@
 #include "gpu/launch_config.h"
 #include "gpu/placement.h"
 #include "harness/cpu_render.h"
+#include "harness/tile_times.h"
 
 #include <nlohmann/json.hpp>
 
@@ -60,6 +61,10 @@ public:
     // about y; `kernel` as for render.
     virtual OrbitTiming orbit(RendererKind kind, const FrameSettings& s, int frames, float stepDeg,
                               nlohmann::json& kernel) = 0;
+    // One more timed launch of s's frame that records each warp's (blocks)
+    // or tile's (persistent) start and end (harness/tile_times.h); writes
+    // the records as CSV to csvPath unless it is empty.
+    virtual TileTimeSummary tileTimes(RendererKind kind, const FrameSettings& s, const std::string& csvPath) = 0;
 };
 
 }  // namespace oct

@@ -8,7 +8,7 @@
 #   SHA=<commit> bash scripts/device_sweeps.sh build test ncu t61 ...
 # with the commit written out here (the host's copy has no usable .git: a
 # $(git rev-parse) evaluated there recorded a stale commit once).
-# Stages: build test spec flat autocheck ncu t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad.
+# Stages: build test tiles spec flat autocheck ncu t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad.
 # t62 needs a build with the caps: CAPS="0;32;40;48;64;96;128" B=/tmp/b3.
 # The build lives in $B (default /tmp/b2, outside the carried tree, so a warm
 # machine keeps it between calls); "build" is a no-op when it is up to date.
@@ -62,6 +62,15 @@ ncu)
     ncu -i "$W/ncu-$t.ncu-rep" --csv --page raw > "$W/ncu-$t-raw.csv" 2>/dev/null
     tar -czf "$OUT/ncu.tar.gz" -C "$W" $(cd "$W" && ls ncu-*.ncu-rep); pack
   done; done ;;
+tiles)
+  # Issue 9: every renderer's launch timeline (harness/tile_times.h) on engine at 512^2 and 2048^2, both
+  # schedules: the summaries in the stats, and at 512^2 each warp's (tile's) SM, start and end as CSV.
+  for sz in 512 2048; do for sc in blocks persistent; do
+    t=engine-$sz-$sc; csv=(); [ $sz = 512 ] && csv=(--tile-times "$W/tiles-$t.csv")
+    timeout 60 "$O" render "$D/engine.nrrd" --iso 80 --renderer all --device gpu --size ${sz}x$sz --schedule $sc \
+      "${csv[@]}" --stats "$W/tiles-$t.json" > "$W/tiles-$t.log" 2>&1
+    echo "tiles $t rc=$?"; sed -n '/one more timed/,$p' "$W/tiles-$t.log"
+  done; done; pack ;;
 autocheck) bench autocheck 150 --datasets stent,tooth,engine,headsq,aneurism,bonsai --renderers ${EXACT%,oracle},auto --levels 3 ;;
 spec) bench spec 330 --levels 3 --renderers $ALL,march,auto --kernels auto,generic ;;
 # Issue 10: the flat (unlit) kernels beside the lit ones, specialised and generic, in one run.

@@ -18,6 +18,8 @@ endforeach()
 octbench_add_test(resample_test resample_test.cpp)
 # Kernel specialisation (issue 10): specialised images equal the generic ones.
 octbench_add_test(spec_test spec_test.cpp)
+# The launch timeline's summary (issue 9: per-warp spans against the frame).
+octbench_add_test(tile_times_test tile_times_test.cpp)
 
 # The harness' shared pieces (registry, options, results, data directory).
 octbench_add_test(harness_test harness_test.cpp)

@@ -8,6 +8,7 @@
 #include "harness/image_diff.h"
 #include "harness/results.h"
 #include "harness/scenes.h"
+#include "harness/tile_times.h"
 
 #include <gtest/gtest.h>
 
@@ -133,6 +134,37 @@ TEST(GpuRender, FpsProtocolCountsEveryFrame) {
         hits += renderGpu(kReferenceRenderer, scene, s).hitPixels;
     }
     EXPECT_EQ(r.hitPixels, hits);
+}
+
+// The launch timeline (harness/tile_times.h): every warp (blocks, partial
+// edge blocks included) or 8x4 tile (persistent) is stamped once, on a real
+// SM, inside one launch; the summary accepts it.
+TEST(GpuRender, TileTimesStampEveryWarpOnce) {
+    OCT_REQUIRE_GPU();
+    auto v = std::make_shared<HostVolume>(makeMarschnerLobb(33));
+    auto pv = PreparedVolume::create(v, 3);
+    DeviceScene scene(*pv);
+    const FrameSettings s = frame(kMarschnerLobbIso, 30.0f);  // 203 x 157
+    for (Schedule sc : {Schedule::Blocks, Schedule::Persistent})
+        for (RendererKind k : {kRendererOf<DdaTraversal>, kRendererOf<FullStackTraversal>}) {
+            LaunchConfig l{16, 8, 0};
+            l.schedule = sc;
+            const TileTimeline t = recordTileTimes(k, scene, s, l);
+            const std::size_t expect = sc == Schedule::Blocks ? std::size_t(13 * 20 * 4) : std::size_t(26 * 40);
+            ASSERT_EQ(t.records.size(), expect) << scheduleName(sc);
+            EXPECT_EQ(t.perBlock, sc == Schedule::Blocks);
+            const TileTimeSummary sum = summariseTileTimes(t.records, t.smCount, t.perBlock);  // throws if unstamped
+            EXPECT_GT(sum.spanUs, 0.0);
+            EXPECT_LT(sum.spanUs, 1e6) << "one small frame took over a second";
+            EXPECT_GT(sum.smBusy, 0.0);
+            EXPECT_LE(sum.smBusy, 1.0);
+            EXPECT_GT(sum.cyclesPerNs, 0.1);  // an SM clock between 0.1 and 5 GHz
+            EXPECT_LT(sum.cyclesPerNs, 5.0);
+            if (sc == Schedule::Blocks) {
+                for (std::size_t i = 0; i < t.records.size(); ++i)
+                    ASSERT_EQ(t.records[i].block, i / 4) << "record " << i;
+            }
+        }
 }
 
 // Specialised kernels (core/spec.h) against the generic one on the GPU, every

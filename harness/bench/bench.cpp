@@ -9,7 +9,10 @@
 // (--iterations, default 1): use --benchmark_repetitions (>= 9 for
 // compare.py's U test) for independent samples. Before the timed iterations
 // one untimed orbit with the counting kernel warms up and gives the per-ray
-// counters, so the timed kernel carries no counting code.
+// counters, so the timed kernel carries no counting code. After them one
+// more launch at the first angle records every warp's (persistent: tile's)
+// start and end: the counters tile_*_us, sm_busy, tail_share and
+// longest_share (harness/tile_times.h).
 //
 // Our flags (CLI11, harness/options.h; everything else goes to Google
 // Benchmark; --octbench-help lists ours):
@@ -39,6 +42,7 @@
 #include "harness/gpu/gpu_render.h"
 #include "harness/options.h"
 #include "harness/results.h"
+#include "harness/tile_times.h"
 #include "io/resample.h"
 #include "io/volume_io.h"
 
@@ -261,6 +265,10 @@ void runCase(benchmark::State& state, const Case& asked, const Options& o, Scene
             all.insert(all.end(), r.frameMs.begin(), r.frameMs.end());
         }
         if (all.empty()) return;
+        // One more launch at the orbit's first angle, every warp's (tile's)
+        // span recorded: how much of a frame the SMs are busy, and its tail.
+        const TileTimeline timeline = recordTileTimes(c.kind, scene, fs, c.launch);
+        const TileTimeSummary tiles = summariseTileTimes(timeline.records, timeline.smCount, timeline.perBlock);
         const double rays = double(fs.width) * double(fs.height);
         const FpsStats st = fpsStats(all, rays);
         auto& ctr = state.counters;
@@ -270,6 +278,13 @@ void runCase(benchmark::State& state, const Case& asked, const Options& o, Scene
         ctr["frame_ms_median"] = st.medianMs;
         ctr["fps_wall"] = double(frames) * 1e3 / wallMs;  // launch gaps included
         ctr["mrays_per_s"] = st.mraysPerSec;
+        ctr["tile_span_us"] = tiles.spanUs;
+        ctr["tile_p50_us"] = tiles.perRecord.p50Us;
+        ctr["tile_p99_us"] = tiles.perRecord.p99Us;
+        ctr["tile_max_us"] = tiles.perRecord.maxUs;
+        ctr["sm_busy"] = tiles.smBusy;
+        ctr["tail_share"] = tiles.tailShare;
+        ctr["longest_share"] = tiles.longestShare;
         ctr["registers"] = k.registers;
         ctr["local_bytes"] = double(k.localBytes);
         ctr["static_smem_bytes"] = double(k.staticSharedBytes);

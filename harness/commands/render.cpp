@@ -90,7 +90,8 @@ void printRow(const PreparedVolume& pv, RendererKind k, const Frame& f, const st
 // on 99.99% of pixels, colour within 1/255), and each GPU image is also
 // compared with the CPU image of the same renderer.
 RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKind>& kinds, const FrameSettings& s,
-                          Device device, bool autoDevice, const GpuOptions& gpu, const std::string& out) {
+                          Device device, bool autoDevice, const GpuOptions& gpu, const std::string& out,
+                          const std::string& tileCsv) {
     RenderOutcome r;
     std::unique_ptr<GpuSession> session;
     if (device == Device::Gpu) {
@@ -108,10 +109,17 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
                         launchLabel(launch).c_str());
     }
     r.device = device;
+    std::vector<std::string> tileLines;  // GPU: each renderer's launch timeline, after the table
     auto renderOne = [&](RendererKind k, nlohmann::json& extra) -> Frame {
         if (!session) return pv.renderCpu(k, s);
         Frame g = session->render(k, s, extra);
         extra["vs_cpu"] = diffJson(compareImages(g, pv.renderCpu(k, s)));
+        const LaunchConfig launch = parseLaunchOption("--block", gpu);
+        const TileTimeSummary t =
+            session->tileTimes(k, s, tileCsv.empty() ? "" : outPathFor(tileCsv, rendererName(k), kinds.size() > 1));
+        extra["tile_times"] = tileTimesJson(t);
+        tileLines.push_back(std::string(rendererName(k)) + ": " +
+                            tileTimesLine(t, launch.schedule == Schedule::Persistent ? "tile" : "warp"));
         return g;
     };
     std::printf("%-16s %9s %8s %10s %16s %5s %9s %7s %7s %7s %7s %7s\n", "renderer", "ms", "Mrays/s", "hit_pixels",
@@ -153,6 +161,8 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
         r.stats.push_back(j);
         if (!out.empty()) writeImage(outPathFor(out, rendererName(k), kinds.size() > 1), f.width, f.height, f.rgba.data());
     }
+    if (!tileLines.empty()) std::printf("one more timed launch each, every warp's start and end (harness/tile_times.h):\n");
+    for (const std::string& line : tileLines) std::printf("  %s\n", line.c_str());
     return r;
 }
 
@@ -224,7 +234,9 @@ int renderVolume(const RenderOptions& o) {
                 s.render.alpha < 1.0f ? (", alpha " + std::to_string(s.render.alpha)).c_str() : ", opaque", s.width,
                 s.height, s.camera.angleDeg, l.macroLevels, l.depth, deviceName(device),
                 s.precision == Precision::Double ? ", double precision" : "");
-    RenderOutcome r = renderTable(*pv, kinds, s, device, o.device == "auto", o.gpu, o.out);
+    if (!o.tileTimes.empty() && device != Device::Gpu)
+        throw CLI::ValidationError("--tile-times", "records GPU launches only; use --device gpu");
+    RenderOutcome r = renderTable(*pv, kinds, s, device, o.device == "auto", o.gpu, o.out, o.tileTimes);
     if (!r.stats.empty()) {  // the scene's kernel: the same for every renderer
         const nlohmann::json& k = r.stats.front();
         std::string out;
@@ -305,6 +317,9 @@ Command addRenderCommand(CLI::App& app) {
     addDeviceOption(c, o->device);
     c->add_option("--out", o->out, "image path (.png 8-bit or .exr float); with --renderer all, -NAME is appended");
     c->add_option("--stats", o->stats, "write per-renderer statistics as JSON");
+    c->add_option("--tile-times", o->tileTimes,
+                  "GPU: write every warp's (persistent: tile's) SM, start and end of one more timed launch as CSV; "
+                  "with --renderer all, -NAME is appended (the summary is in --stats and printed either way)");
     c->add_option("--threads", o->threads, "CPU threads (0 = all)")->capture_default_str();
     addGpuOptions(c, o->gpu);
     addKernelOption(c, o->kernel);

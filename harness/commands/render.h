@@ -23,7 +23,7 @@ struct RenderOptions {
     std::string shading = "lit";  // lit | flat (ShadingParams::lit)
     float transparent = 0.0f;  // 0 = opaque
     std::string device = "auto";
-    std::string out, stats;
+    std::string out, stats, tileTimes;
     int threads = 0;
     float stacklessThreshold = RenderParams{}.stacklessThreshold;
     float marchStep = RenderParams{}.marchStep;

@@ -66,6 +66,12 @@ public:
         return t;
     }
 
+    TileTimeSummary tileTimes(RendererKind kind, const FrameSettings& s, const std::string& csvPath) override {
+        TileTimeline t = recordTileTimes(kind, mScene, s, mLaunch);
+        if (!csvPath.empty()) writeTileTimesCsv(csvPath, t.records);
+        return summariseTileTimes(t.records, t.smCount, t.perBlock);
+    }
+
 private:
     void describe(const KernelInfo& k, const KernelChoice& c, nlohmann::json& j) const {
         kernelChoiceJson(c, j);

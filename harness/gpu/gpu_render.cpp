@@ -104,11 +104,12 @@ void checkLaunch(RendererKind k, const LaunchConfig& l, const KernelInfo& info, 
 }
 
 void launchFrame(RendererKind k, const DeviceScene::Impl& s, const gpu::FrameSpec& frame, const LaunchConfig& l,
-                 float4* out, unsigned long long* counters) {
+                 float4* out, unsigned long long* counters, TileTime* times = nullptr) {
     dim3 block(unsigned(l.blockX), unsigned(l.blockY));
     unsigned* work = counters == nullptr && l.schedule == Schedule::Persistent ? s.work : nullptr;
     withTraversal(k, [&](auto t) {
-        gpu::RendererKernels<decltype(t)>::launch(s.view, s.stream, frame, block, l.maxRegisters, out, counters, work);
+        gpu::RendererKernels<decltype(t)>::launch(s.view, s.stream, frame, block, l.maxRegisters, out, counters, work,
+                                                  times);
     });
 }
 
@@ -258,6 +259,35 @@ GpuFrame renderGpu(RendererKind kind, const DeviceScene& scene, const Camera& ca
     frame.render = p;
     frame.explicitCamera = camera;
     return renderFrame(kind, scene, frame, launch, counters, request);
+}
+
+TileTimeline recordTileTimes(RendererKind kind, const DeviceScene& scene, const FrameSettings& fs,
+                             const LaunchConfig& launch) {
+    const DeviceScene::Impl& s = scene.impl();
+    OCT_CUDA_CHECK(cudaSetDevice(s.device));
+    gpu::FrameSpec frame = frameAt(fs, fs.camera.angleDeg);
+    frame.spec = kernelChoice(scene, frame.render, launch, fs.kernel).key;
+    checkLaunch(kind, launch, kernelInfo(kind, scene, launch, false, frame.spec), frame.width, frame.height);
+    TileTimeline t;
+    t.perBlock = launch.schedule == Schedule::Blocks;
+    const std::size_t records =
+        t.perBlock ? std::size_t((frame.width + launch.blockX - 1) / launch.blockX) *
+                         std::size_t((frame.height + launch.blockY - 1) / launch.blockY) *
+                         std::size_t((launch.threads() + 31) / 32)
+                   : std::size_t((frame.width + 7) / 8) * std::size_t((frame.height + 3) / 4);  // kTileW x kTileH
+    OCT_CUDA_CHECK(cudaDeviceGetAttribute(&t.smCount, cudaDevAttrMultiProcessorCount, s.device));
+    DeviceBuffer<float4> out(std::size_t(frame.width) * std::size_t(frame.height));
+    DeviceBuffer<TileTime> times(records);
+    OracleHints hints(kind, frame.width, frame.height);
+    hints.prepare(s, frame);
+    OCT_CUDA_CHECK(cudaMemsetAsync(times.p, 0, records * sizeof(TileTime), s.stream));
+    launchFrame(kind, s, frame, launch, out.p, nullptr);  // warm-up, as for every timed frame
+    launchFrame(kind, s, frame, launch, out.p, nullptr, times.p);
+    t.records.resize(records);
+    OCT_CUDA_CHECK(
+        cudaMemcpyAsync(t.records.data(), times.p, records * sizeof(TileTime), cudaMemcpyDeviceToHost, s.stream));
+    OCT_CUDA_CHECK(cudaStreamSynchronize(s.stream));
+    return t;
 }
 
 FpsResult measureFps(RendererKind kind, const DeviceScene& scene, const FrameSettings& fs, const LaunchConfig& launch,

@@ -10,6 +10,7 @@
 #include "gpu/launch_config.h"
 #include "gpu/placement.h"
 #include "gpu/register_caps.h"
+#include "gpu/tile_time.h"
 #include "harness/cpu_render.h"
 
 #include <cstdint>
@@ -94,6 +95,18 @@ GpuFrame renderGpu(RendererKind kind, const DeviceScene& scene, const FrameSetti
 GpuFrame renderGpu(RendererKind kind, const DeviceScene& scene, const Camera& camera, const RenderParams& p,
                    const LaunchConfig& launch = {}, bool counters = true,
                    KernelRequest request = KernelRequest::Auto);
+
+// One timed launch of the frame at s.camera (after an untimed warm-up) that
+// records when each warp (blocks schedule) or 8x4 tile (persistent) starts
+// and ends: the input of harness/tile_times.h. The same kernel as the FPS
+// test; the two stamps per warp are its only extra work.
+struct TileTimeline {
+    std::vector<TileTime> records;
+    int smCount = 0;
+    bool perBlock = false;  // blocks schedule: records group into blocks
+};
+TileTimeline recordTileTimes(RendererKind kind, const DeviceScene& scene, const FrameSettings& s,
+                             const LaunchConfig& launch);
 
 // The thesis' FPS test (6.1): the dataset turns about y in `frames` steps of
 // stepDeg degrees, starting at s.camera.angleDeg; each frame is one launch

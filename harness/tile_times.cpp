@@ -1,0 +1,149 @@
+#include "harness/tile_times.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+#include <utility>
+
+namespace oct {
+
+namespace {
+
+// Nearest-rank quantile of sorted values (q in (0, 1]).
+double quantile(const std::vector<double>& sorted, double q) {
+    const std::size_t n = sorted.size();
+    std::size_t rank = std::size_t(std::ceil(q * double(n)));
+    return sorted[std::min(n, std::max<std::size_t>(rank, 1)) - 1];
+}
+
+DurationStats durationStats(std::vector<double> us) {
+    DurationStats d;
+    d.count = us.size();
+    if (us.empty()) return d;
+    std::sort(us.begin(), us.end());
+    double sum = 0;
+    for (double v : us) sum += v;
+    d.meanUs = sum / double(us.size());
+    d.p50Us = quantile(us, 0.5);
+    d.p90Us = quantile(us, 0.9);
+    d.p99Us = quantile(us, 0.99);
+    d.maxUs = us.back();
+    return d;
+}
+
+// Length of the union of intervals [a, b].
+double coveredNs(std::vector<std::pair<uint64_t, uint64_t>> iv) {
+    std::sort(iv.begin(), iv.end());
+    double total = 0;
+    uint64_t lo = 0, hi = 0;
+    bool open = false;
+    for (const auto& [a, b] : iv) {
+        if (open && a <= hi) {
+            hi = std::max(hi, b);
+            continue;
+        }
+        if (open) total += double(hi - lo);
+        lo = a, hi = b, open = true;
+    }
+    if (open) total += double(hi - lo);
+    return total;
+}
+
+}  // namespace
+
+TileTimeSummary summariseTileTimes(const std::vector<TileTime>& records, int smCount, bool perBlock) {
+    if (records.empty()) throw std::invalid_argument("tile times: no records");
+    if (smCount < 1) throw std::invalid_argument("tile times: the device has no SMs");
+    TileTimeSummary s;
+    s.records = records.size();
+    s.smCount = smCount;
+    uint64_t first = records.front().startNs, last = records.front().endNs;
+    std::vector<std::vector<std::pair<uint64_t, uint64_t>>> bySm(static_cast<std::size_t>(smCount));
+    std::vector<double> us;
+    std::vector<uint64_t> ends;
+    std::map<uint32_t, std::pair<uint64_t, uint64_t>> blocks;
+    us.reserve(records.size());
+    ends.reserve(records.size());
+    const TileTime* longest = &records.front();
+    for (const TileTime& r : records) {
+        if (r.startNs == 0 || r.endNs == 0)
+            throw std::invalid_argument("tile times: a record was never stamped (the kernel did not write it)");
+        if (r.endNs < r.startNs || r.endClock < r.startClock)
+            throw std::invalid_argument("tile times: a record ends before it starts");
+        if (r.sm >= uint32_t(smCount))
+            throw std::invalid_argument("tile times: SM " + std::to_string(r.sm) + " on a device of " +
+                                        std::to_string(smCount) + " SMs");
+        first = std::min(first, r.startNs);
+        last = std::max(last, r.endNs);
+        bySm[r.sm].push_back({r.startNs, r.endNs});
+        us.push_back(double(r.endNs - r.startNs) * 1e-3);
+        ends.push_back(r.endNs);
+        if (r.endNs - r.startNs > longest->endNs - longest->startNs) longest = &r;
+        if (perBlock) {
+            auto [it, fresh] = blocks.try_emplace(r.block, r.startNs, r.endNs);
+            if (!fresh) it->second = {std::min(it->second.first, r.startNs), std::max(it->second.second, r.endNs)};
+        }
+    }
+    const double span = double(last - first);
+    s.spanUs = span * 1e-3;
+    s.perRecord = durationStats(us);
+    std::vector<double> blockUs;
+    for (const auto& [id, iv] : blocks) blockUs.push_back(double(iv.second - iv.first) * 1e-3);
+    s.perBlock = durationStats(blockUs);
+    double busy = 0;
+    for (const auto& iv : bySm) {
+        if (iv.empty()) continue;
+        ++s.smsUsed;
+        busy += span > 0 ? coveredNs(iv) / span : 1.0;
+    }
+    s.smBusy = busy / double(smCount);
+    std::sort(ends.begin(), ends.end());
+    const uint64_t end90 = ends[std::size_t(std::ceil(0.9 * double(ends.size()))) - 1];
+    s.tailShare = span > 0 ? double(last - end90) / span : 0.0;
+    const uint64_t longestNs = longest->endNs - longest->startNs;
+    s.longestShare = span > 0 ? double(longestNs) / span : 1.0;
+    s.cyclesPerNs = longestNs > 0 ? double(longest->endClock - longest->startClock) / double(longestNs) : 0.0;
+    return s;
+}
+
+nlohmann::json tileTimesJson(const TileTimeSummary& s) {
+    auto stats = [](const DurationStats& d) {
+        return nlohmann::json{{"count", d.count}, {"mean_us", d.meanUs}, {"p50_us", d.p50Us},
+                              {"p90_us", d.p90Us}, {"p99_us", d.p99Us}, {"max_us", d.maxUs}};
+    };
+    nlohmann::json j{{"records", s.records},       {"sm_count", s.smCount},   {"sms_used", s.smsUsed},
+                     {"span_us", s.spanUs},        {"per_record", stats(s.perRecord)},
+                     {"sm_busy", s.smBusy},        {"tail_share", s.tailShare},
+                     {"longest_share", s.longestShare}, {"sm_clock_ghz", s.cyclesPerNs}};
+    if (s.perBlock.count) j["per_block"] = stats(s.perBlock);
+    return j;
+}
+
+std::string tileTimesLine(const TileTimeSummary& s, const char* unit) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "span %.1f us, %s p50 %.1f / p99 %.1f / max %.1f us, SMs busy %.0f%%, last 10%% of %ss %.0f%% "
+                  "of the span",
+                  s.spanUs, unit, s.perRecord.p50Us, s.perRecord.p99Us, s.perRecord.maxUs, 100 * s.smBusy, unit,
+                  100 * s.tailShare);
+    return buf;
+}
+
+void writeTileTimesCsv(const std::string& path, const std::vector<TileTime>& records) {
+    std::ofstream f(path);
+    if (!f) throw std::runtime_error("cannot write " + path);
+    uint64_t first = records.empty() ? 0 : records.front().startNs;
+    for (const TileTime& r : records) first = std::min(first, r.startNs);
+    f << "record,sm,block,start_ns,end_ns,cycles\n";
+    for (std::size_t i = 0; i < records.size(); ++i) {
+        const TileTime& r = records[i];
+        f << i << ',' << r.sm << ',' << r.block << ',' << (r.startNs - first) << ',' << (r.endNs - first) << ','
+          << (r.endClock - r.startClock) << '\n';
+    }
+    if (!f) throw std::runtime_error("cannot write " + path);
+}
+
+}  // namespace oct
