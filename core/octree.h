@@ -22,6 +22,7 @@ constexpr int kMaxMacroLevels = 5;
 // levels, the depth every stack is sized for; larger volumes need larger
 // macro cells. Node coordinates then fit 9 bits per axis (core/traversal.h).
 constexpr int kMaxTreeDepth = 10;
+static_assert(kMaxTreeDepth == 10, "OctreeLayout::levelOffset's constant holds ten octal ones");
 
 struct OctreeLayout {
     int depth = 1;        // levels, root included; leaves are macro cells
@@ -31,23 +32,31 @@ struct OctreeLayout {
     Int3 cells{0, 0, 0};  // trilinear cells with data per axis (voxels - 1)
     Int3 leaves{0, 0, 0}; // leaves per axis that hold data: ceil(cells / M)
     uint32_t width2D = 1; // k of 5.2.1
+    int width2DLog2 = 0;  // log2(k)
 
-    OCT_HOSTDEV static constexpr uint64_t levelOffset(int level) {
-        return ((uint64_t(1) << (3 * level)) - 1) / 7;
+    // Node indices fit 32 bits: a tree of kMaxTreeDepth levels has
+    // (8^10 - 1) / 7 < 2^28 nodes. Every index below is 32-bit arithmetic
+    // with shifts for the powers of two: on the GPU a 64-bit index, or a
+    // division by the run-time width2D, cost tens of instructions per node
+    // test (issue 9's profile).
+    //
+    // (8^level - 1) / 7 = 1 + 8 + ... + 8^(level-1), in octal `level` ones:
+    // the top digits of ten octal ones.
+    OCT_HOSTDEV static constexpr uint32_t levelOffset(int level) {
+        return 01111111111u >> (3 * (kMaxTreeDepth - level));
     }
     OCT_HOSTDEV uint64_t nodeCount() const { return levelOffset(depth); }
     // Side of a level-`level` node in trilinear cells.
     OCT_HOSTDEV int nodeSize(int level) const { return macroSize << (depth - 1 - level); }
-    OCT_HOSTDEV uint64_t linearIndex(int level, Int3 c) const {
-        uint64_t s = uint64_t(1) << level;
-        return levelOffset(level) + (uint64_t(c.z) * s + uint64_t(c.y)) * s + uint64_t(c.x);
+    OCT_HOSTDEV uint32_t linearIndex(int level, Int3 c) const {
+        return levelOffset(level) + (((uint32_t(c.z) << level) + uint32_t(c.y)) << level) + uint32_t(c.x);
     }
     struct Index2D {
         uint32_t x, y;
     };
-    OCT_HOSTDEV Index2D index2D(uint64_t linear) const {
+    OCT_HOSTDEV Index2D index2D(uint32_t linear) const {
         // width2D is a power of two, so % and / are a mask and a shift (5.2.1).
-        return {uint32_t(linear & (width2D - 1)), uint32_t(linear / width2D)};
+        return {linear & (width2D - 1), linear >> width2DLog2};
     }
     OCT_HOSTDEV uint64_t linearFrom2D(Index2D i) const { return uint64_t(i.y) * width2D + i.x; }
     OCT_HOSTDEV bool isLeafLevel(int level) const { return level == depth - 1; }
@@ -82,8 +91,10 @@ inline bool makeOctreeLayout(Int3 dims, int macroLevels, OctreeLayout& out) {
     }
     uint64_t n = l.nodeCount();
     uint64_t k = 1;
-    while (k * k < n) k <<= 1;  // smallest power of two with k >= ceil(sqrt(n))
+    int log2k = 0;
+    while (k * k < n) k <<= 1, ++log2k;  // smallest power of two with k >= ceil(sqrt(n))
     l.width2D = uint32_t(k);
+    l.width2DLog2 = log2k;
     out = l;
     return true;
 }

@@ -52,7 +52,7 @@ TEST(OctreeLayout, LinearAnd2DIndicesAreBijective) {
             for (int z = 0; z < s; ++z)
                 for (int y = 0; y < s; ++y)
                     for (int x = 0; x < s; ++x) {
-                        uint64_t i = l.linearIndex(level, {x, y, z});
+                        const uint32_t i = l.linearIndex(level, {x, y, z});
                         ASSERT_LT(i, l.nodeCount());
                         ASSERT_FALSE(seen[i]) << "level " << level;
                         seen[i] = 1;
@@ -67,6 +67,27 @@ TEST(OctreeLayout, LinearAnd2DIndicesAreBijective) {
         uint64_t k = l.width2D;
         EXPECT_GE(k * k, l.nodeCount());
         EXPECT_TRUE(k == 1 || (k / 2) * (k / 2) < l.nodeCount());
+        EXPECT_EQ(uint64_t(1) << l.width2DLog2, k);
+    }
+}
+
+// The 32-bit shift forms against the textbook formulas (5.2.1), at every
+// level a tree can have and for the deepest tree's extreme coordinates.
+TEST(OctreeLayout, IndicesEqualTheFormulas) {
+    for (int level = 0; level <= kMaxTreeDepth; ++level)
+        EXPECT_EQ(uint64_t(OctreeLayout::levelOffset(level)), ((uint64_t(1) << (3 * level)) - 1) / 7) << level;
+    OctreeLayout l;
+    ASSERT_TRUE(makeOctreeLayout({1025, 1025, 1025}, 3, l));  // 1024 cells, M = 4: 9 levels
+    for (int level = 0; level < l.depth; ++level) {
+        const int s = 1 << level;
+        for (Int3 c : {Int3{0, 0, 0}, Int3{s - 1, s - 1, s - 1}, Int3{s / 2, 0, s - 1}, Int3{1 % s, s - 1, 0}}) {
+            const uint64_t i = ((uint64_t(OctreeLayout::levelOffset(level)) + uint64_t(c.z) * uint64_t(s) * s) +
+                                uint64_t(c.y) * uint64_t(s)) + uint64_t(c.x);
+            ASSERT_EQ(uint64_t(l.linearIndex(level, c)), i) << level;
+            const auto p = l.index2D(uint32_t(i));
+            EXPECT_EQ(uint64_t(p.x), i % l.width2D);
+            EXPECT_EQ(uint64_t(p.y), i / l.width2D);
+        }
     }
 }
 
