@@ -8,7 +8,7 @@
 #   SHA=<commit> bash scripts/device_sweeps.sh build test ncu t61 ...
 # with the commit written out here (the host's copy has no usable .git: a
 # $(git rev-parse) evaluated there recorded a stale commit once).
-# Stages: build test tiles spec flat autocheck ncu t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad.
+# Stages: build test tiles compare spec flat autocheck ncu t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad.
 # t62 needs a build with the caps: CAPS="0;32;40;48;64;96;128" B=/tmp/b3.
 # The build lives in $B (default /tmp/b2, outside the carried tree, so a warm
 # machine keeps it between calls); "build" is a no-op when it is up to date.
@@ -62,6 +62,19 @@ ncu)
     ncu -i "$W/ncu-$t.ncu-rep" --csv --page raw > "$W/ncu-$t-raw.csv" 2>/dev/null
     tar -czf "$OUT/ncu.tar.gz" -C "$W" $(cd "$W" && ls ncu-*.ncu-rep); pack
   done; done ;;
+compare)
+  # A change against its parent in one call: the source tree at $BASE (default .device/base, e.g.
+  # `git archive <parent> | tar -x -C .device/base`) built in $BB, then the same bench with both builds,
+  # base first: every exact renderer on every shared volume, L3, no counting orbit (flags: $CMP).
+  BB=${BB:-/tmp/bbase}; BASE=${BASE:-$R/.device/base}
+  CMP=${CMP:---levels 3 --renderers $EXACT --no-counters}
+  [ -f "$BB/build.ninja" ] || cmake -S "$BASE" -B "$BB" -G Ninja -DCMAKE_BUILD_TYPE=Release -DOCTBENCH_WITH_OIIO=OFF \
+    -DCMAKE_PREFIX_PATH="$R/.device/cli11" -DOCTBENCH_GIT_SHA="${BASE_SHA:-unknown}" -DOCTBENCH_GIT_DIRTY=0 \
+    -DOCTBENCH_REGISTER_CAPS=0 -DOCTBENCH_CUDA_SPLIT_COMPILE=2 > "$W/conf-base.log" 2>&1 || tail "$W/conf-base.log"
+  s=$(date +%s); ninja -C "$BB" octbench-bench > "$W/build-base.log" 2>&1
+  echo "build base rc=$? $(( $(date +%s)-s )) s"
+  BENCH=$BB/harness/octbench-bench bench cmp-base 200 $CMP
+  bench cmp-new 200 $CMP ;;
 tiles)
   # Issue 9: every renderer's launch timeline (harness/tile_times.h) on engine at 512^2 and 2048^2, both
   # schedules: the summaries in the stats, and at 512^2 each warp's (tile's) SM, start and end as CSV.
