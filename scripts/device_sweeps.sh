@@ -60,6 +60,8 @@ ncu)
     echo "ncu $t rc=$?"
     ncu -i "$W/ncu-$t.ncu-rep" --csv --page details > "$W/ncu-$t-details.csv" 2>/dev/null
     ncu -i "$W/ncu-$t.ncu-rep" --csv --page raw > "$W/ncu-$t-raw.csv" 2>/dev/null
+    # Per SASS instruction: executions and stall samples (what the instructions per step are spent on).
+    ncu -i "$W/ncu-$t.ncu-rep" --csv --page source --print-source sass > "$W/ncu-$t-sass.csv" 2>"$W/ncu-$t-sass.err"
     tar -czf "$OUT/ncu.tar.gz" -C "$W" $(cd "$W" && ls ncu-*.ncu-rep); pack
   done; done ;;
 compare)
