@@ -84,16 +84,21 @@ struct GridRay {
     }
 
     // The cell index along axis a, in [lo, hi], that the continuous walk
-    // occupies right after event e, on a grid of `scale`-cell-wide cells
+    // occupies right after event e, on a grid of cells 2^shift cells wide
     // (lo/hi in units of that grid). Exact: a floor() guess corrected against
     // the plane events themselves, so rounding in o + t*d never decides.
-    OCT_HOSTDEV int cellAt(int a, const Event<T>& e, int lo, int hi, int scale) const {
-        if (step[a] == 0) return clampTo(int(std::floor(o[a] / T(scale))), lo, hi);
+    // Plane indices are never negative (every event lies in [0, cells]), so
+    // k >> shift is k / 2^shift; and x * 2^-shift is x / 2^shift, rounded
+    // once, bit for bit: the GPU does neither division.
+    OCT_HOSTDEV int cellAt(int a, const Event<T>& e, int lo, int hi, int shift) const {
+        const int scale = 1 << shift;
+        const T inv = T(1) / T(scale);  // exact: a power of two
+        if (step[a] == 0) return clampTo(int(std::floor(o[a] * inv)), lo, hi);
         if (e.axis == a) {  // entered through a plane of this axis
-            int c = step[a] > 0 ? e.k / scale : (e.k + scale - 1) / scale - 1;
+            int c = step[a] > 0 ? e.k >> shift : ((e.k + scale - 1) >> shift) - 1;
             return clampTo(c, lo, hi);
         }
-        T p = (o[a] + e.t * d[a]) / T(scale);
+        T p = (o[a] + e.t * d[a]) * inv;
         int c = (p > T(lo) && p < T(hi)) ? int(std::floor(p)) : (p >= T(hi) ? hi : lo);
         if (step[a] > 0) {  // largest c whose lower plane is crossed
             while (c > lo && !crossed(a, c * scale, e)) --c;
@@ -143,7 +148,7 @@ OCT_HOSTDEV GridRay<T> makeGridRay(const Ray<T>& world, Vec3<T> spacing, Vec3<T>
     return g;
 }
 
-// Amanatides & Woo walk over a grid of `scale`-wide cells restricted to the
+// Amanatides & Woo walk over a grid of 2^shift-wide cells restricted to the
 // index box [lo, hi]. Each axis' next plane comes from the current index and
 // its t from planeT, the same formula every event uses, so restarting
 // anywhere reproduces the continuous walk. The t of each axis' next plane is
@@ -154,23 +159,23 @@ OCT_HOSTDEV GridRay<T> makeGridRay(const Ray<T>& world, Vec3<T> spacing, Vec3<T>
 template <typename T>
 struct GridWalker {
     Int3 cell, lo, hi;
-    int scale;
+    int shift;  // cells of 2^shift trilinear cells
     Event<T> current;  // the event through which `cell` was entered
     Vec3<T> tNext;     // t of each axis' next plane; +inf on an axis without events
 
-    OCT_HOSTDEV void start(const GridRay<T>& g, const Event<T>& e, Int3 lo_, Int3 hi_, int scale_) {
+    OCT_HOSTDEV void start(const GridRay<T>& g, const Event<T>& e, Int3 lo_, Int3 hi_, int shift_) {
         lo = lo_;
         hi = hi_;
-        scale = scale_;
+        shift = shift_;
         current = e;
-        OCT_UNROLL for (int a = 0; a < 3; ++a) cell[a] = g.cellAt(a, e, lo[a], hi[a], scale);
+        OCT_UNROLL for (int a = 0; a < 3; ++a) cell[a] = g.cellAt(a, e, lo[a], hi[a], shift);
         OCT_UNROLL for (int a = 0; a < 3; ++a)
             tNext[a] = g.step[a] != 0 ? g.planeT(a, nextPlane(g, a)) : std::numeric_limits<T>::infinity();
     }
 
     // The plane through which the walk leaves `cell` along axis a.
     OCT_HOSTDEV int nextPlane(const GridRay<T>& g, int a) const {
-        return g.step[a] > 0 ? minOf((cell[a] + 1) * scale, g.cells[a]) : cell[a] * scale;
+        return g.step[a] > 0 ? minOf((cell[a] + 1) << shift, g.cells[a]) : cell[a] << shift;
     }
 
     // The earliest of the three axes' next events in the order of

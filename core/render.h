@@ -244,7 +244,7 @@ struct RayContext {
     // with its entry and exit event. False once the ray is finished.
     OCT_HOSTDEV bool walkCells(const Event<T>& e, Int3 lo, Int3 hi) {
         GridWalker<T> w;
-        w.start(grid, e, lo, hi, 1);
+        w.start(grid, e, lo, hi, 0);
         for (;;) {
             Event<T> next = w.nextEvent(grid);
             if (!processCell(w.cell, w.current, next)) return false;

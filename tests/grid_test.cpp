@@ -20,7 +20,7 @@ std::vector<Int3> walkAll(const GridRay<float>& g) {
     std::vector<Int3> out;
     if (!g.hit) return out;
     GridWalker<float> w;
-    w.start(g, g.entry, {0, 0, 0}, {g.cells.x - 1, g.cells.y - 1, g.cells.z - 1}, 1);
+    w.start(g, g.entry, {0, 0, 0}, {g.cells.x - 1, g.cells.y - 1, g.cells.z - 1}, 0);
     do {
         out.push_back(w.cell);
         if (out.size() > 100000) break;
@@ -170,12 +170,13 @@ TEST(Dda, PathIndependentRestartAtEveryMacroCell) {
         if (i % 11 == 0) d[rng() % 3] = (rng() & 1) ? 0.0f : -0.0f;
         GridRay<float> g = cellRay(o, d, cells);
         auto cont = walkAll(g);
-        for (int m : {2, 4, 8, 16}) {
+        for (int shift : {1, 2, 3, 4}) {
+            const int m = 1 << shift;
             std::vector<Int3> pieced;
             if (g.hit) {
                 Int3 leaves{(cells.x + m - 1) / m, (cells.y + m - 1) / m, (cells.z + m - 1) / m};
                 GridWalker<float> macro;
-                macro.start(g, g.entry, {0, 0, 0}, {leaves.x - 1, leaves.y - 1, leaves.z - 1}, m);
+                macro.start(g, g.entry, {0, 0, 0}, {leaves.x - 1, leaves.y - 1, leaves.z - 1}, shift);
                 do {
                     Int3 lo, hi;
                     for (int a = 0; a < 3; ++a) {
@@ -188,7 +189,7 @@ TEST(Dda, PathIndependentRestartAtEveryMacroCell) {
                     ASSERT_EQ(e.axis, macro.current.axis);
                     ASSERT_EQ(e.t, macro.current.t);
                     GridWalker<float> w;
-                    w.start(g, e, lo, hi, 1);
+                    w.start(g, e, lo, hi, 0);
                     do pieced.push_back(w.cell);
                     while (w.advance(g));
                 } while (macro.advance(g));

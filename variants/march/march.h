@@ -62,7 +62,7 @@ struct MarchTraversal {
         const OctreeLayout& l = ctx.layout();
         const int leaf = l.depth - 1;
         GridWalker<T> w;
-        w.start(g, g.entry, Int3{0, 0, 0}, Int3{l.leaves.x - 1, l.leaves.y - 1, l.leaves.z - 1}, l.macroSize);
+        w.start(g, g.entry, Int3{0, 0, 0}, Int3{l.leaves.x - 1, l.leaves.y - 1, l.leaves.z - 1}, l.macroLevels - 1);
         int next = 0;  // the first lattice point not yet assigned to a macro cell
         do {
             ++ctx.counters.macroCellsVisited;

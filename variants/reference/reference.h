@@ -17,7 +17,7 @@ struct ReferenceTraversal {
         const OctreeLayout& l = ctx.layout();
         const int leaf = l.depth - 1;
         GridWalker<typename Ctx::Scalar> w;
-        w.start(ctx.grid, ctx.grid.entry, Int3{0, 0, 0}, Int3{l.leaves.x - 1, l.leaves.y - 1, l.leaves.z - 1}, l.macroSize);
+        w.start(ctx.grid, ctx.grid.entry, Int3{0, 0, 0}, Int3{l.leaves.x - 1, l.leaves.y - 1, l.leaves.z - 1}, l.macroLevels - 1);
         do {
             ++ctx.counters.macroCellsVisited;
             if (ctx.mayContain(leaf, w.cell) && !ctx.walkMacroCell(w.cell, w.current)) return;
