@@ -1,0 +1,96 @@
+#!/usr/bin/env python3
+"""A change against its base, measured in one call (scripts/device_sweeps.sh compare).
+
+    analysis/compare_runs.py BASE.json NEW.json [--out compare.md]
+
+Both are octbench-bench JSON (octbench_results.py reads them). Benchmarks are
+matched by their axes (renderer, dataset, iso, levels, launch, placement,
+size, schedule, kernel request, tree cache, and the label's knob settings);
+per pair the median FPS of each side, their ratio new/base, and the kernels'
+registers and local bytes. Per renderer the geometric mean, minimum and
+maximum ratio. A benchmark on one side only is listed, never dropped
+silently. The two files must come from the same card (the context's gpu);
+the commits are printed. Standard library only.
+"""
+
+import argparse
+import os
+import statistics
+import sys
+from collections import defaultdict
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from octbench_results import load  # noqa: E402
+
+AXES = ("renderer", "dataset", "iso", "levels", "block", "reg", "placement", "size", "schedule", "kernel_request",
+        "tree_cache")
+# Label items that are settings of a benchmark (not its results).
+KNOBS = ("iso_test", "stackless_threshold", "alpha", "ert_alpha", "shading", "march_step", "march_refine",
+         "march_skip_empty")
+
+
+def key_of(row):
+    kv = dict(i.split("=", 1) for i in row["raw"].get("label", "").split() if "=" in i)
+    return tuple(row[a] for a in AXES) + tuple(kv.get(k, "") for k in KNOBS)
+
+
+def side(path):
+    rows, ctx = load(path)
+    runs = defaultdict(list)
+    for r in rows:
+        if r["fps"] is not None and r["renderer"] != "auto":
+            runs[key_of(r)].append(r)
+    return runs, ctx
+
+
+def compare(base_path, new_path):
+    base, bctx = side(base_path)
+    new, nctx = side(new_path)
+    if not base or not new:
+        raise SystemExit("compare_runs.py: no benchmark runs in " + (base_path if not base else new_path))
+    if bctx.get("gpu") != nctx.get("gpu"):
+        raise SystemExit(f"compare_runs.py: different cards ({bctx.get('gpu')} vs {nctx.get('gpu')}): "
+                         "a ratio is measured on one card")
+    lines = [f"Card: **{nctx.get('gpu', '?')}** ({nctx.get('gpu_sm_count', '?')} SMs, driver "
+             f"{nctx.get('cuda_driver', '?')}). Base commit {bctx.get('octbench_git_sha', '?')[:10]}, new commit "
+             f"{nctx.get('octbench_git_sha', '?')[:10]}; {nctx.get('octbench_protocol', '')}.", "",
+             "| renderer | dataset | base FPS | new FPS | new / base | regs base / new | local B base / new |",
+             "|---|---|---:|---:|---:|---|---|"]
+    ratios = defaultdict(list)
+    for k in sorted(set(base) & set(new)):
+        b = statistics.median(r["fps"] for r in base[k])
+        n = statistics.median(r["fps"] for r in new[k])
+        rb, rn = base[k][0]["raw"], new[k][0]["raw"]
+        renderer, dataset, iso = k[0], k[1], k[2]
+        ratios[renderer].append(n / b)
+        lines.append(f"| {renderer} | {dataset} iso {iso} | {b:.0f} | {n:.0f} | {n / b:.3f} | "
+                     f"{rb.get('registers', 0):.0f} / {rn.get('registers', 0):.0f} | "
+                     f"{rb.get('local_bytes', 0):.0f} / {rn.get('local_bytes', 0):.0f} |")
+    lines += ["", "| renderer | benchmarks | geomean new / base | min | max |", "|---|---:|---:|---:|---:|"]
+    order = list(dict.fromkeys(k[0] for k in sorted(base)))
+    for r in order:
+        v = ratios.get(r)
+        if v:
+            lines.append(f"| {r} | {len(v)} | {statistics.geometric_mean(v):.3f} | {min(v):.3f} | {max(v):.3f} |")
+    for name, only in (("base", set(base) - set(new)), ("new", set(new) - set(base))):
+        for k in sorted(only):
+            lines.append(f"\nOnly in {name}: {' '.join(map(str, k[:3]))} ({k})")
+    return "\n".join(lines) + "\n", ratios
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("base")
+    ap.add_argument("new")
+    ap.add_argument("--out", help="write the markdown here instead of stdout")
+    args = ap.parse_args()
+    text, _ = compare(args.base, args.new)
+    if args.out:
+        with open(args.out, "w") as f:
+            f.write(text)
+    else:
+        sys.stdout.write(text)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,63 @@
+#!/usr/bin/env python3
+"""Tests of analysis/compare_runs.py on synthetic octbench-bench JSON (standard library only).
+
+Base and new share two benchmarks (dda and reference on engine), new has one
+more (fullstack): the ratios, the per-renderer geomean, the one-side-only
+listing, and the refusal of two different cards are checked.
+"""
+
+import importlib.util
+import json
+import os
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+spec = importlib.util.spec_from_file_location("compare_runs", os.path.join(HERE, "..", "analysis", "compare_runs.py"))
+compare_runs = importlib.util.module_from_spec(spec)
+sys.path.insert(0, os.path.join(HERE, "..", "analysis"))
+spec.loader.exec_module(compare_runs)
+
+
+def bench(renderer, fps, regs=100):
+    label = (f"renderer={renderer} dataset=engine iso=80 levels=3 threads=256 block=16x16 reg=0 "
+             f"placement=tex3d-tex2d size=512x512 schedule=blocks kernel_request=auto kernel=generic iso_test=exact")
+    return {"name": f"fps/{renderer}/engine/L3/iso80/256thr/16x16/reg0/tex3d-tex2d/512x512", "run_type": "iteration",
+            "label": label, "fps": fps, "registers": regs, "local_bytes": 0}
+
+
+def write(d, name, gpu, sha, benches):
+    path = os.path.join(d, name)
+    with open(path, "w") as f:
+        json.dump({"context": {"gpu": gpu, "octbench_git_sha": sha, "gpu_sm_count": "132"}, "benchmarks": benches},
+                  f)
+    return path
+
+
+class CompareRuns(unittest.TestCase):
+    def test_ratios_and_one_sided(self):
+        with tempfile.TemporaryDirectory() as d:
+            base = write(d, "base.json", "H100", "aaaaaaaaaaaa", [bench("dda", 1000), bench("dda", 1200),
+                                                               bench("reference", 2000)])
+            new = write(d, "new.json", "H100", "bbbbbbbbbbbb", [bench("dda", 1100), bench("reference", 3000, 90),
+                                                             bench("fullstack", 500)])
+            text, ratios = compare_runs.compare(base, new)
+            self.assertAlmostEqual(ratios["dda"][0], 1100 / 1100)  # median of 1000 and 1200 is 1100
+            self.assertAlmostEqual(ratios["reference"][0], 1.5)
+            self.assertNotIn("fullstack", ratios)
+            self.assertIn("| reference | engine iso 80 | 2000 | 3000 | 1.500 | 100 / 90 |", text)
+            self.assertIn("| reference | 1 | 1.500 | 1.500 | 1.500 |", text)
+            self.assertIn("Only in new: fullstack engine 80", text)
+            self.assertIn("Base commit aaaaaaaaaa, new commit bbbbbbbbbb", text)
+
+    def test_refuses_two_cards(self):
+        with tempfile.TemporaryDirectory() as d:
+            base = write(d, "base.json", "H100", "a", [bench("dda", 1000)])
+            new = write(d, "new.json", "H200", "b", [bench("dda", 1000)])
+            with self.assertRaises(SystemExit):
+                compare_runs.compare(base, new)
+
+
+if __name__ == "__main__":
+    unittest.main()
