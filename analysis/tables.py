@@ -19,7 +19,10 @@ prints markdown:
      --kernels auto,generic, issue 10): per dataset x renderer the generic and
      the specialised kernel's FPS, their ratio, registers, local bytes,
      occupancy and the kernel's name, and the geomean ratio per renderer
-     (skipped when there are no such pairs).
+     (skipped when there are no such pairs);
+  6. where the runs have the launch timeline counters (sm_busy, tail_share,
+     longest_share; harness/tile_times.h): per renderer x dataset, their
+     medians.
 Tables 1-3 leave the auto rows out. They take one kernel: the generic one
 (--kernels generic, what every earlier result ran) wherever the runs have it,
 else `--kernels auto` (then a line says so); rows with the tree pre-cache on
@@ -188,6 +191,7 @@ def main():
             all_rows[tuple(sorted({a: r[a] for a in AXES}.items()))].append(dict(r["raw"], fps=r["fps"]))
         auto_table(auto_runs, all_rows, "auto" in requests)
     spec_table(both_kernels, all_renderers)
+    timeline_table(sel, datasets, renderers)
 
 
 def auto_table(auto_runs, rows, show_kernel=False):
@@ -286,6 +290,30 @@ def spec_table(runs, renderers):
             for rend in sorted(ratios, key=lambda r: (order.get(r, len(order)), r)):
                 x = ratios[rend]
                 print(f"| {rend} | {len(x)} | {statistics.geometric_mean(x):.2f}x | {min(x):.2f}x | {max(x):.2f}x |")
+
+
+def timeline_table(sel, datasets, renderers):
+    """Table 6: the launch timeline counters (harness/tile_times.h) where the runs have them."""
+    have = {k: v for k, v in sel.items() if all(isinstance(x.get("sm_busy"), (int, float)) for x in v)}
+    if not have:
+        return
+    cell = {}
+    for k, reps in have.items():
+        d = dict(k)
+        med = lambda key: statistics.median(x[key] for x in reps)
+        cell[(d["renderer"], d["dataset"] + ":" + d["iso"])] = (med("sm_busy"), med("tail_share"),
+                                                                 med("longest_share"))
+    print("\nLaunch timeline of one frame at the orbit's first angle (harness/tile_times.h): SMs busy / part of the "
+          "frame after 90% of the warps had finished / the longest warp over the frame, medians over the "
+          "repetitions:\n")
+    print("| renderer | " + " | ".join(d.replace(":", " iso ") for d in datasets) + " |")
+    print("|---" * (1 + len(datasets)) + "|")
+    for r in renderers:
+        vals = [cell.get((r, d)) for d in datasets]
+        if not any(vals):
+            continue
+        print(f"| {r} | " + " | ".join(f"{100 * v[0]:.0f}% / {100 * v[1]:.0f}% / {100 * v[2]:.0f}%" if v else "-"
+                                       for v in vals) + " |")
 
 
 def agreement(paths):

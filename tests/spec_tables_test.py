@@ -198,6 +198,17 @@ class Tables(Temp):
         self.assertIn("| cranium iso -142 | dda | generic | 50 | 51 | 1.02x |", out)
         self.assertIn("| dda | 1 | 1.50x | 1.50x | 1.50x |", out)
 
+    def test_timeline_table_only_with_its_counters(self):
+        b = bench("dda", "engine", 100.0)
+        for e in b:
+            e.update(sm_busy=0.7, tail_share=0.2, longest_share=0.3)
+        b += bench("reference", "engine", 200.0)  # no timeline counters: no cell
+        out = tables_py(write(self.dir, b))
+        self.assertIn("Launch timeline of one frame", out)
+        self.assertIn("| dda | 70% / 20% / 30% |", out)
+        self.assertNotIn("| reference | -", out)
+        self.assertNotIn("Launch timeline", tables_py(write(self.dir, bench("dda", "engine", 100.0), "none.json")))
+
     def test_no_pairs_no_table_and_old_files_unchanged(self):
         out = tables_py(write(self.dir, bench("dda", "engine", 100.0, old_format=True)))
         self.assertNotIn("Specialised kernels", out)
