@@ -80,7 +80,7 @@ compare)
 tiles)
   # Issue 9: every renderer's launch timeline (harness/tile_times.h) on engine at 512^2 and 2048^2, both
   # schedules: the summaries in the stats, and at 512^2 each warp's (tile's) SM, start and end as CSV.
-  for sz in 512 2048; do for sc in blocks persistent; do
+  for sz in ${TILE_SIZES:-512 2048}; do for sc in blocks persistent; do
     t=engine-$sz-$sc; csv=(); [ $sz = 512 ] && csv=(--tile-times "$W/tiles-$t.csv")
     timeout 60 "$O" render "$D/engine.nrrd" --iso 80 --renderer all --device gpu --size ${sz}x$sz --schedule $sc \
       "${csv[@]}" --stats "$W/tiles-$t.json" > "$W/tiles-$t.log" 2>&1
@@ -89,7 +89,7 @@ tiles)
 autocheck) bench autocheck 150 --datasets stent,tooth,engine,headsq,aneurism,bonsai --renderers ${EXACT%,oracle},auto --levels 3 ;;
 spec) bench spec 330 --levels 3 --renderers $ALL,march,auto --kernels auto,generic ;;
 # Issue 10: the flat (unlit) kernels beside the lit ones, specialised and generic, in one run.
-flat) bench flat 200 --datasets engine,bonsai,headsq,aneurism --levels 3 --renderers ${EXACT%,oracle} --shadings lit,flat --kernels auto,generic ;;
+flat) bench flat 200 --datasets ${FLAT_SETS:-engine,bonsai,headsq,aneurism} --levels 3 --renderers ${EXACT%,oracle} --shadings lit,flat --kernels auto,generic ;;
 t61) bench t61 150 --datasets engine,cranium@512x512x174,engine@1004x525x439 --levels 2,3,4,5 --kernels generic ;;
 scaled) bench scaled 120 --datasets engine@512,engine@1024,aneurism@512,aneurism@1024 --renderers $K5 --levels 3 --schedules blocks,persistent ;;
 s2048) bench s2048 90 --datasets engine,aneurism --renderers $K5 --levels 3 --schedules blocks,persistent --size 2048x2048 --frames 90 ;;
