@@ -31,7 +31,13 @@ template <typename T>
 struct Event {
     T t;
     int axis;  // 0..2, or kStartAxis
-    int k;     // the plane crossed, in trilinear-cell units
+    // The plane crossed, k in trilinear-cell units, times the direction the
+    // walk crosses its axis' planes in: +k where the ray's step is +1, -k
+    // otherwise (GridRay::rankOf). Two events of one axis are then ordered by
+    // rank alone, with no look-up of the axis' step in the comparison that
+    // every traversal decision makes (GridRay::before); GridRay::planeOf
+    // gives k back.
+    int rank;
 };
 
 template <typename T>
@@ -44,11 +50,14 @@ struct GridRay {
     bool hit;
 
     OCT_HOSTDEV T planeT(int a, int k) const { return (T(k) - o[a]) * invD[a]; }
-    OCT_HOSTDEV Event<T> plane(int a, int k) const { return {planeT(a, k), a, k}; }
+    OCT_HOSTDEV int rankOf(int a, int k) const { return step[a] > 0 ? k : -k; }
+    OCT_HOSTDEV int planeOf(int a, const Event<T>& e) const { return step[a] > 0 ? e.rank : -e.rank; }
+    OCT_HOSTDEV Event<T> plane(int a, int k) const { return {planeT(a, k), a, rankOf(a, k)}; }
 
-    // The total order of events.
+    // The total order of events: along one axis the order the walk crosses
+    // its planes in (the rank), otherwise by t, ties to the lower axis.
     OCT_HOSTDEV bool before(const Event<T>& e, const Event<T>& f) const {
-        if (e.axis == f.axis && e.axis >= 0) return step[e.axis] > 0 ? e.k < f.k : e.k > f.k;
+        if (e.axis == f.axis && e.axis >= 0) return e.rank < f.rank;
         return e.t < f.t || (e.t == f.t && e.axis < f.axis);
     }
     OCT_HOSTDEV Event<T> later(const Event<T>& e, const Event<T>& f) const { return before(e, f) ? f : e; }
@@ -57,8 +66,7 @@ struct GridRay {
     // Has the walk crossed plane k of axis a by event e (e included)?
     OCT_HOSTDEV bool crossed(int a, int k, const Event<T>& e) const {
         if (step[a] == 0) return T(k) <= o[a];
-        Event<T> p{planeT(a, k), a, k};
-        return !before(e, p);
+        return !before(e, plane(a, k));
     }
 
     // The plane through which the walk enters the cell range [lo, hi] of
@@ -95,7 +103,8 @@ struct GridRay {
         const T inv = T(1) / T(scale);  // exact: a power of two
         if (step[a] == 0) return clampTo(int(std::floor(o[a] * inv)), lo, hi);
         if (e.axis == a) {  // entered through a plane of this axis
-            int c = step[a] > 0 ? e.k >> shift : ((e.k + scale - 1) >> shift) - 1;
+            const int k = planeOf(a, e);
+            int c = step[a] > 0 ? k >> shift : ((k + scale - 1) >> shift) - 1;
             return clampTo(c, lo, hi);
         }
         T p = (o[a] + e.t * d[a]) * inv;
@@ -183,7 +192,7 @@ struct GridWalker {
     OCT_HOSTDEV Event<T> nextEvent(const GridRay<T>& g) const {
         int a = (tNext.x <= tNext.y && tNext.x <= tNext.z) ? 0 : (tNext.y <= tNext.z ? 1 : 2);
         if (g.step[a] == 0) return {std::numeric_limits<T>::infinity(), 3, 0};  // no axis has events
-        return {tNext[a], a, nextPlane(g, a)};
+        return {tNext[a], a, g.rankOf(a, nextPlane(g, a))};
     }
 
     // Steps into the cell behind event e (= nextEvent(g)); false when the
