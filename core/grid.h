@@ -3,7 +3,8 @@
 // A ray crosses axis-aligned planes x = k, y = k, z = k (k integer, in
 // trilinear-cell units). Each crossing is an Event (t, axis, k) with
 // t = (k - o[axis]) * invD[axis], computed from k alone, never accumulated.
-// Events are totally ordered by (t, axis, k along the step direction): the
+// Events are totally ordered by (t, axis, k along the step direction; an
+// Event stores that k as its rank, k times the step's sign): the
 // continuous walk through every cell is the merge of the three axes' event
 // sequences in that order. Every coarser grid (macro cells, octree nodes,
 // mid-planes) uses the same integer planes and the same formula, so its
