@@ -21,7 +21,7 @@
 #include "gpu/accessors.cuh"
 #include "gpu/cuda_check.h"
 #include "gpu/kernels.h"
-#include "gpu/tile_time.h"
+#include "gpu/launch_config.h"
 
 #include <algorithm>
 #include <iterator>
@@ -165,8 +165,8 @@ __global__ void __maxnreg__(MaxRegisters)
 // next tile, work[1] counts finished warps; the last warp resets both, so
 // the next launch on the stream starts from zero with no memset. With
 // `times`, each tile's span is record `tile`.
-constexpr int kTileW = 8, kTileH = 4;
-static_assert(kTileW * kTileH == 32, "a tile is one warp");
+// The tile shape, kTileW x kTileH, is in gpu/launch_config.h (the host
+// sizes the per-tile records by it).
 
 template <typename Traversal, typename SceneT>
 __device__ __forceinline__ void persistentTiles(const SceneT& blockScene, float4* __restrict__ out,

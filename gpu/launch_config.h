@@ -14,6 +14,10 @@ namespace oct {
 // 2009; gpu/kernels.cuh), in blocks of blockX * blockY threads.
 enum class Schedule : uint8_t { Blocks, Persistent };
 
+// A persistent warp's tile of pixels (gpu/kernels.cuh).
+constexpr int kTileW = 8, kTileH = 4;
+static_assert(kTileW * kTileH == 32, "a tile is one warp");
+
 struct LaunchConfig {
     int blockX = 16, blockY = 16;
     int maxRegisters = 0;  // one of kRegisterCaps (gpu/register_caps.h)

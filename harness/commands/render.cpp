@@ -94,9 +94,10 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
                           const std::string& tileCsv) {
     RenderOutcome r;
     std::unique_ptr<GpuSession> session;
+    LaunchConfig launch;
     if (device == Device::Gpu) {
         const Placement placement = parsePlacementOption("--placement", gpu.placement);
-        const LaunchConfig launch = parseLaunchOption("--block", gpu);
+        launch = parseLaunchOption("--block", gpu);
         try {
             session = GpuSession::open(pv, placement, launch);
         } catch (const GpuError& e) {
@@ -114,7 +115,6 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
         if (!session) return pv.renderCpu(k, s);
         Frame g = session->render(k, s, extra);
         extra["vs_cpu"] = diffJson(compareImages(g, pv.renderCpu(k, s)));
-        const LaunchConfig launch = parseLaunchOption("--block", gpu);
         const TileTimeSummary t =
             session->tileTimes(k, s, tileCsv.empty() ? "" : outPathFor(tileCsv, rendererName(k), kinds.size() > 1));
         extra["tile_times"] = tileTimesJson(t);

@@ -274,7 +274,7 @@ TileTimeline recordTileTimes(RendererKind kind, const DeviceScene& scene, const 
         t.perBlock ? std::size_t((frame.width + launch.blockX - 1) / launch.blockX) *
                          std::size_t((frame.height + launch.blockY - 1) / launch.blockY) *
                          std::size_t((launch.threads() + 31) / 32)
-                   : std::size_t((frame.width + 7) / 8) * std::size_t((frame.height + 3) / 4);  // kTileW x kTileH
+                   : std::size_t((frame.width + kTileW - 1) / kTileW) * std::size_t((frame.height + kTileH - 1) / kTileH);
     OCT_CUDA_CHECK(cudaDeviceGetAttribute(&t.smCount, cudaDevAttrMultiProcessorCount, s.device));
     DeviceBuffer<float4> out(std::size_t(frame.width) * std::size_t(frame.height));
     DeviceBuffer<TileTime> times(records);
