@@ -172,15 +172,17 @@ struct RayContext {
     OCT_HOSTDEV bool processCell(Int3 c, const Event<T>& in, const Event<T>& out) {
         ++counters.cellsStepped;
         const RenderParams& p = scene.params;
-        CellCorners<T> k = scene.volume.template corners<T>(c);
-        T lo = k.v[0], hi = k.v[0];
-        for (int i = 1; i < 8; ++i) {
-            lo = minOf(lo, k.v[i]);
-            hi = maxOf(hi, k.v[i]);
-        }
-        T iso = T(p.iso);
-        if (iso < lo || iso > hi) return true;  // the trilinear field stays inside its corner range
+        // The empty test on the voxels as stored: two conversions instead of
+        // eight, and the range in the voxel type's own min/max (integer
+        // instructions for the integer types). Its bounds are those of the
+        // converted corners exactly (CellVoxels).
+        // (Both bounds always: no branch between them in the hottest loop.)
+        const auto voxels = scene.volume.cornerVoxels(c);
+        const T iso = T(p.iso);
+        const bool below = iso < T(float(voxels.lo())), above = iso > T(float(voxels.hi()));
+        if (below | above) return true;  // the trilinear field stays inside its corner range
         ++counters.isoTests;
+        const CellCorners<T> k = voxels.template as<T>();
         const T tIn = in.t, tOut = out.t;
         Vec3<T> cell{T(c.x), T(c.y), T(c.z)};
         Vec3<T> p0, p1;

@@ -8,25 +8,72 @@
 #include "core/isosurface.h"
 
 #include <cstddef>
+#include <type_traits>
 
 namespace oct {
 
+// The 8 corner voxels of a trilinear cell as stored, v[i + 2j + 4k] =
+// rho_ijk in the volume's own voxel type.
+template <typename V>
+struct CellVoxels {
+    V v[8];
+
+    // Their range, in the voxel type: the empty-cell test (render.h) needs
+    // no conversion of the eight values, only of these two. Converting is
+    // exact and monotone for every voxel type (core/voxel_type.h), so
+    // T(float(lo)) is the minimum of the converted corners, bit for bit.
+    // Integers reduce as a tree (three dependent steps, not seven: integer
+    // min and max are associative); floats in the corners' order, the order
+    // that decides what a NaN corner does.
+    OCT_HOSTDEV V lo() const { return reduce([](V a, V b) { return minOf(a, b); }); }
+    OCT_HOSTDEV V hi() const { return reduce([](V a, V b) { return maxOf(a, b); }); }
+
+    template <typename F>
+    OCT_HOSTDEV V reduce(F f) const {
+        if constexpr (std::is_integral_v<V>) {
+            return f(f(f(v[0], v[1]), f(v[2], v[3])), f(f(v[4], v[5]), f(v[6], v[7])));
+        } else {
+            V m = v[0];
+            OCT_UNROLL for (int i = 1; i < 8; ++i) m = f(m, v[i]);
+            return m;
+        }
+    }
+    // The corner values in the arithmetic type T: the values every accessor's
+    // at() gives (float), then T.
+    template <typename T>
+    OCT_HOSTDEV CellCorners<T> as() const {
+        CellCorners<T> r;
+        OCT_UNROLL for (int i = 0; i < 8; ++i) r.v[i] = T(float(v[i]));
+        return r;
+    }
+};
+
 // The reconstruction every volume accessor shares (CRTP): Derived provides
-// at(x, y, z), dims and spacing. VolumeView reads plain memory; the GPU's
-// TexVolumeView (gpu/accessors.cuh) reads a 3D texture.
+// the type Voxel, voxel(x, y, z) (the stored value), dims and spacing.
+// VolumeView reads plain memory; the GPU's TexVolumeView
+// (gpu/accessors.cuh) reads a 3D texture.
 template <typename Derived>
 struct VolumeSampling {
     OCT_HOSTDEV const Derived& self() const { return static_cast<const Derived&>(*this); }
     OCT_HOSTDEV Int3 cells() const { return {self().dims.x - 1, self().dims.y - 1, self().dims.z - 1}; }
 
+    // Voxel (x, y, z) as a float: every reconstruction reads the data as this.
+    OCT_HOSTDEV float at(int x, int y, int z) const { return float(self().voxel(x, y, z)); }
+
+    // The 8 corner voxels of trilinear cell c, as stored (an accessor may
+    // have its own, reading the same values).
+    OCT_HOSTDEV auto cornerVoxels(Int3 c) const {
+        CellVoxels<typename Derived::Voxel> r;
+        OCT_UNROLL for (int k = 0; k < 2; ++k)
+            OCT_UNROLL for (int j = 0; j < 2; ++j)
+                OCT_UNROLL for (int i = 0; i < 2; ++i) r.v[i + 2 * j + 4 * k] = self().voxel(c.x + i, c.y + j, c.z + k);
+        return r;
+    }
+
     // The 8 corner values of trilinear cell c, v[i + 2j + 4k] = rho_ijk.
     template <typename T>
     OCT_HOSTDEV CellCorners<T> corners(Int3 c) const {
-        CellCorners<T> r;
-        OCT_UNROLL for (int k = 0; k < 2; ++k)
-            OCT_UNROLL for (int j = 0; j < 2; ++j)
-                OCT_UNROLL for (int i = 0; i < 2; ++i) r.v[i + 2 * j + 4 * k] = T(self().at(c.x + i, c.y + j, c.z + k));
-        return r;
+        return self().cornerVoxels(c).template as<T>();
     }
 
     // Trilinear reconstruction at cell-space point p (clamped to the data).
@@ -69,13 +116,13 @@ struct VolumeSampling {
 
 template <typename V>
 struct VolumeView : VolumeSampling<VolumeView<V>> {
+    using Voxel = V;
     const V* data = nullptr;
     Int3 dims{0, 0, 0};            // voxels per axis, each >= 2
     Vec3<float> spacing{1, 1, 1};  // world units per voxel step
 
-    OCT_HOSTDEV float at(int x, int y, int z) const {
-        return float(data[(std::size_t(z) * std::size_t(dims.y) + std::size_t(y)) * std::size_t(dims.x) +
-                          std::size_t(x)]);
+    OCT_HOSTDEV V voxel(int x, int y, int z) const {
+        return data[(std::size_t(z) * std::size_t(dims.y) + std::size_t(y)) * std::size_t(dims.x) + std::size_t(x)];
     }
 };
 

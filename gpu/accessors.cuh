@@ -18,17 +18,37 @@ namespace oct {
 // VolumeSampling.
 template <typename V>
 struct TexVolumeView : VolumeSampling<TexVolumeView<V>> {
+    using Voxel = V;
     cudaTextureObject_t tex = 0;
     Int3 dims{0, 0, 0};
     Vec3<float> spacing{1, 1, 1};
 
-    OCT_HOSTDEV float at(int x, int y, int z) const {
+    OCT_HOSTDEV V voxel(int x, int y, int z) const {
 #ifdef __CUDA_ARCH__
-        return float(tex3D<V>(tex, float(x) + 0.5f, float(y) + 0.5f, float(z) + 0.5f));
+        return tex3D<V>(tex, float(x) + 0.5f, float(y) + 0.5f, float(z) + 0.5f);
 #else
         (void)x, (void)y, (void)z;
-        return 0.0f;  // never called: the host renders through VolumeView
+        return V(0);  // never called: the host renders through VolumeView
 #endif
+    }
+
+    // VolumeSampling's cornerVoxels with each axis' two texel centres as x +
+    // 0.5 and x + 1.5 from one conversion: the same coordinates bit for bit
+    // (integers below 2^22 and halves are exact in float), two instructions
+    // fewer per axis in every cell step.
+    OCT_HOSTDEV CellVoxels<V> cornerVoxels(Int3 c) const {
+        CellVoxels<V> r;
+#ifdef __CUDA_ARCH__
+        const float x0 = float(c.x) + 0.5f, y0 = float(c.y) + 0.5f, z0 = float(c.z) + 0.5f;
+        const float x[2] = {x0, x0 + 1.0f}, y[2] = {y0, y0 + 1.0f}, z[2] = {z0, z0 + 1.0f};
+        OCT_UNROLL for (int k = 0; k < 2; ++k)
+            OCT_UNROLL for (int j = 0; j < 2; ++j)
+                OCT_UNROLL for (int i = 0; i < 2; ++i) r.v[i + 2 * j + 4 * k] = tex3D<V>(tex, x[i], y[j], z[k]);
+#else
+        (void)c;
+        for (V& v : r.v) v = V(0);  // never called, as voxel()
+#endif
+        return r;
     }
 };
 

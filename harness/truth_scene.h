@@ -45,7 +45,7 @@ struct ShadeRecord {
     double q[3] = {0, 0, 0};
 };
 
-// VolumeView's twin (the same at(), hence the same corners and sampling) that
+// VolumeView's twin (the same voxel(), hence the same corners and sampling) that
 // records the first gradient() call. The renderers are templates on the
 // accessor, as on the GPU, so this changes nothing they compute.
 template <typename V>
@@ -55,9 +55,9 @@ struct RecordingVolume : VolumeSampling<RecordingVolume<V>> {
     Vec3<float> spacing{1, 1, 1};
     ShadeRecord* record = nullptr;
 
-    float at(int x, int y, int z) const {
-        return float(data[(std::size_t(z) * std::size_t(dims.y) + std::size_t(y)) * std::size_t(dims.x) +
-                          std::size_t(x)]);
+    using Voxel = V;
+    V voxel(int x, int y, int z) const {
+        return data[(std::size_t(z) * std::size_t(dims.y) + std::size_t(y)) * std::size_t(dims.x) + std::size_t(x)];
     }
     template <typename T>
     Vec3<T> gradient(Vec3<T> p) const {
