@@ -132,8 +132,8 @@ OCT_HOSTDEV GridRay<T> makeGridRay(const Ray<T>& world, Vec3<T> spacing, Vec3<T>
     g.hit = true;
     bool anyStep = false;
     OCT_UNROLL for (int a = 0; a < 3; ++a) {
-        g.o[a] = (world.o[a] + halfExtent[a]) / spacing[a];
-        g.d[a] = world.d[a] / spacing[a];
+        g.o[a] = divideBySpacing(world.o[a] + halfExtent[a], spacing[a]);
+        g.d[a] = divideBySpacing(world.d[a], spacing[a]);
         T inv = T(1) / g.d[a];
         // -0.0 and +0.0 alike (and 1/d overflow) mean parallel: pbrt-v4's
         // majorant DDA rule. Never step on a non-finite inverse.

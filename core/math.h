@@ -57,6 +57,12 @@ template <typename T>
 OCT_HOSTDEV OCT_INLINE T maxOf(T a, T b) { return a > b ? a : b; }
 template <typename T>
 OCT_HOSTDEV OCT_INLINE T clampTo(T v, T lo, T hi) { return v < lo ? lo : (v > hi ? hi : v); }
+// x / s, the division left out where s is 1 (x / 1 is x exactly): a voxel
+// spacing, 1 on most data. On the GPU an IEEE division is a sequence of
+// about ten instructions with a slow path; the test on a value that every
+// thread shares is one, and it does not diverge.
+template <typename T>
+OCT_HOSTDEV OCT_INLINE T divideBySpacing(T x, T s) { return s == T(1) ? x : x / s; }
 
 struct Int3 {
     int32_t x, y, z;

@@ -101,7 +101,7 @@ struct VolumeSampling {
             Vec3<T> lo = p, hi = p;
             lo[a] -= T(0.5);
             hi[a] += T(0.5);
-            g[a] = (sample(hi) - sample(lo)) / T(self().spacing[a]);
+            g[a] = divideBySpacing(sample(hi) - sample(lo), T(self().spacing[a]));
         }
         return g;
     }
