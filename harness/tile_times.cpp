@@ -132,16 +132,59 @@ std::string tileTimesLine(const TileTimeSummary& s, const char* unit) {
     return buf;
 }
 
-void writeTileTimesCsv(const std::string& path, const std::vector<TileTime>& records) {
+std::size_t tileRecordCount(const LaunchConfig& launch, int width, int height) {
+    if (width < 1 || height < 1 || launch.blockX < 1 || launch.blockY < 1)
+        throw std::invalid_argument("tile records need a positive image and block size");
+    if (launch.schedule == Schedule::Persistent)
+        return std::size_t((width + kTileW - 1) / kTileW) * std::size_t((height + kTileH - 1) / kTileH);
+    return std::size_t((width + launch.blockX - 1) / launch.blockX) *
+           std::size_t((height + launch.blockY - 1) / launch.blockY) * std::size_t((launch.threads() + 31) / 32);
+}
+
+PixelRect tileRegion(const LaunchConfig& launch, int width, int height, std::size_t record) {
+    if (record >= tileRecordCount(launch, width, height))
+        throw std::out_of_range("tile record " + std::to_string(record) + " is past the launch's records");
+    PixelRect r;
+    if (launch.schedule == Schedule::Persistent) {
+        const std::size_t tilesX = std::size_t((width + kTileW - 1) / kTileW);
+        r.x0 = int(record % tilesX) * kTileW;
+        r.y0 = int(record / tilesX) * kTileH;
+        r.x1 = r.x0 + kTileW;
+        r.y1 = r.y0 + kTileH;
+    } else {
+        const int bw = launch.blockX, threads = launch.threads();
+        const std::size_t warps = std::size_t((threads + 31) / 32);
+        const std::size_t blocksX = std::size_t((width + bw - 1) / bw);
+        const std::size_t block = record / warps;
+        const int first = int(record % warps) * 32, last = std::min(first + 32, threads) - 1;  // thread indices
+        const int bx = int(block % blocksX) * bw, by = int(block / blocksX) * launch.blockY;
+        const int row0 = first / bw, row1 = last / bw;
+        r.y0 = by + row0;
+        r.y1 = by + row1 + 1;
+        r.x0 = bx + (row0 == row1 ? first % bw : 0);
+        r.x1 = bx + (row0 == row1 ? last % bw + 1 : bw);
+    }
+    r.x0 = std::min(r.x0, width), r.x1 = std::min(r.x1, width);
+    r.y0 = std::min(r.y0, height), r.y1 = std::min(r.y1, height);
+    if (r.x0 >= r.x1 || r.y0 >= r.y1) r = {r.x0, r.y0, r.x0, r.y0};
+    return r;
+}
+
+void writeTileTimesCsv(const std::string& path, const std::vector<TileTime>& records, const LaunchConfig& launch,
+                       int width, int height) {
+    if (records.size() != tileRecordCount(launch, width, height))
+        throw std::invalid_argument(std::to_string(records.size()) + " tile records for a launch that writes " +
+                                    std::to_string(tileRecordCount(launch, width, height)));
     std::ofstream f(path);
     if (!f) throw std::runtime_error("cannot write " + path);
     uint64_t first = records.empty() ? 0 : records.front().startNs;
     for (const TileTime& r : records) first = std::min(first, r.startNs);
-    f << "record,sm,block,start_ns,end_ns,cycles\n";
+    f << "record,sm,block,start_ns,end_ns,cycles,x0,y0,x1,y1\n";
     for (std::size_t i = 0; i < records.size(); ++i) {
         const TileTime& r = records[i];
+        const PixelRect p = tileRegion(launch, width, height, i);
         f << i << ',' << r.sm << ',' << r.block << ',' << (r.startNs - first) << ',' << (r.endNs - first) << ','
-          << (r.endClock - r.startClock) << '\n';
+          << (r.endClock - r.startClock) << ',' << p.x0 << ',' << p.y0 << ',' << p.x1 << ',' << p.y1 << '\n';
     }
     if (!f) throw std::runtime_error("cannot write " + path);
 }

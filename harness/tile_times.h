@@ -17,6 +17,7 @@
 // are summarised the same way.
 #pragma once
 
+#include "gpu/launch_config.h"
 #include "gpu/tile_time.h"
 
 #include <nlohmann/json.hpp>
@@ -53,8 +54,27 @@ nlohmann::json tileTimesJson(const TileTimeSummary& s);
 // One line: "span 231.0 us, warp p50 12.3 / p99 80.1 / max 190.2 us, SMs busy 33%, last 10% of warps 41%
 // of the span"; unit names a record ("warp" or "tile").
 std::string tileTimesLine(const TileTimeSummary& s, const char* unit);
+// The records a launch of `launch` over a width x height image writes: one
+// per warp of every block (blocks schedule), or one per kTileW x kTileH tile
+// (persistent schedule).
+std::size_t tileRecordCount(const LaunchConfig& launch, int width, int height);
+
+// Pixels [x0, x1) x [y0, y1).
+struct PixelRect {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+// The pixels record i stands for, as the kernels number them
+// (gpu/kernels.cuh): blocks schedule, the bounding box of warp i %
+// warpsPerBlock of block i / warpsPerBlock (blocks row-major, threads x
+// fastest); persistent, tile i (row-major). Clipped to the image; empty for a
+// warp wholly outside it. Throws std::out_of_range for i >= tileRecordCount.
+PixelRect tileRegion(const LaunchConfig& launch, int width, int height, std::size_t record);
+
 // The records as CSV (start_ns relative to the first start): record, sm, block,
-// start_ns, end_ns, cycles. Throws std::runtime_error when the file cannot be written.
-void writeTileTimesCsv(const std::string& path, const std::vector<TileTime>& records);
+// start_ns, end_ns, cycles, and the record's pixels x0, y0, x1, y1 (tileRegion).
+// Throws std::invalid_argument when the records do not fit the launch and
+// std::runtime_error when the file cannot be written.
+void writeTileTimesCsv(const std::string& path, const std::vector<TileTime>& records, const LaunchConfig& launch,
+                       int width, int height);
 
 }  // namespace oct

@@ -70,19 +70,52 @@ TEST(TileTimes, RejectsRecordsThatCannotBeRight) {
     EXPECT_THROW(summariseTileTimes({rec(0, 0, 100, 200), unwritten}, 1, false), std::invalid_argument);
 }
 
-TEST(TileTimes, CsvIsRelativeToTheFirstStart) {
+TEST(TileTimes, CsvIsRelativeToTheFirstStartWithEachRecordsPixels) {
     const std::string path = ::testing::TempDir() + "tile_times_test.csv";
-    writeTileTimesCsv(path, {rec(3, 7, 5000, 9000, 123), rec(1, 2, 4000, 4500, 45)});
+    // A 10x4 image in persistent 8x4 tiles: two records, the second clipped.
+    LaunchConfig persistent;
+    persistent.schedule = Schedule::Persistent;
+    writeTileTimesCsv(path, {rec(3, 7, 5000, 9000, 123), rec(1, 2, 4000, 4500, 45)}, persistent, 10, 4);
     std::ifstream f(path);
     std::string header, a, b;
     std::getline(f, header);
     std::getline(f, a);
     std::getline(f, b);
-    EXPECT_EQ(header, "record,sm,block,start_ns,end_ns,cycles");
-    EXPECT_EQ(a, "0,3,7,1000,5000,123");
-    EXPECT_EQ(b, "1,1,2,0,500,45");
+    EXPECT_EQ(header, "record,sm,block,start_ns,end_ns,cycles,x0,y0,x1,y1");
+    EXPECT_EQ(a, "0,3,7,1000,5000,123,0,0,8,4");
+    EXPECT_EQ(b, "1,1,2,0,500,45,8,0,10,4");
     std::remove(path.c_str());
-    EXPECT_THROW(writeTileTimesCsv("/nonexistent-dir/x.csv", {}), std::runtime_error);
+    EXPECT_THROW(writeTileTimesCsv(path, {rec(0, 0, 1, 2)}, persistent, 10, 4), std::invalid_argument);
+    EXPECT_THROW(writeTileTimesCsv("/nonexistent-dir/x.csv", {rec(0, 0, 1, 2)}, persistent, 8, 4), std::runtime_error);
+}
+
+// The kernels' numbering (gpu/kernels.cuh): record = block * warpsPerBlock +
+// warp, blocks row-major, threads x fastest.
+TEST(TileTimes, RegionsFollowTheKernelsNumbering) {
+    LaunchConfig blocks;  // 16x16: 8 warps of 16x2 pixels per block
+    const int w = 40, h = 20;  // 3 x 2 blocks, the right and bottom ones clipped
+    EXPECT_EQ(tileRecordCount(blocks, w, h), 3u * 2u * 8u);
+    auto eq = [](PixelRect r, int x0, int y0, int x1, int y1) {
+        return r.x0 == x0 && r.y0 == y0 && r.x1 == x1 && r.y1 == y1;
+    };
+    EXPECT_TRUE(eq(tileRegion(blocks, w, h, 0), 0, 0, 16, 2));
+    EXPECT_TRUE(eq(tileRegion(blocks, w, h, 8 + 3), 16, 6, 32, 8));    // block (1, 0), warp 3
+    EXPECT_TRUE(eq(tileRegion(blocks, w, h, 16 + 7), 32, 14, 40, 16)); // block (2, 0), warp 7: x clipped
+    EXPECT_TRUE(eq(tileRegion(blocks, w, h, 24 + 1), 0, 18, 16, 20));  // block (0, 1), warp 1
+    const PixelRect outside = tileRegion(blocks, w, h, 24 + 2);        // rows 20..21: below the image
+    EXPECT_EQ(outside.x0, outside.x1);
+    LaunchConfig wide;  // 64x2: a warp is half a row
+    wide.blockX = 64, wide.blockY = 2;
+    EXPECT_TRUE(eq(tileRegion(wide, 128, 4, 1), 32, 0, 64, 1));
+    EXPECT_TRUE(eq(tileRegion(wide, 128, 4, 4 + 2), 64, 1, 96, 2));
+    LaunchConfig odd;  // 24x2 = 48 threads: warp 0 is row 0 and 8 pixels of row 1, warp 1 the rest
+    odd.blockX = 24, odd.blockY = 2;
+    EXPECT_TRUE(eq(tileRegion(odd, 24, 2, 0), 0, 0, 24, 2));
+    EXPECT_TRUE(eq(tileRegion(odd, 24, 2, 1), 8, 1, 24, 2));
+    LaunchConfig persistent;
+    persistent.schedule = Schedule::Persistent;
+    EXPECT_TRUE(eq(tileRegion(persistent, 20, 9, 3 + 2), 16, 4, 20, 8));  // 3 tiles per row
+    EXPECT_THROW(tileRegion(persistent, 20, 9, 9), std::out_of_range);
 }
 
 }  // namespace

@@ -68,7 +68,7 @@ public:
 
     TileTimeSummary tileTimes(RendererKind kind, const FrameSettings& s, const std::string& csvPath) override {
         TileTimeline t = recordTileTimes(kind, mScene, s, mLaunch);
-        if (!csvPath.empty()) writeTileTimesCsv(csvPath, t.records);
+        if (!csvPath.empty()) writeTileTimesCsv(csvPath, t.records, mLaunch, s.width, s.height);
         return summariseTileTimes(t.records, t.smCount, t.perBlock);
     }
 

@@ -6,6 +6,7 @@
 #include "gpu/cuda_check.h"
 #include "gpu/kernels.h"
 #include "harness/gpu/device_scene.h"
+#include "harness/tile_times.h"
 #include "variants/variants.h"
 
 #include <string>
@@ -270,11 +271,7 @@ TileTimeline recordTileTimes(RendererKind kind, const DeviceScene& scene, const 
     checkLaunch(kind, launch, kernelInfo(kind, scene, launch, false, frame.spec), frame.width, frame.height);
     TileTimeline t;
     t.perBlock = launch.schedule == Schedule::Blocks;
-    const std::size_t records =
-        t.perBlock ? std::size_t((frame.width + launch.blockX - 1) / launch.blockX) *
-                         std::size_t((frame.height + launch.blockY - 1) / launch.blockY) *
-                         std::size_t((launch.threads() + 31) / 32)
-                   : std::size_t((frame.width + kTileW - 1) / kTileW) * std::size_t((frame.height + kTileH - 1) / kTileH);
+    const std::size_t records = tileRecordCount(launch, frame.width, frame.height);
     OCT_CUDA_CHECK(cudaDeviceGetAttribute(&t.smCount, cudaDevAttrMultiProcessorCount, s.device));
     DeviceBuffer<float4> out(std::size_t(frame.width) * std::size_t(frame.height));
     DeviceBuffer<TileTime> times(records);
