@@ -127,6 +127,17 @@ struct NullObserver {
     OCT_HOSTDEV void macroCell(Int3) {}
 };
 
+// A traversal's run of macro cells (RayContext::walkMacroCellRun): the cell
+// walker of the last macro cell walked and the event through which it left
+// it. A traversal that skips a macro cell, or moves anywhere but straight on,
+// sets live to false.
+template <typename T>
+struct MacroCellRun {
+    GridWalker<T> w;
+    Event<T> left;
+    bool live = false;
+};
+
 template <typename T, typename SceneT, typename Observer = NullObserver>
 struct RayContext {
     using Scalar = T;
@@ -263,6 +274,30 @@ struct RayContext {
         Int3 lo, hi;
         nodeCells(layout().depth - 1, m, lo, hi);
         return walkCells(e, lo, hi);
+    }
+
+    // The cell walk of a run of macro cells the traversal enters one after
+    // another in ray order (MacroCellRun): when the walk left the previous
+    // one through the very event that enters m, it steps on instead of
+    // starting again (GridWalker::stepInto: the state start would set, so
+    // the cells, their events and the pixel are walkMacroCell's). False once
+    // the ray is finished.
+    OCT_HOSTDEV bool walkMacroCellRun(MacroCellRun<T>& run, Int3 m, const Event<T>& e) {
+        ++counters.macroCellsEntered;
+        if (observer) observer->macroCell(m);
+        Int3 lo, hi;
+        nodeCells(layout().depth - 1, m, lo, hi);
+        const Event<T>& left = run.left;
+        const bool onward = run.live && left.t == e.t && left.axis == e.axis && left.rank == e.rank &&
+                            run.w.stepInto(grid, left, lo, hi);
+        if (!onward) run.w.start(grid, e, lo, hi, 0);
+        for (;;) {
+            run.left = run.w.nextEvent(grid);
+            if (!processCell(run.w.cell, run.w.current, run.left)) return false;
+            if (!run.w.advanceTo(grid, run.left)) break;
+        }
+        run.live = true;
+        return true;
     }
 
     // The same, for a traversal that reaches leaf m without an entry event.

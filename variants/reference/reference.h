@@ -18,9 +18,14 @@ struct ReferenceTraversal {
         const int leaf = l.depth - 1;
         GridWalker<typename Ctx::Scalar> w;
         w.start(ctx.grid, ctx.grid.entry, Int3{0, 0, 0}, Int3{l.leaves.x - 1, l.leaves.y - 1, l.leaves.z - 1}, l.macroLevels - 1);
+        // Consecutive non-empty macro cells share one cell walk.
+        MacroCellRun<typename Ctx::Scalar> run;
         do {
             ++ctx.counters.macroCellsVisited;
-            if (ctx.mayContain(leaf, w.cell) && !ctx.walkMacroCell(w.cell, w.current)) return;
+            if (!ctx.mayContain(leaf, w.cell))
+                run.live = false;
+            else if (!ctx.walkMacroCellRun(run, w.cell, w.current))
+                return;
         } while (w.advance(ctx.grid));
     }
 };
