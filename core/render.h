@@ -129,8 +129,10 @@ struct NullObserver {
 
 // A traversal's run of macro cells (RayContext::walkMacroCellRun): the cell
 // walker of the last macro cell walked and the event through which it left
-// it. A traversal that skips a macro cell, or moves anywhere but straight on,
-// sets live to false.
+// it. The next macro cell continues the walk only when it is entered through
+// that very event (nothing lies between the two), so a traversal may keep one
+// run for the whole ray; setting live to false when it skips a macro cell
+// only saves the comparison.
 template <typename T>
 struct MacroCellRun {
     GridWalker<T> w;
@@ -283,10 +285,20 @@ struct RayContext {
     // the cells, their events and the pixel are walkMacroCell's). False once
     // the ray is finished.
     OCT_HOSTDEV bool walkMacroCellRun(MacroCellRun<T>& run, Int3 m, const Event<T>& e) {
-        ++counters.macroCellsEntered;
-        if (observer) observer->macroCell(m);
         Int3 lo, hi;
         nodeCells(layout().depth - 1, m, lo, hi);
+        return walkMacroCellRun(run, m, e, lo, hi);
+    }
+    // The same, for a traversal that reaches leaf m without an entry event.
+    OCT_HOSTDEV bool walkMacroCellRun(MacroCellRun<T>& run, Int3 m) {
+        Int3 lo, hi;
+        nodeCells(layout().depth - 1, m, lo, hi);
+        return walkMacroCellRun(run, m, grid.boxEntry(lo, hi), lo, hi);
+    }
+    // lo, hi: m's cells (nodeCells).
+    OCT_HOSTDEV bool walkMacroCellRun(MacroCellRun<T>& run, Int3 m, const Event<T>& e, Int3 lo, Int3 hi) {
+        ++counters.macroCellsEntered;
+        if (observer) observer->macroCell(m);
         const Event<T>& left = run.left;
         const bool onward = run.live && left.t == e.t && left.axis == e.axis && left.rank == e.rank &&
                             run.w.stepInto(grid, left, lo, hi);

@@ -25,6 +25,7 @@ struct FullStackTraversal {
         int top = 0;
         NodeRef node{0, {0, 0, 0}};
         bool haveNode = true;  // a node to process from the previous cycle
+        MacroCellRun<typename Ctx::Scalar> run;  // consecutive leaves share one cell walk
         for (IterationGuard guard(l);;) {
             if (guard.exhausted(ctx)) return;
             if (!haveNode) {
@@ -36,7 +37,7 @@ struct FullStackTraversal {
             haveNode = false;
             if (!tryChild(ctx, node, node.level, node.c)) continue;  // a popped node is tested now
             if (l.isLeafLevel(node.level)) {
-                if (!ctx.walkMacroCell(node.c)) return;
+                if (!ctx.walkMacroCellRun(run, node.c)) return;
                 continue;
             }
             ++ctx.counters.nodesEntered;

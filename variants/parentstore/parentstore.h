@@ -20,12 +20,13 @@ struct ParentStoreTraversal {
     OCT_HOSTDEV static void trace(Ctx& ctx) {
         State<Ctx::kMaxDepth> s;
         const OctreeLayout& l = ctx.layout();
+        MacroCellRun<typename Ctx::Scalar> run;  // consecutive leaves share one cell walk
         if (!startAtRoot(ctx, s.node)) return;
         for (IterationGuard guard(l);;) {
             if (guard.exhausted(ctx)) return;
             if (l.isLeafLevel(s.node.level)) {
                 // Process a macro cell
-                if (!ctx.walkMacroCell(s.node.c) || !s.moveUpwards(ctx)) return;
+                if (!ctx.walkMacroCellRun(run, s.node.c) || !s.moveUpwards(ctx)) return;
                 continue;
             } else if (s.down) {
                 s.enterNodeDown(ctx);  // enter the node for the first time

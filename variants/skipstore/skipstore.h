@@ -19,13 +19,14 @@ struct SkipStoreTraversal {
         State<typename Ctx::Scalar, Ctx::kMaxDepth - 1> s;
         const OctreeLayout& l = ctx.layout();
         s.e = ctx.grid.entry;
+        MacroCellRun<typename Ctx::Scalar> run;  // consecutive leaves share one cell walk
         if (!startAtRoot(ctx, s.node)) return;
         for (IterationGuard guard(l);;) {
             if (guard.exhausted(ctx)) return;
             bool haveChild = false;
             Int3 child{0, 0, 0};
             if (l.isLeafLevel(s.node.level)) {
-                if (!ctx.walkMacroCell(s.node.c, s.e)) return;  // IntersectGrid
+                if (!ctx.walkMacroCellRun(run, s.node.c, s.e)) return;  // IntersectGrid
             } else {
                 NodeGeometry<Ctx> n(ctx, s.node.level, s.node.c);
                 if (s.down) {

@@ -26,6 +26,7 @@ struct StacklessTraversal {
         const int leafLevel = l.depth - 1;
         NodeRef node{0, {0, 0, 0}};
         Event<typename Ctx::Scalar> e = ctx.grid.entry;  // tCurrent
+        MacroCellRun<typename Ctx::Scalar> run;  // consecutive leaves share one cell walk
         if (!startAtRoot(ctx, node)) return;
         if (leafLevel > 0) {
             int axes[3];
@@ -34,7 +35,7 @@ struct StacklessTraversal {
         for (IterationGuard guard(l);;) {
             if (guard.exhausted(ctx)) return;
             if (node.level == leafLevel) {
-                if (!ctx.walkMacroCell(node.c, e)) return;  // IntersectGrid
+                if (!ctx.walkMacroCellRun(run, node.c, e)) return;  // IntersectGrid
             } else if (enterNode(ctx, node, e)) {
                 continue;
             }
