@@ -10,7 +10,10 @@ y1 (harness/tile_times.h). The map paints every record's pixels by its
 duration (default) or by when it ended (`end`: what the frame waits for),
 black = 0, white = the largest; the image is as large as the records cover.
 Printed: the span, the slowest records with their pixels and SM, and how much
-of the image the slowest tenth of the records cover. Standard library only
+of the image the slowest tenth of the records cover. A warp's pixels are its
+bounding box: with a block width that neither divides 32 nor is a multiple
+of it (e.g. 24), neighbouring warps' boxes overlap, later rows paint over
+earlier ones and the coverage counts the shared pixels twice. Standard library only
 (the PNG is written with zlib).
 """
 

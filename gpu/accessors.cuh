@@ -34,7 +34,8 @@ struct TexVolumeView : VolumeSampling<TexVolumeView<V>> {
 
     // VolumeSampling's cornerVoxels with each axis' two texel centres as x +
     // 0.5 and x + 1.5 from one conversion: the same coordinates bit for bit
-    // (integers below 2^22 and halves are exact in float), two instructions
+    // (x + 1.5 is exact in float for x < 2^23 - 2; textures are at most
+    // 16384 texels on a side), two instructions
     // fewer per axis in every cell step.
     OCT_HOSTDEV CellVoxels<V> cornerVoxels(Int3 c) const {
         CellVoxels<V> r;
