@@ -165,8 +165,10 @@ OCT_HOSTDEV GridRay<T> makeGridRay(const Ray<T>& world, Vec3<T> spacing, Vec3<T>
 // kept (tNext) and recomputed only for the axis that steps: one planeT per
 // step instead of three, with the very same values. A coarse cell that
 // sticks out of the data box ends at the data's plane, so the walk never
-// runs on outside the data.
-template <typename T>
+// runs on outside the data. kCells: a walk over trilinear cells (shift 0)
+// inside [0, cells - 1], the cell walks of core/render.h; none of its cells
+// sticks out, so its next plane needs no clamp (the same planes).
+template <typename T, bool kCells = false>
 struct GridWalker {
     Int3 cell, lo, hi;
     int shift;  // cells of 2^shift trilinear cells
@@ -185,7 +187,10 @@ struct GridWalker {
 
     // The plane through which the walk leaves `cell` along axis a.
     OCT_HOSTDEV int nextPlane(const GridRay<T>& g, int a) const {
-        return g.step[a] > 0 ? minOf((cell[a] + 1) << shift, g.cells[a]) : cell[a] << shift;
+        if constexpr (kCells)
+            return g.step[a] > 0 ? cell[a] + 1 : cell[a];
+        else
+            return g.step[a] > 0 ? minOf((cell[a] + 1) << shift, g.cells[a]) : cell[a] << shift;
     }
 
     // The earliest of the three axes' next events in the order of

@@ -135,7 +135,7 @@ struct NullObserver {
 // only saves the comparison.
 template <typename T>
 struct MacroCellRun {
-    GridWalker<T> w;
+    GridWalker<T, true> w;
     Event<T> left;
     bool live = false;
 };
@@ -254,11 +254,12 @@ struct RayContext {
         return true;
     }
 
-    // The canonical cell walk over the cells [lo, hi], entered at event e:
+    // The canonical cell walk over the cells [lo, hi] (data cells: inside
+    // [0, cells - 1], as GridWalker's kCells requires), entered at event e:
     // the very cells the continuous DDA visits there (core/grid.h), each
     // with its entry and exit event. False once the ray is finished.
     OCT_HOSTDEV bool walkCells(const Event<T>& e, Int3 lo, Int3 hi) {
-        GridWalker<T> w;
+        GridWalker<T, true> w;
         w.start(grid, e, lo, hi, 0);
         for (;;) {
             Event<T> next = w.nextEvent(grid);
