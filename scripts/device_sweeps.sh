@@ -8,7 +8,7 @@
 #   SHA=<commit> bash scripts/device_sweeps.sh build test ncu t61 ...
 # with the commit written out here (the host's copy has no usable .git: a
 # $(git rev-parse) evaluated there recorded a stale commit once).
-# Stages: build test tiles compare spec flat autocheck ncu t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad.
+# Stages: build test tiles quick compare spec flat autocheck ncu t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad.
 # t62 needs a build with the caps: CAPS="0;32;40;48;64;96;128" B=/tmp/b3.
 # The build lives in $B (default /tmp/b2, outside the carried tree, so a warm
 # machine keeps it between calls); "build" is a no-op when it is up to date.
@@ -86,6 +86,9 @@ tiles)
       "${csv[@]}" --stats "$W/tiles-$t.json" > "$W/tiles-$t.log" 2>&1
     echo "tiles $t rc=$?"; sed -n '/one more timed/,$p' "$W/tiles-$t.log"
   done; done; pack ;;
+# The new build alone, when a call has no room for the parent's build (compare): the exact renderers
+# that bound the study on four volumes, both schedules, no counting orbit.
+quick) bench quick 120 --levels 3 --renderers $K5 --datasets engine,aneurism,bonsai,headsq --no-counters --schedules blocks,persistent ;;
 autocheck) bench autocheck 150 --datasets stent,tooth,engine,headsq,aneurism,bonsai --renderers ${EXACT%,oracle},auto --levels 3 ;;
 spec) bench spec 330 --levels 3 --renderers $ALL,march,auto --kernels auto,generic ;;
 # Issue 10: the flat (unlit) kernels beside the lit ones, specialised and generic, in one run.
