@@ -198,3 +198,72 @@ TEST(Dda, PathIndependentRestartAtEveryMacroCell) {
         }
     }
 }
+
+TEST(Dda, SteppingIntoTheNextMacroCellIsARestart) {
+    // GridWalker::stepInto (the runs of RayContext::walkMacroCellRun): where
+    // the cell walk of one macro cell left it through the event that enters
+    // the next, stepping on gives the state a fresh start there gives, field
+    // for field, and a macro cell entered through another event is refused
+    // by the event comparison the runs make.
+    std::mt19937 rng(4242);
+    std::uniform_real_distribution<float> u(-1, 1);
+    int stepped = 0;
+    for (int i = 0; i < 2000; ++i) {
+        Int3 cells{2 + int(rng() % 40), 2 + int(rng() % 40), 2 + int(rng() % 40)};
+        Vec3<float> o{u(rng) * 80, u(rng) * 80, u(rng) * 80};
+        Vec3<float> target{(u(rng) + 1) * cells.x / 2, (u(rng) + 1) * cells.y / 2, (u(rng) + 1) * cells.z / 2};
+        if (i % 7 == 0) o = {float(rng() % cells.x), float(rng() % cells.y), float(rng() % cells.z)};
+        Vec3<float> d = normalize(target - o);
+        if (i % 11 == 0) d[rng() % 3] = (rng() & 1) ? 0.0f : -0.0f;
+        if (i % 13 == 0) d[rng() % 3] = 1e-39f;  // a tiny component: 1/d is not finite, no events
+        GridRay<float> g = cellRay(o, d, cells);
+        if (!g.hit) continue;
+        for (int shift : {1, 2, 3}) {
+            const int m = 1 << shift;
+            Int3 leaves{(cells.x + m - 1) / m, (cells.y + m - 1) / m, (cells.z + m - 1) / m};
+            GridWalker<float> macro;
+            macro.start(g, g.entry, {0, 0, 0}, {leaves.x - 1, leaves.y - 1, leaves.z - 1}, shift);
+            GridWalker<float, true> run;
+            Event<float> left{0, kStartAxis, 0};
+            bool live = false;
+            do {
+                Int3 lo, hi;
+                for (int a = 0; a < 3; ++a) {
+                    lo[a] = macro.cell[a] * m;
+                    hi[a] = std::min(lo[a] + m, cells[a]) - 1;
+                }
+                GridWalker<float, true> fresh;
+                fresh.start(g, macro.current, lo, hi, 0);
+                const bool same = live && left.t == macro.current.t && left.axis == macro.current.axis &&
+                                  left.rank == macro.current.rank;
+                // Consecutive macro cells: the walk left the one through the event entering the other.
+                if (live) {
+                    ASSERT_TRUE(same) << "ray " << i;
+                }
+                if (same && run.stepInto(g, left, lo, hi)) {
+                    ++stepped;
+                    ASSERT_EQ(run.cell, fresh.cell) << "ray " << i;
+                    ASSERT_EQ(run.lo, fresh.lo);
+                    ASSERT_EQ(run.hi, fresh.hi);
+                    ASSERT_EQ(run.shift, fresh.shift);
+                    ASSERT_EQ(run.current.t, fresh.current.t);
+                    ASSERT_EQ(run.current.axis, fresh.current.axis);
+                    ASSERT_EQ(run.current.rank, fresh.current.rank);
+                    for (int a = 0; a < 3; ++a) ASSERT_EQ(run.tNext[a], fresh.tNext[a]) << "ray " << i << " axis " << a;
+                } else {
+                    run = fresh;
+                }
+                // Walk the macro cell; a quarter of them are "skipped" (the
+                // run is dropped, as a traversal does for an empty one).
+                if (rng() % 4 == 0) {
+                    live = false;
+                    continue;
+                }
+                do left = run.nextEvent(g);
+                while (run.advanceTo(g, left));
+                live = true;
+            } while (macro.advance(g));
+        }
+    }
+    EXPECT_GT(stepped, 10000);
+}

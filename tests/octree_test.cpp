@@ -1,9 +1,13 @@
 // The implicit min/max octree (thesis 3.2, 5.2, 5.3).
 #include "core/octree_build.h"
+#include "core/volume.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <random>
 #include <set>
 #include <vector>
@@ -153,4 +157,62 @@ TEST(MinMaxOctree, BracketsEveryCellRandomVolumes) {
     checkBrackets<int16_t>({17, 3, 33}, 3);
     checkBrackets<uint16_t>({40, 13, 21}, 4);
     checkBrackets<float>({9, 31, 6}, 5);
+}
+
+namespace {
+
+// The empty-cell test of core/render.h on CellVoxels' range against the
+// test on the corners converted first (the form it replaced): the same
+// outcome for every iso, and as<T>() the converted corners, for T = float
+// and double.
+template <typename V, typename T, typename Gen>
+void checkCellVoxelRange(Gen voxel, int trials, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> isoDist(-40000.0f, 70000.0f);
+    for (int n = 0; n < trials; ++n) {
+        CellVoxels<V> c;
+        for (V& v : c.v) v = voxel(rng);
+        T lo = T(float(c.v[0])), hi = lo;
+        for (int i = 1; i < 8; ++i) {
+            lo = minOf(lo, T(float(c.v[i])));
+            hi = maxOf(hi, T(float(c.v[i])));
+        }
+        const CellCorners<T> k = c.template as<T>();
+        for (int i = 0; i < 8; ++i) {
+            const T want = T(float(c.v[i]));
+            ASSERT_TRUE(k.v[i] == want || (std::isnan(double(k.v[i])) && std::isnan(double(want))));
+        }
+        const T newLo = T(float(c.lo())), newHi = T(float(c.hi()));
+        for (int j = 0; j < 4; ++j) {
+            // Random isovalues, and the corners themselves (the boundary cases).
+            const T iso = j < 2 ? T(isoDist(rng)) : T(float(c.v[rng() % 8]));
+            const bool before = iso < lo || iso > hi;
+            const bool after = (iso < newLo) | (iso > newHi);
+            ASSERT_EQ(before, after) << "trial " << n << " iso " << double(iso);
+        }
+    }
+}
+
+}  // namespace
+
+TEST(CellVoxels, EmptyTestEqualsTheConvertedCornersTest) {
+    auto u8 = [](std::mt19937& r) { return uint8_t(r() % 4 == 0 ? (r() & 1) * 255 : r() % 256); };
+    auto i16 = [](std::mt19937& r) {
+        return int16_t(r() % 4 == 0 ? ((r() & 1) ? 32767 : -32768) : int(r() % 65536) - 32768);
+    };
+    auto u16 = [](std::mt19937& r) { return uint16_t(r() % 4 == 0 ? (r() & 1) * 65535 : r() % 65536); };
+    auto f32 = [](std::mt19937& r) {
+        const float special[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                                 -std::numeric_limits<float>::infinity(), 0.0f, -0.0f,
+                                 std::numeric_limits<float>::denorm_min(), 1e30f, -1e30f};
+        if (r() % 5 == 0) return special[r() % 8];
+        return std::uniform_real_distribution<float>(-1000.0f, 60000.0f)(r);
+    };
+    checkCellVoxelRange<uint8_t, float>(u8, 20000, 1);
+    checkCellVoxelRange<int16_t, float>(i16, 20000, 2);
+    checkCellVoxelRange<uint16_t, float>(u16, 20000, 3);
+    checkCellVoxelRange<float, float>(f32, 20000, 4);
+    checkCellVoxelRange<uint8_t, double>(u8, 5000, 5);
+    checkCellVoxelRange<int16_t, double>(i16, 5000, 6);
+    checkCellVoxelRange<float, double>(f32, 20000, 7);
 }
