@@ -188,8 +188,8 @@ struct RayContext {
         // The empty test on the voxels as stored: two conversions instead of
         // eight, and the range in the voxel type's own min/max (integer
         // instructions for the integer types). Its bounds are those of the
-        // converted corners exactly (CellVoxels).
-        // (Both bounds always: no branch between them in the hottest loop.)
+        // converted corners exactly (CellVoxels). Both bounds are always
+        // computed: no branch between them in the hottest loop.
         const auto voxels = scene.volume.cornerVoxels(c);
         const T iso = T(p.iso);
         const bool below = iso < T(float(voxels.lo())), above = iso > T(float(voxels.hi()));
