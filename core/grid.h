@@ -215,22 +215,18 @@ struct GridWalker {
     }
     OCT_HOSTDEV bool advance(const GridRay<T>& g) { return advanceTo(g, nextEvent(g)); }
 
-    // Steps into the cell behind event e (= nextEvent(g), which left
-    // [lo, hi]) and makes [lo_, hi_] the walk's range: the state start(g, e,
+    // Makes [lo_, hi_] the walk's range and steps into the cell behind event
+    // e (= nextEvent(g), which left the old range): the state start(g, e,
     // lo_, hi_, shift) would set, bit for bit, when e is also the event at
-    // which the walk enters that range (the caller checks it): the cell on
+    // which the walk enters the new range (the caller checks it): the cell on
     // e's axis is the neighbour across e's plane, on the other axes it is
     // unchanged, and every tNext comes from the same planes by the same
-    // formula. False, unchanged, when e is no plane event.
+    // formula. False when e is no plane event or that cell is outside the
+    // new range; the walker must then be started again.
     OCT_HOSTDEV bool stepInto(const GridRay<T>& g, const Event<T>& e, Int3 lo_, Int3 hi_) {
-        if (e.axis > 2) return false;
-        const int a = e.axis;
-        cell.set(a, cell[a] + g.step[a]);
         lo = lo_;
         hi = hi_;
-        current = e;
-        tNext.set(a, g.planeT(a, nextPlane(g, a)));
-        return true;
+        return advanceTo(g, e);
     }
 };
 

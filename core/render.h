@@ -130,9 +130,8 @@ struct NullObserver {
 // A traversal's run of macro cells (RayContext::walkMacroCellRun): the cell
 // walker of the last macro cell walked and the event through which it left
 // it. The next macro cell continues the walk only when it is entered through
-// that very event (nothing lies between the two), so a traversal may keep one
-// run for the whole ray; setting live to false when it skips a macro cell
-// only saves the comparison.
+// that very event (nothing lies between the two), so a traversal keeps one
+// run for the whole ray, whatever it skips or revisits in between.
 template <typename T>
 struct MacroCellRun {
     GridWalker<T, true> w;
@@ -215,7 +214,7 @@ struct RayContext {
             if (a == out.axis) p1[a] = grid.step[a] > 0 ? T(1) : T(0);
         }
         Cubic<T> f = segmentCubic(k, p0, p1, iso);
-        T roots[3];
+        T roots[3] = {};  // only [0, count) is read; set for the compiler's flow analysis
         int count;
         const bool opaque = Spec::opaque(p.alpha);
         if (opaque) {  // opaque: the first crossing ends the ray
@@ -261,22 +260,21 @@ struct RayContext {
     OCT_HOSTDEV bool walkCells(const Event<T>& e, Int3 lo, Int3 hi) {
         GridWalker<T, true> w;
         w.start(grid, e, lo, hi, 0);
-        for (;;) {
-            Event<T> next = w.nextEvent(grid);
-            if (!processCell(w.cell, w.current, next)) return false;
-            if (!w.advanceTo(grid, next)) return true;
-        }
+        Event<T> left;
+        return walkOn(w, left);
     }
 
     // The canonical cell walk inside macro cell m, entered at event e: the
     // very cells the continuous DDA visits there (core/grid.h). False once
     // the ray is finished.
     OCT_HOSTDEV bool walkMacroCell(Int3 m, const Event<T>& e) {
-        ++counters.macroCellsEntered;
-        if (observer) observer->macroCell(m);
-        Int3 lo, hi;
-        nodeCells(layout().depth - 1, m, lo, hi);
-        return walkCells(e, lo, hi);
+        MacroCellRun<T> alone;
+        return walkMacroCellRun(alone, m, e);
+    }
+    // The same, for a traversal that reaches leaf m without an entry event.
+    OCT_HOSTDEV bool walkMacroCell(Int3 m) {
+        MacroCellRun<T> alone;
+        return walkMacroCellRun(alone, m);
     }
 
     // The cell walk of a run of macro cells the traversal enters one after
@@ -296,6 +294,8 @@ struct RayContext {
         nodeCells(layout().depth - 1, m, lo, hi);
         return walkMacroCellRun(run, m, grid.boxEntry(lo, hi), lo, hi);
     }
+
+private:
     // lo, hi: m's cells (nodeCells).
     OCT_HOSTDEV bool walkMacroCellRun(MacroCellRun<T>& run, Int3 m, const Event<T>& e, Int3 lo, Int3 hi) {
         ++counters.macroCellsEntered;
@@ -304,20 +304,18 @@ struct RayContext {
         const bool onward = run.live && left.t == e.t && left.axis == e.axis && left.rank == e.rank &&
                             run.w.stepInto(grid, left, lo, hi);
         if (!onward) run.w.start(grid, e, lo, hi, 0);
-        for (;;) {
-            run.left = run.w.nextEvent(grid);
-            if (!processCell(run.w.cell, run.w.current, run.left)) return false;
-            if (!run.w.advanceTo(grid, run.left)) break;
-        }
         run.live = true;
-        return true;
+        return walkOn(run.w, run.left);
     }
 
-    // The same, for a traversal that reaches leaf m without an entry event.
-    OCT_HOSTDEV bool walkMacroCell(Int3 m) {
-        Int3 lo, hi;
-        nodeCells(layout().depth - 1, m, lo, hi);
-        return walkMacroCell(m, grid.boxEntry(lo, hi));
+    // Walks w's cells from its current one until the ray is finished (false)
+    // or leaves w's range (true); `left` is then the event that left it.
+    OCT_HOSTDEV bool walkOn(GridWalker<T, true>& w, Event<T>& left) {
+        for (;;) {
+            left = w.nextEvent(grid);
+            if (!processCell(w.cell, w.current, left)) return false;
+            if (!w.advanceTo(grid, left)) return true;
+        }
     }
 };
 

@@ -22,10 +22,7 @@ struct ReferenceTraversal {
         MacroCellRun<typename Ctx::Scalar> run;
         do {
             ++ctx.counters.macroCellsVisited;
-            if (!ctx.mayContain(leaf, w.cell))
-                run.live = false;
-            else if (!ctx.walkMacroCellRun(run, w.cell, w.current))
-                return;
+            if (ctx.mayContain(leaf, w.cell) && !ctx.walkMacroCellRun(run, w.cell, w.current)) return;
         } while (w.advance(ctx.grid));
     }
 };
