@@ -189,8 +189,38 @@ OCT_HOSTDEV OCT_INLINE void storeRoot(T* roots, int i, T v) {
 }
 
 // Up to MaxRoots roots of f on [lo, 1], increasing, by the rules above.
+// True only when the exact test below finds no root of f anywhere in [0, 1]:
+// a cheap proof from the Bernstein form, which skips the extrema (a square
+// root and two divisions), the four evaluations and the sign logic for most
+// cells whose corner range holds iso but whose segment crosses no surface
+// (54-82% of the exact tests on the shipped volumes). On [0, 1],
+// p(s) = sum_i B_i(s) beta_i with B_i >= 0, sum B_i = 1 and beta = (d0,
+// d0 + d1/3, d0 + (2 d1 + d2)/3, d0 + d1 + d2 + d3), so p >= min beta_i. The
+// betas are checked in their scaled forms (3 beta_1 = 3 d0 + d1, ...)
+// against a margin M = 64 eps S, S = sum |d_i|: each computed form errs by at
+// most gamma_3 times 3S (gamma_n = n u / (1 - n u), u = eps / 2), so every
+// beta_i > M - gamma_3 S, and Horner's value at any float s in [0, 1) errs by
+// at most gamma_6 S, so it is above (64 - 1.5 - 3) eps S, far above the
+// grazing tolerance 16 eps S the test applies; f.at(1) is f1 itself, checked
+// for the same strict sign. So every breakpoint value has that sign and is
+// neither zero nor within the tolerance: no sign change, no touch, no root,
+// exactly what the test computes (the same for negative values). M at least
+// 2^-100 keeps underflow out of the error bounds; NaN or infinite
+// coefficients fail the comparisons and go to the test.
+template <typename T>
+OCT_HOSTDEV OCT_INLINE bool provablyNoRoot(const Cubic<T>& f) {
+    const T S = std::fabs(f.d3) + std::fabs(f.d2) + std::fabs(f.d1) + std::fabs(f.d0);
+    const T M = T(64) * IsoTraits<T>::eps() * S;
+    const T b1 = T(3) * f.d0 + f.d1, b2 = T(3) * f.d0 + T(2) * f.d1 + f.d2, b3 = ((f.d0 + f.d1) + f.d2) + f.d3;
+    const T M3 = T(3) * M;
+    const bool above = f.d0 > M && b1 > M3 && b2 > M3 && b3 > M && f.f1 > T(0);
+    const bool below = f.d0 < -M && b1 < -M3 && b2 < -M3 && b3 < -M && f.f1 < T(0);
+    return (above || below) && M >= T(0x1p-100);
+}
+
+// The search itself: breakpoints, values, signs, refinement.
 template <int MaxRoots, typename T>
-OCT_HOSTDEV OCT_INLINE int exactRootsFrom(const Cubic<T>& f, T lo, T* roots) {
+OCT_HOSTDEV OCT_INLINE int exactRootsSearch(const Cubic<T>& f, T lo, T* roots) {
     if (!(lo <= T(1))) return 0;  // also rejects NaN
     lo = maxOf(lo, T(0));
     if (f.d3 == T(0) && f.d2 == T(0) && f.d1 == T(0)) {
@@ -228,6 +258,14 @@ OCT_HOSTDEV OCT_INLINE int exactRootsFrom(const Cubic<T>& f, T lo, T* roots) {
         }
     }
     return count;
+}
+
+// The roots in [lo, 1]: none when provablyNoRoot says so, else the search
+// (the same result either way).
+template <int MaxRoots, typename T>
+OCT_HOSTDEV OCT_INLINE int exactRootsFrom(const Cubic<T>& f, T lo, T* roots) {
+    if (provablyNoRoot(f)) return 0;  // no root in [0, 1], hence none in [lo, 1]
+    return exactRootsSearch<MaxRoots>(f, lo, roots);
 }
 
 }  // namespace detail

@@ -707,4 +707,64 @@ TYPED_TEST(IsoTyped, Deterministic) {
     EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(T)), 0);
 }
 
+// The Bernstein early-out (detail::provablyNoRoot) only ever skips a search
+// that finds nothing: for random cubics from the cells of randomCase, and for
+// cubics built to stay just above or below zero on [0, 1] (a minimum
+// k eps sum|d| away, k from 0 to 200, across the grazing tolerance's 16 eps),
+// with sBegin 0 or random. It must also fire (a check that cannot pass
+// vacuously), for most cubics far from zero.
+TYPED_TEST(IsoTyped, NoRootProofOnlySkipsEmptySearches) {
+    using T = TypeParam;
+    std::mt19937_64 rng(71);
+    std::uniform_real_distribution<double> u(0, 1);
+    const double eps = double(oct::IsoTraits<T>::eps());
+    long proved = 0, provedFar = 0, far = 0, total = 0;
+    auto check = [&](const Cubic<T>& f, bool isFar) {
+        ++total;
+        far += isFar ? 1 : 0;
+        if (!oct::detail::provablyNoRoot(f)) return;
+        ++proved;
+        provedFar += isFar ? 1 : 0;
+        T roots[3];
+        const T lo = u(rng) < 0.5 ? T(0) : T(u(rng));
+        ASSERT_EQ(oct::detail::exactRootsSearch<3>(f, T(0), roots), 0)
+            << double(f.d3) << " " << double(f.d2) << " " << double(f.d1) << " " << double(f.d0) << " " << double(f.f1);
+        ASSERT_EQ(oct::detail::exactRootsSearch<1>(f, lo, roots), 0);
+    };
+    for (int n = 0; n < 40000; ++n) {
+        Case<T> c = randomCase<T>(rng, n % 4);
+        check(oct::segmentCubic(c.c, c.p0, c.p1, c.iso), false);
+    }
+    const long provedCells = proved, cells = total;
+    for (int n = 0; n < 200000; ++n) {
+        // p(s) = sign * (a (s - m)^2 (1 + b (s - m)) + delta): its minimum on
+        // [0, 1] is near m, delta above zero; delta = k eps S.
+        const double m = u(rng), a = std::ldexp(u(rng) + 0.01, int(u(rng) * 40) - 20), b = 2 * u(rng) - 1;
+        const double k = n % 2 ? 200 * u(rng) : 24 * u(rng), sign = n % 3 ? 1 : -1;
+        // coefficients of a (s-m)^2 + a b (s-m)^3 before delta
+        double d3 = a * b, d2 = a - 3 * a * b * m, d1 = -2 * a * m + 3 * a * b * m * m, d0 = a * m * m - a * b * m * m * m;
+        const double S = std::fabs(d3) + std::fabs(d2) + std::fabs(d1) + std::fabs(d0);
+        d0 += k * eps * S;
+        Cubic<T> f(T(sign * d3), T(sign * d2), T(sign * d1), T(sign * d0));
+        check(f, false);
+        // the same with f1 from its own evaluation, as segmentCubic gives it
+        Cubic<T> g(f.d3, f.d2, f.d1, f.d0, T(sign * (d3 + d2 + d1 + d0)));
+        check(g, false);
+    }
+    for (int n = 0; n < 20000; ++n) {  // far from zero: a positive or negative constant plus a small cubic
+        const double c = (n % 2 ? 1 : -1) * (1 + u(rng)), w = 0.2;
+        check(Cubic<T>(T(w * (2 * u(rng) - 1)), T(w * (2 * u(rng) - 1)), T(w * (2 * u(rng) - 1)), T(c)), true);
+    }
+    EXPECT_GT(provedCells, cells / 10);
+    EXPECT_GT(proved, provedCells);  // some near-zero cubics are proved too
+    EXPECT_EQ(provedFar, far);  // every one of those is proved
+    // Degenerate and non-finite coefficients are never proved.
+    const T inf = std::numeric_limits<T>::infinity(), nan = std::numeric_limits<T>::quiet_NaN();
+    EXPECT_FALSE(oct::detail::provablyNoRoot(Cubic<T>(T(0), T(0), T(0), T(0))));
+    EXPECT_FALSE(oct::detail::provablyNoRoot(Cubic<T>(T(0), T(0), T(0), inf)));
+    EXPECT_FALSE(oct::detail::provablyNoRoot(Cubic<T>(T(0), T(0), nan, T(1))));
+    EXPECT_FALSE(oct::detail::provablyNoRoot(Cubic<T>(T(0), T(0), T(0), std::numeric_limits<T>::denorm_min())));
+    EXPECT_TRUE(oct::detail::provablyNoRoot(Cubic<T>(T(0), T(0), T(0), T(1))));
+}
+
 }  // namespace
