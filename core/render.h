@@ -127,26 +127,16 @@ struct NullObserver {
     OCT_HOSTDEV void macroCell(Int3) {}
 };
 
-// A traversal's run of macro cells (RayContext::enterMacroCell): the cell
-// walker of the macro cell being walked or last walked, and the event
-// through which the walk left its last cell's range. The next macro cell
-// continues the walk only when it is entered through that very event
-// (nothing lies between the two), so a traversal keeps one run for the whole
-// ray, whatever it skips or revisits in between.
-//
-// The cells are walked one per iteration of the traversal's own loop
-// (RayContext::stepMacroCell at its top, while `walking`): one loop whose
-// iteration is a cell step or a traversal step, instead of a cell loop
-// nested in the traversal's loop. A warp then takes a cell step and a
-// traversal step per iteration, whichever its rays need, and no ray waits
-// for the other rays' whole macro-cell walks (issue 9: the 512x512 frame of
-// an octree renderer is its slowest warps').
+// A traversal's run of macro cells (RayContext::walkMacroCellRun): the cell
+// walker of the last macro cell walked and the event through which it left
+// it. The next macro cell continues the walk only when it is entered through
+// that very event (nothing lies between the two), so a traversal keeps one
+// run for the whole ray, whatever it skips or revisits in between.
 template <typename T>
 struct MacroCellRun {
     GridWalker<T, true> w;
     Event<T> left;
-    bool live = false;     // w holds a walk (left is where it ended)
-    bool walking = false;  // w stands on a cell still to be processed
+    bool live = false;
 };
 
 template <typename T, typename SceneT, typename Observer = NullObserver>
@@ -268,10 +258,10 @@ struct RayContext {
     // the very cells the continuous DDA visits there (core/grid.h), each
     // with its entry and exit event. False once the ray is finished.
     OCT_HOSTDEV bool walkCells(const Event<T>& e, Int3 lo, Int3 hi) {
-        MacroCellRun<T> run;
-        run.w.start(grid, e, lo, hi, 0);
-        run.live = run.walking = true;
-        return finishMacroCell(run);
+        GridWalker<T, true> w;
+        w.start(grid, e, lo, hi, 0);
+        Event<T> left;
+        return walkOn(w, left);
     }
 
     // The canonical cell walk inside macro cell m, entered at event e: the
@@ -279,47 +269,35 @@ struct RayContext {
     // the ray is finished.
     OCT_HOSTDEV bool walkMacroCell(Int3 m, const Event<T>& e) {
         MacroCellRun<T> alone;
-        enterMacroCell(alone, m, e);
-        return finishMacroCell(alone);
+        return walkMacroCellRun(alone, m, e);
     }
     // The same, for a traversal that reaches leaf m without an entry event.
     OCT_HOSTDEV bool walkMacroCell(Int3 m) {
         MacroCellRun<T> alone;
-        enterMacroCell(alone, m);
-        return finishMacroCell(alone);
+        return walkMacroCellRun(alone, m);
     }
 
-    // Enters macro cell m of a traversal's run (MacroCellRun), at event e:
-    // its cells are then walked by stepMacroCell, one per call. When the
-    // walk left the previous macro cell through the very event that enters
-    // m, it steps on instead of starting again (GridWalker::stepInto: the
-    // state start would set, so the cells, their events and the pixel are
-    // walkMacroCell's).
-    OCT_HOSTDEV void enterMacroCell(MacroCellRun<T>& run, Int3 m, const Event<T>& e) {
+    // The cell walk of a run of macro cells the traversal enters one after
+    // another in ray order (MacroCellRun): when the walk left the previous
+    // one through the very event that enters m, it steps on instead of
+    // starting again (GridWalker::stepInto: the state start would set, so
+    // the cells, their events and the pixel are walkMacroCell's). False once
+    // the ray is finished.
+    OCT_HOSTDEV bool walkMacroCellRun(MacroCellRun<T>& run, Int3 m, const Event<T>& e) {
         Int3 lo, hi;
         nodeCells(layout().depth - 1, m, lo, hi);
-        enterMacroCell(run, m, e, lo, hi);
+        return walkMacroCellRun(run, m, e, lo, hi);
     }
     // The same, for a traversal that reaches leaf m without an entry event.
-    OCT_HOSTDEV void enterMacroCell(MacroCellRun<T>& run, Int3 m) {
+    OCT_HOSTDEV bool walkMacroCellRun(MacroCellRun<T>& run, Int3 m) {
         Int3 lo, hi;
         nodeCells(layout().depth - 1, m, lo, hi);
-        enterMacroCell(run, m, grid.boxEntry(lo, hi), lo, hi);
-    }
-
-    // Processes the run's current cell and steps to the next one (run.walking
-    // goes false when the walk leaves the macro cell); false once the ray is
-    // finished.
-    OCT_HOSTDEV bool stepMacroCell(MacroCellRun<T>& run) {
-        run.left = run.w.nextEvent(grid);
-        if (!processCell(run.w.cell, run.w.current, run.left)) return false;
-        run.walking = run.w.advanceTo(grid, run.left);
-        return true;
+        return walkMacroCellRun(run, m, grid.boxEntry(lo, hi), lo, hi);
     }
 
 private:
     // lo, hi: m's cells (nodeCells).
-    OCT_HOSTDEV void enterMacroCell(MacroCellRun<T>& run, Int3 m, const Event<T>& e, Int3 lo, Int3 hi) {
+    OCT_HOSTDEV bool walkMacroCellRun(MacroCellRun<T>& run, Int3 m, const Event<T>& e, Int3 lo, Int3 hi) {
         ++counters.macroCellsEntered;
         if (observer) observer->macroCell(m);
         const Event<T>& left = run.left;
@@ -327,15 +305,17 @@ private:
                             run.w.stepInto(grid, left, lo, hi);
         if (!onward) run.w.start(grid, e, lo, hi, 0);
         run.live = true;
-        run.walking = true;
+        return walkOn(run.w, run.left);
     }
 
-    // Walks the rest of the run's macro cell at once; false once the ray is
-    // finished.
-    OCT_HOSTDEV bool finishMacroCell(MacroCellRun<T>& run) {
-        while (run.walking)
-            if (!stepMacroCell(run)) return false;
-        return true;
+    // Walks w's cells from its current one until the ray is finished (false)
+    // or leaves w's range (true); `left` is then the event that left it.
+    OCT_HOSTDEV bool walkOn(GridWalker<T, true>& w, Event<T>& left) {
+        for (;;) {
+            left = w.nextEvent(grid);
+            if (!processCell(w.cell, w.current, left)) return false;
+            if (!w.advanceTo(grid, left)) return true;
+        }
     }
 };
 

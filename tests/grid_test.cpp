@@ -200,7 +200,7 @@ TEST(Dda, PathIndependentRestartAtEveryMacroCell) {
 }
 
 TEST(Dda, SteppingIntoTheNextMacroCellIsARestart) {
-    // GridWalker::stepInto (the runs of RayContext::enterMacroCell): where
+    // GridWalker::stepInto (the runs of RayContext::walkMacroCellRun): where
     // the cell walk of one macro cell left it through the event that enters
     // the next, stepping on gives the state a fresh start there gives, field
     // for field, and a macro cell entered through another event is refused

@@ -27,10 +27,6 @@ struct FullStackTraversal {
         bool haveNode = true;  // a node to process from the previous cycle
         MacroCellRun<typename Ctx::Scalar> run;  // consecutive leaves share one cell walk
         for (IterationGuard guard(l);;) {
-            if (run.walking) {  // a leaf's cells, one per iteration (MacroCellRun)
-                if (!ctx.stepMacroCell(run)) return;
-                continue;
-            }
             if (guard.exhausted(ctx)) return;
             if (!haveNode) {
                 if (top == 0) return;
@@ -41,7 +37,7 @@ struct FullStackTraversal {
             haveNode = false;
             if (!tryChild(ctx, node, node.level, node.c)) continue;  // a popped node is tested now
             if (l.isLeafLevel(node.level)) {
-                ctx.enterMacroCell(run, node.c);
+                if (!ctx.walkMacroCellRun(run, node.c)) return;
                 continue;
             }
             ++ctx.counters.nodesEntered;

@@ -23,14 +23,10 @@ struct ParentStoreTraversal {
         MacroCellRun<typename Ctx::Scalar> run;  // consecutive leaves share one cell walk
         if (!startAtRoot(ctx, s.node)) return;
         for (IterationGuard guard(l);;) {
-            if (run.walking) {  // a leaf's cells, one per iteration (MacroCellRun)
-                if (!ctx.stepMacroCell(run)) return;
-                if (!run.walking && !s.moveUpwards(ctx)) return;  // the leaf is done
-                continue;
-            }
             if (guard.exhausted(ctx)) return;
             if (l.isLeafLevel(s.node.level)) {
-                ctx.enterMacroCell(run, s.node.c);  // Process a macro cell: the next iterations
+                // Process a macro cell
+                if (!ctx.walkMacroCellRun(run, s.node.c) || !s.moveUpwards(ctx)) return;
                 continue;
             } else if (s.down) {
                 s.enterNodeDown(ctx);  // enter the node for the first time

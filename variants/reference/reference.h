@@ -18,18 +18,12 @@ struct ReferenceTraversal {
         const int leaf = l.depth - 1;
         GridWalker<typename Ctx::Scalar> w;
         w.start(ctx.grid, ctx.grid.entry, Int3{0, 0, 0}, Int3{l.leaves.x - 1, l.leaves.y - 1, l.leaves.z - 1}, l.macroLevels - 1);
-        // Consecutive non-empty macro cells share one cell walk, one cell per
-        // iteration (MacroCellRun).
+        // Consecutive non-empty macro cells share one cell walk.
         MacroCellRun<typename Ctx::Scalar> run;
-        for (bool first = true;; first = false) {
-            if (run.walking) {
-                if (!ctx.stepMacroCell(run)) return;
-                continue;
-            }
-            if (!first && !w.advance(ctx.grid)) return;
+        do {
             ++ctx.counters.macroCellsVisited;
-            if (ctx.mayContain(leaf, w.cell)) ctx.enterMacroCell(run, w.cell, w.current);
-        }
+            if (ctx.mayContain(leaf, w.cell) && !ctx.walkMacroCellRun(run, w.cell, w.current)) return;
+        } while (w.advance(ctx.grid));
     }
 };
 

@@ -22,18 +22,12 @@ struct SkipStoreTraversal {
         MacroCellRun<typename Ctx::Scalar> run;  // consecutive leaves share one cell walk
         if (!startAtRoot(ctx, s.node)) return;
         for (IterationGuard guard(l);;) {
+            if (guard.exhausted(ctx)) return;
             bool haveChild = false;
             Int3 child{0, 0, 0};
-            if (run.walking) {  // a leaf's cells, one per iteration (MacroCellRun)
-                if (!ctx.stepMacroCell(run)) return;
-                if (run.walking) continue;
-                // the leaf is done: move up
+            if (l.isLeafLevel(s.node.level)) {
+                if (!ctx.walkMacroCellRun(run, s.node.c, s.e)) return;  // IntersectGrid
             } else {
-                if (guard.exhausted(ctx)) return;
-                if (l.isLeafLevel(s.node.level)) {
-                    ctx.enterMacroCell(run, s.node.c, s.e);  // IntersectGrid: the next iterations
-                    continue;
-                }
                 NodeGeometry<Ctx> n(ctx, s.node.level, s.node.c);
                 if (s.down) {
                     s.enterNodeDown(ctx, n);  // enter a node for the first time

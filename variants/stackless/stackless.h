@@ -33,17 +33,11 @@ struct StacklessTraversal {
             noteChildCrossings(ctx, midPlaneCrossings(ctx, NodeGeometry<Ctx>(ctx, 0, node.c), axes));
         }
         for (IterationGuard guard(l);;) {
-            if (run.walking) {  // a leaf's cells, one per iteration (MacroCellRun)
-                if (!ctx.stepMacroCell(run)) return;
-                if (run.walking) continue;
-                // the leaf is done: move up
-            } else {
-                if (guard.exhausted(ctx)) return;
-                if (node.level == leafLevel) {
-                    ctx.enterMacroCell(run, node.c, e);  // IntersectGrid: the next iterations
-                    continue;
-                }
-                if (enterNode(ctx, node, e)) continue;
+            if (guard.exhausted(ctx)) return;
+            if (node.level == leafLevel) {
+                if (!ctx.walkMacroCellRun(run, node.c, e)) return;  // IntersectGrid
+            } else if (enterNode(ctx, node, e)) {
+                continue;
             }
             if (!moveUpwards(ctx, node, e)) return;
         }
