@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
     const std::vector<oct::Command> commands = {oct::addInfoCommand(app), oct::addRenderCommand(app),
                                                 oct::addRunCommand(app), oct::addVerifyCommand(app),
                                                 oct::addSweepCommand(app), oct::addResampleCommand(app),
-                                                oct::addErrorCommand(app), oct::addStabilityCommand(app)};
+                                                oct::addErrorCommand(app), oct::addStabilityCommand(app),
+                                                oct::addStepsCommand(app)};
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

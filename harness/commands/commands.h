@@ -23,5 +23,6 @@ Command addSweepCommand(CLI::App& app);
 Command addResampleCommand(CLI::App& app);
 Command addErrorCommand(CLI::App& app);
 Command addStabilityCommand(CLI::App& app);
+Command addStepsCommand(CLI::App& app);
 
 }  // namespace oct

@@ -1,0 +1,192 @@
+#!/usr/bin/env python3
+"""What a warp of 32 rays pays for a traversal's loop structure: a SIMT model.
+
+    analysis/warp_model.py STEPS.txt [--tile 8x4] [--costs leaf=60,node=200,...] [--top 3]
+
+STEPS.txt is what `octbench steps` writes: per pixel its sequence of steps,
+m / M a leaf test that excludes / admits the isovalue, n an inner node's
+test, E / N a cell whose corner range excludes / holds it (N: the exact test
+runs). A warp is a tile of pixels (8x4: the persistent schedule's; 16x2: a
+warp of a 16x16 block). Its lanes execute in lockstep; an iteration costs the
+sum of the kinds of work its active lanes need, each kind once (a diverged
+branch runs once for all the lanes that take it). Two loop structures:
+
+  nested  the traversal's loop steps (m, M, n) in lockstep; after a step
+          that enters a leaf (M), the leaf's cells are walked in a loop of
+          their own, which runs until the lane with the most cells is done
+          while the other lanes wait (core/render.h before 86d7e50)
+  flat    one loop: each iteration is the next step of every active lane,
+          a traversal step or one cell (core/render.h since 86d7e50)
+
+Costs, in instructions per lane-step kind (--costs; the defaults are rough
+figures for the exact kernels, to be replaced by measured ones):
+leaf=60 a leaf test with its walker's advance, node=200 an inner node's step,
+enter=120 entering a leaf's cell walk, cell=90 a cell step, exact=300 the
+exact test on top of a cell step (N), ray=900 ray setup and shading for a
+warp with any step, idle=100 a warp whose rays take none. The model ignores
+memory latency, occupancy and scheduling; what it is good for is the ratio
+of two loop structures, and which warps are slowest and why.
+
+Printed per model: the slowest warp (its tile and how many iterations held
+each kind), the 99th percentile, the mean, the sum over warps, and the
+slowest lone ray (its own steps, no other lane); then flat / nested.
+Standard library only.
+"""
+
+import argparse
+import sys
+
+DEFAULT_COSTS = dict(leaf=60, node=200, enter=120, cell=90, exact=300, ray=900, idle=100)
+TRAVERSAL = set("mMn")
+CELLS = set("EN")
+
+
+def parse_costs(s):
+    costs = dict(DEFAULT_COSTS)
+    for item in filter(None, s.split(",")):
+        key, _, value = item.partition("=")
+        if key not in costs or not value:
+            raise ValueError("--costs: expected KEY=NUMBER with KEY one of %s, got '%s'" % (", ".join(costs), item))
+        costs[key] = float(value)
+    return costs
+
+
+def load(path):
+    """{(x, y): steps string or ''}, and the image size."""
+    rays, w, h = {}, 0, 0
+    with open(path) as f:
+        for n, line in enumerate(f, 1):
+            if line.startswith("#") or not line.strip():
+                continue
+            parts = line.split()
+            if len(parts) != 4 or parts[2] not in ("0", "1"):
+                raise ValueError("%s:%d: expected 'x y hit steps', got %r" % (path, n, line.rstrip()))
+            x, y, steps = int(parts[0]), int(parts[1]), parts[3]
+            if steps != "-" and set(steps) - TRAVERSAL - CELLS:
+                raise ValueError("%s:%d: unknown step kinds %s" % (path, n, "".join(sorted(set(steps) - TRAVERSAL - CELLS))))
+            if steps != "-" and steps[0] in CELLS and set(steps) & TRAVERSAL:
+                raise ValueError("%s:%d: cells before the first traversal step" % (path, n))
+            rays[(x, y)] = "" if steps == "-" else steps
+            w, h = max(w, x + 1), max(h, y + 1)
+    if not rays:
+        raise ValueError("%s: no pixels" % path)
+    return rays, w, h
+
+
+def kinds(active):
+    """The kinds of work a set of lane steps needs."""
+    need = set()
+    for s in active:
+        if s in "mM":
+            need.add("leaf")
+        if s == "M":
+            need.add("enter")
+        if s == "n":
+            need.add("node")
+        if s in CELLS:
+            need.add("cell")
+        if s == "N":
+            need.add("exact")
+    return need
+
+
+def flat(lanes, costs):
+    """Cost and per-kind iteration counts of one warp, one loop."""
+    lanes = [s for s in lanes if s]
+    tally = dict.fromkeys(("leaf", "node", "enter", "cell", "exact"), 0)
+    if not lanes:
+        return costs["idle"], tally
+    cost = costs["ray"]
+    for j in range(max(len(s) for s in lanes)):
+        for k in kinds(s[j] for s in lanes if j < len(s)):
+            cost += costs[k]
+            tally[k] += 1
+    return cost, tally
+
+
+def split(steps):
+    """A ray's steps as [(traversal step, cells after it)]; a dda ray (cells only) is one cell loop
+    after no traversal step ("")."""
+    if steps and steps[0] in CELLS:
+        return [("", steps)]
+    groups = []
+    for s in steps:
+        if s in TRAVERSAL:
+            groups.append([s, ""])
+        else:
+            groups[-1][1] += s
+    return [tuple(g) for g in groups]
+
+
+def nested(lanes, costs):
+    """Cost and per-kind iteration counts of one warp, cell loops nested in the traversal's loop."""
+    lanes = [split(s) for s in lanes if s]
+    tally = dict.fromkeys(("leaf", "node", "enter", "cell", "exact"), 0)
+    if not lanes:
+        return costs["idle"], tally
+    cost = costs["ray"]
+    for i in range(max(len(g) for g in lanes)):
+        steps = [g[i] for g in lanes if i < len(g)]
+        for k in kinds(s for s, _ in steps):
+            cost += costs[k]
+            tally[k] += 1
+        walks = [cells for s, cells in steps if cells]
+        for j in range(max((len(c) for c in walks), default=0)):
+            for k in kinds(c[j] for c in walks if j < len(c)):
+                cost += costs[k]
+                tally[k] += 1
+    return cost, tally
+
+
+def warps(rays, w, h, tw, th):
+    for y0 in range(0, h, th):
+        for x0 in range(0, w, tw):
+            yield (x0, y0), [rays.get((x, y), "") for y in range(y0, min(y0 + th, h)) for x in range(x0, min(x0 + tw, w))]
+
+
+def summary(rays, w, h, tw, th, model, costs):
+    results = sorted(((model(lanes, costs)[0], tile, lanes) for tile, lanes in warps(rays, w, h, tw, th)),
+                     key=lambda r: r[0])
+    total = sum(r[0] for r in results)
+    slowest = results[-1]
+    lone = max(model([s], costs)[0] for s in rays.values())
+    return dict(max=slowest[0], tile=slowest[1], tally=model(slowest[2], costs)[1],
+                lanes_max=max(model([s], costs)[0] for s in slowest[2]),
+                p99=results[min(len(results) - 1, int(len(results) * 0.99))][0],
+                mean=total / len(results), sum=total, lone=lone, warps=len(results))
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("steps", help="steps file from `octbench steps`")
+    ap.add_argument("--tile", default="8x4", help="pixels per warp, WxH with W*H = 32 (default 8x4)")
+    ap.add_argument("--costs", default="", help="KEY=NUMBER,... overriding " +
+                    ",".join("%s=%g" % kv for kv in DEFAULT_COSTS.items()))
+    a = ap.parse_args(argv)
+    try:
+        tw, _, th = a.tile.partition("x")
+        tw, th = int(tw), int(th)
+        if tw < 1 or th < 1 or tw * th != 32:
+            raise ValueError("--tile: W*H must be 32, got %s" % a.tile)
+        costs = parse_costs(a.costs)
+        rays, w, h = load(a.steps)
+    except (ValueError, OSError) as e:
+        print("warp_model.py: error: %s" % e, file=sys.stderr)
+        return 2
+    print("%s: %dx%d pixels, %d warps of %dx%d; costs %s" % (a.steps, w, h, len(list(warps(rays, w, h, tw, th))),
+                                                          tw, th, ",".join("%s=%g" % kv for kv in costs.items())))
+    res = {}
+    for name, model in (("nested", nested), ("flat", flat)):
+        r = res[name] = summary(rays, w, h, tw, th, model, costs)
+        print("%-6s slowest warp %9.0f at tile (%d, %d) [its slowest lane alone %.0f; iterations with %s], "
+              "p99 %.0f, mean %.0f, sum %.0f; slowest lone ray %.0f" %
+              (name, r["max"], r["tile"][0], r["tile"][1], r["lanes_max"],
+               ", ".join("%s %d" % kv for kv in r["tally"].items()), r["p99"], r["mean"], r["sum"], r["lone"]))
+    print("flat / nested: slowest warp %.3f, p99 %.3f, sum %.3f" %
+          (res["flat"]["max"] / res["nested"]["max"], res["flat"]["p99"] / res["nested"]["p99"],
+           res["flat"]["sum"] / res["nested"]["sum"]))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

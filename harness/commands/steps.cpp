@@ -1,0 +1,158 @@
+// octbench steps VOLUME --iso X --out FILE: every pixel's sequence of
+// traversal steps, traced on the CPU through recording accessors, for the
+// SIMT warp model of analysis/warp_model.py (issue 9: at 512x512 an octree
+// renderer's frame is its slowest warps'; the model says what a warp of 32
+// such rays pays under a given loop structure).
+//
+// A step is one read of the tree or of a cell's corners, the operations a
+// traversal is made of: m / M a leaf's min/max test that excludes / admits
+// the isovalue, n an inner node's test, E / N a cell whose corner range
+// excludes / holds the isovalue (N: the exact test runs). The same
+// renderer code runs as for `render` (renderPixel over Scene, the generic
+// spec), opaque, with flat shading so that no gradient read is recorded.
+#include "harness/commands/commands.h"
+#include "core/octree.h"
+#include "core/scene.h"
+#include "harness/cpu_render.h"
+#include "harness/options.h"
+#include "harness/scenes.h"
+#include "variants/variants.h"
+
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace oct {
+
+namespace {
+
+// Where the accessors append their steps (null: not recording).
+struct StepLog {
+    std::string* steps = nullptr;
+    float iso = 0;
+};
+
+template <typename V>
+struct RecordingVolume : VolumeSampling<RecordingVolume<V>> {
+    using Voxel = V;
+    VolumeView<V> view;
+    Int3 dims{0, 0, 0};
+    Vec3<float> spacing{1, 1, 1};
+    const StepLog* log = nullptr;
+
+    V voxel(int x, int y, int z) const { return view.voxel(x, y, z); }
+    // processCell's empty test, on the same range (core/render.h).
+    CellVoxels<V> cornerVoxels(Int3 c) const {
+        const CellVoxels<V> r = view.cornerVoxels(c);
+        const bool empty = log->iso < float(r.lo()) || log->iso > float(r.hi());
+        if (log->steps) log->steps->push_back(empty ? 'E' : 'N');
+        return r;
+    }
+};
+
+template <typename V>
+struct RecordingTree {
+    using Voxel = V;
+    OctreeLayout layout;
+    OctreeView<V> tree;
+    const StepLog* log = nullptr;
+
+    MinMax<V> node(int level, Int3 c) const { return tree.node(level, c); }
+    bool mayContain(int level, Int3 c, float iso) const {
+        const bool r = tree.mayContain(level, c, iso);
+        if (log->steps) log->steps->push_back(layout.isLeafLevel(level) ? (r ? 'M' : 'm') : 'n');
+        return r;
+    }
+};
+
+struct StepsOptions {
+    std::string volume, out, renderer = "reference", size = "512x512";
+    float iso = 0, angle = 0, elevation = 0;
+    int macroLevels = 3;
+};
+
+template <typename V>
+void writeSteps(const StepsOptions& o, RendererKind kind, const PreparedVolume& pv, int w, int h, std::ostream& os) {
+    const HostVolume& hv = pv.volume();
+    StepLog log;
+    log.iso = o.iso;
+    RecordingVolume<V> vol;
+    vol.view.data = reinterpret_cast<const V*>(hv.data.data());
+    vol.view.dims = vol.dims = {int(hv.dims[0]), int(hv.dims[1]), int(hv.dims[2])};
+    vol.view.spacing = vol.spacing = {float(hv.spacing[0]), float(hv.spacing[1]), float(hv.spacing[2])};
+    vol.log = &log;
+    RecordingTree<V> tree{pv.layout(), {pv.layout(), static_cast<const MinMax<V>*>(pv.octreeNodes())}, &log};
+    RenderParams p;
+    p.iso = o.iso;
+    p.shading.lit = false;  // no gradient reads among the steps
+    CameraParams cam;
+    cam.angleDeg = o.angle;
+    cam.elevationDeg = o.elevation;
+    const auto scene = makeScene(vol, tree, cam, w, h, p);
+    std::string steps;
+    withTraversal(kind, [&](auto t) {
+        using Traversal = decltype(t);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                steps.clear();
+                log.steps = &steps;
+                const PixelResult<float> r = renderPixel<Traversal, float>(scene, x, y);
+                log.steps = nullptr;
+                os << x << ' ' << y << ' ' << (r.hit ? 1 : 0) << ' ' << (steps.empty() ? "-" : steps) << '\n';
+            }
+    });
+}
+
+int steps(const StepsOptions& o) {
+    const std::vector<RendererKind> kinds = parseRenderers("--renderer", o.renderer);
+    if (kinds.size() != 1) throw CLI::ValidationError("--renderer", "one renderer, not all");
+    const RendererKind kind = kinds[0];
+    if (needsOracleHints(kind) || std::string(rendererName(kind)) == "march")
+        throw CLI::ValidationError("--renderer", std::string(rendererName(kind)) +
+                                                     " has no traversal steps to record (oracle: per-pixel hints; "
+                                                     "march: samples, not cells)");
+    int w = 0, h = 0;
+    parseSize("--size", o.size, w, h);
+    auto v = std::make_shared<HostVolume>(loadVolumeOrBuiltin(o.volume));
+    const auto pv = PreparedVolume::create(v, o.macroLevels);
+    const std::string tmp = o.out + ".tmp";
+    {
+        std::ofstream os(tmp);
+        if (!os) throw std::runtime_error(o.out + ": cannot write");
+        os << "# octbench steps: " << v->source << " iso " << o.iso << " renderer " << rendererName(kind) << " L "
+           << o.macroLevels << " size " << w << 'x' << h << " angle " << o.angle << " elevation " << o.elevation
+           << "\n# per pixel: x y hit steps (m/M leaf test empty/non-empty, n inner node test, E/N cell "
+              "empty/non-empty, - none)\n";
+        withVoxelType(v->type, [&](auto tag) { writeSteps<decltype(tag)>(o, kind, *pv, w, h, os); });
+        if (!os) throw std::runtime_error(o.out + ": write failed");
+    }
+    if (std::rename(tmp.c_str(), o.out.c_str()) != 0) throw std::runtime_error(o.out + ": cannot rename " + tmp);
+    std::printf("wrote %s: %s, %dx%d pixels, renderer %s, L %d\n", o.out.c_str(), v->source.c_str(), w, h,
+                rendererName(kind), o.macroLevels);
+    return 0;
+}
+
+}  // namespace
+
+Command addStepsCommand(CLI::App& app) {
+    auto o = std::make_shared<StepsOptions>();
+    auto* c = app.add_subcommand(
+        "steps", "Write every pixel's sequence of traversal steps (CPU) for the warp model analysis/warp_model.py");
+    c->add_option("VOLUME", o->volume, "volume file or builtin:marschner-lobb[:N]")->required();
+    c->add_option("--iso", o->iso, "isovalue, in the volume's units")->required();
+    c->add_option("--out", o->out, "the steps file to write (text, one line per pixel)")->required();
+    c->add_option("--renderer", o->renderer, "renderer name (not oracle or march)")->capture_default_str();
+    c->add_option("--size", o->size, "image size WxH")->capture_default_str();
+    c->add_option("--angle", o->angle, "orbit angle about y, degrees")->capture_default_str();
+    c->add_option("--elevation", o->elevation, "eye elevation above the orbit plane, degrees")
+        ->check(CLI::Range(-89.0f, 89.0f))
+        ->capture_default_str();
+    c->add_option("--macro-levels", o->macroLevels, "macro-cell levels L (cells of 2^(L-1))")
+        ->check(CLI::Range(kMinMacroLevels, kMaxMacroLevels))
+        ->capture_default_str();
+    return {c, [o] { return steps(*o); }};
+}
+
+}  // namespace oct
