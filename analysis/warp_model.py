@@ -76,14 +76,14 @@ def load(path):
 def kinds(active):
     """The kinds of work a set of lane steps needs."""
     need = set()
-    for s in active:
-        if s in "mM":
+    for s in active:  # one step each; "" (a dda ray's traversal step) needs nothing
+        if s in ("m", "M"):
             need.add("leaf")
         if s == "M":
             need.add("enter")
         if s == "n":
             need.add("node")
-        if s in CELLS:
+        if s in ("E", "N"):
             need.add("cell")
         if s == "N":
             need.add("exact")

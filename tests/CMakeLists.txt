@@ -68,3 +68,9 @@ add_test(NAME tile_map COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tile
 octbench_add_test(auto_select_test auto_select_test.cpp)
 target_link_libraries(auto_select_test PRIVATE octbench_app)
 add_test(NAME auto_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/auto_cli_test.sh $<TARGET_FILE:octbench>)
+
+# octbench steps and the warp model over it (issue 9)
+add_test(NAME steps_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/steps_cli_test.sh $<TARGET_FILE:octbench>
+         ${PROJECT_SOURCE_DIR}/analysis/warp_model.py)
+add_test(NAME warp_model COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/warp_model_test.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# `octbench steps` (the warp model's input, analysis/warp_model.py): the file's
+# header and one well-formed line per pixel; the exactness the model relies
+# on: every exact traversal's cells (E/N) per pixel are the reference's, and
+# the dda's non-empty cells are the reference's too (a non-empty cell lies in
+# a non-empty macro cell); the warp model reads the files; bad renderers are
+# refused. CPU only. Usage: steps_cli_test.sh path/to/octbench path/to/warp_model.py
+set -u
+bin=$1 model=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+ml=builtin:marschner-lobb:24
+for r in reference dda fullstack parentstore skipstore stackless; do
+  "$bin" steps $ml --iso 0.5 --renderer $r --size 32x16 --angle 30 --elevation 20 --macro-levels 2 \
+    --out "$tmp/$r.txt" >"$tmp/$r.log" 2>&1 || { echo "FAIL: steps --renderer $r"; cat "$tmp/$r.log"; fail=1; }
+done
+if /usr/bin/python3 - "$tmp" <<'PY'
+import sys
+d = sys.argv[1]
+def load(r):
+    lines = open(f"{d}/{r}.txt").read().splitlines()
+    assert lines[0].startswith("# octbench steps: ") and f"renderer {r} L 2 size 32x16" in lines[0], lines[0]
+    assert lines[1].startswith("# per pixel: x y hit steps"), lines[1]
+    rows = {}
+    for l in lines[2:]:
+        x, y, hit, s = l.split()
+        assert hit in "01" and (s == "-" or set(s) <= set("mMnEN")), l
+        rows[(int(x), int(y))] = (hit, "" if s == "-" else s)
+    assert sorted(rows) == [(x, y) for x in range(32) for y in range(16)] and len(lines) == 2 + 512, len(lines)
+    return rows
+ref = load("reference")
+cells = lambda s: "".join(c for c in s if c in "EN")
+assert any("N" in s for _, s in ref.values()) and any("m" in s for _, s in ref.values()), "a scene with both"
+for r in ("fullstack", "parentstore", "skipstore", "stackless"):
+    o = load(r)
+    bad = [p for p in ref if ref[p][0] != o[p][0] or cells(ref[p][1]) != cells(o[p][1])]
+    assert not bad, (r, bad[:3])
+    assert any("n" in s for _, s in o.values()), r
+dda = load("dda")
+assert all(set(s) <= set("EN") for _, s in dda.values())
+assert all(ref[p][0] == dda[p][0] and ref[p][1].count("N") == dda[p][1].count("N")
+           and ref[p][1].replace("E", "").replace("m", "").replace("M", "") == dda[p][1].replace("E", "") for p in ref)
+PY
+then echo "ok: format, and every exact traversal walks the reference's cells"; else echo "FAIL: steps files"; fail=1; fi
+if /usr/bin/python3 "$model" "$tmp/fullstack.txt" --tile 16x2 >"$tmp/model.out" 2>&1 &&
+   grep -q "^nested slowest warp" "$tmp/model.out" && grep -q "^flat / nested: slowest warp" "$tmp/model.out"; then
+  echo "ok: warp model reads it"
+else
+  echo "FAIL: warp model"; cat "$tmp/model.out"; fail=1
+fi
+for r in march oracle all; do
+  if "$bin" steps $ml --iso 0.5 --renderer $r --size 8x8 --out "$tmp/x.txt" >"$tmp/bad.log" 2>&1; then
+    echo "FAIL: --renderer $r accepted"; fail=1
+  elif [ -e "$tmp/x.txt" ]; then
+    echo "FAIL: --renderer $r left a file"; fail=1
+  else
+    echo "ok: --renderer $r refused: $(head -1 "$tmp/bad.log")"
+  fi
+done
+exit $fail

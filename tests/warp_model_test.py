@@ -1,0 +1,94 @@
+#!/usr/bin/env python3
+"""Tests of analysis/warp_model.py on a hand-made steps file (standard library only).
+
+A 32x3 image, one warp per row (--tile 32x1): row 0 two lanes "mME" and "MNE",
+row 1 no steps at all, row 2 one dda-like lane "EEN" (cells only). The costs
+of both loop models are worked out by hand from the default costs; malformed
+files and tiles are refused.
+"""
+
+import importlib.util
+import io
+import os
+import tempfile
+import unittest
+from contextlib import redirect_stdout, redirect_stderr
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+spec = importlib.util.spec_from_file_location("warp_model", os.path.join(HERE, "..", "analysis", "warp_model.py"))
+wm = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(wm)
+
+C = wm.DEFAULT_COSTS
+
+
+def steps_file(rows):
+    lines = ["# octbench steps: test", "# per pixel: x y hit steps"]
+    for y, row in enumerate(rows):
+        for x in range(32):
+            lines.append("%d %d 0 %s" % (x, y, row.get(x, "-")))
+    f = tempfile.NamedTemporaryFile("w", suffix=".txt", delete=False)
+    f.write("\n".join(lines) + "\n")
+    f.close()
+    return f.name
+
+
+class WarpModel(unittest.TestCase):
+    def setUp(self):
+        self.path = steps_file([{0: "mME", 1: "MNE"}, {}, {0: "EEN"}])
+
+    def tearDown(self):
+        os.unlink(self.path)
+
+    def test_costs_by_hand(self):
+        rays, w, h = wm.load(self.path)
+        self.assertEqual((w, h), (32, 3))
+        row0 = ["mME", "MNE"] + [""] * 30
+        leaf_enter = C["leaf"] + C["enter"]
+        nonempty = C["cell"] + C["exact"]
+        # flat: {m, M} | {M, N} | {E, E}
+        flat = C["ray"] + leaf_enter + (leaf_enter + nonempty) + C["cell"]
+        self.assertEqual(wm.flat(row0, C)[0], flat)
+        # nested: {m, M} then M's cells N, E; then M and its cell E
+        nested = C["ray"] + leaf_enter + nonempty + C["cell"] + leaf_enter + C["cell"]
+        self.assertEqual(wm.nested(row0, C)[0], nested)
+        self.assertEqual(wm.flat(row0, C)[1], dict(leaf=2, node=0, enter=2, cell=2, exact=1))
+        self.assertEqual(wm.flat([""] * 32, C)[0], C["idle"])
+        dda = C["ray"] + 2 * C["cell"] + nonempty  # a cell loop alone: the same in both models
+        self.assertEqual(wm.flat(["EEN"], C)[0], dda)
+        self.assertEqual(wm.nested(["EEN"], C)[0], dda)
+        s = wm.summary(rays, w, h, 32, 1, wm.nested, C)
+        self.assertEqual((s["max"], s["tile"], s["warps"]), (nested, (0, 0), 3))
+        self.assertEqual(s["sum"], nested + C["idle"] + dda)
+        self.assertEqual(s["lanes_max"], C["ray"] + leaf_enter + nonempty + C["cell"])  # "MNE" alone
+        self.assertEqual(s["lone"], s["lanes_max"])
+
+    def test_main_prints_both_models(self):
+        out = io.StringIO()
+        with redirect_stdout(out):
+            self.assertEqual(wm.main([self.path, "--tile", "32x1", "--costs", "exact=0"]), 0)
+        text = out.getvalue()
+        self.assertIn("3 warps of 32x1", text)
+        self.assertIn("exact=0", text)
+        self.assertIn("flat / nested: slowest warp", text)
+
+    def test_refusals(self):
+        for args in ([self.path, "--tile", "8x8"], [self.path, "--costs", "bogus=1"], [self.path, "--costs", "cell="]):
+            with redirect_stderr(io.StringIO()), redirect_stdout(io.StringIO()):
+                self.assertEqual(wm.main(args), 2, args)
+        bad = steps_file([{0: "mMX"}])
+        try:
+            with self.assertRaises(ValueError):
+                wm.load(bad)
+        finally:
+            os.unlink(bad)
+        cells_first = steps_file([{0: "EmN"}])
+        try:
+            with self.assertRaises(ValueError):
+                wm.load(cells_first)
+        finally:
+            os.unlink(cells_first)
+
+
+if __name__ == "__main__":
+    unittest.main()
