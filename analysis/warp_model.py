@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """What a warp of 32 rays pays for a traversal's loop structure: a SIMT model.
 
-    analysis/warp_model.py STEPS.txt [--tile 8x4] [--costs leaf=60,node=200,...] [--top 3]
+    analysis/warp_model.py STEPS.txt [--tile 8x4] [--costs leaf=60,node=200,...] [--timeline TILES.csv]
 
 STEPS.txt is what `octbench steps` writes: per pixel its sequence of steps,
 m / M a leaf test that excludes / admits the isovalue, n an inner node's
@@ -29,8 +29,12 @@ of two loop structures, and which warps are slowest and why.
 
 Printed per model: the slowest warp (its tile and how many iterations held
 each kind), the 99th percentile, the mean, the sum over warps, and the
-slowest lone ray (its own steps, no other lane); then flat / nested.
-Standard library only.
+slowest lone ray (its own steps, no other lane); then flat / nested. With
+--timeline (a `render --tile-times` CSV of the same view and renderer: the
+persistent schedule's 8x4 tiles, or a blocks launch's warps with --tile
+16x2 for 16x16 blocks), the nested model's warp costs against the measured
+warp durations: Pearson and Spearman correlation over the warps both have,
+and the slowest five of each. Standard library only.
 """
 
 import argparse
@@ -156,12 +160,55 @@ def summary(rays, w, h, tw, th, model, costs):
                 mean=total / len(results), sum=total, lone=lone, warps=len(results))
 
 
+def load_timeline(path, tw, th):
+    """{(x0, y0): duration in us} of the records whose pixels are a tw x th tile."""
+    import csv
+    out = {}
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            try:
+                x0, y0, x1, y1 = (int(row[k]) for k in ("x0", "y0", "x1", "y1"))
+                d = (int(row["end_ns"]) - int(row["start_ns"])) / 1000.0
+            except (KeyError, ValueError):
+                raise ValueError("%s: not a tile-times CSV with pixel columns (x0, y0, x1, y1)" % path)
+            if (x1 - x0, y1 - y0) == (tw, th):
+                out[(x0, y0)] = d
+    if not out:
+        raise ValueError("%s: no record covers a %dx%d tile (--tile must match the launch's warps)" % (path, tw, th))
+    return out
+
+
+def correlations(xs, ys):
+    """Pearson and Spearman (average ranks for ties) of two equal-length lists."""
+    def pearson(a, b):
+        n = len(a)
+        ma, mb = sum(a) / n, sum(b) / n
+        cov = sum((x - ma) * (y - mb) for x, y in zip(a, b))
+        va, vb = sum((x - ma) ** 2 for x in a), sum((y - mb) ** 2 for y in b)
+        return cov / (va * vb) ** 0.5 if va > 0 and vb > 0 else float("nan")
+
+    def ranks(v):
+        order = sorted(range(len(v)), key=lambda i: v[i])
+        r = [0.0] * len(v)
+        i = 0
+        while i < len(order):
+            j = i
+            while j + 1 < len(order) and v[order[j + 1]] == v[order[i]]:
+                j += 1
+            for k in range(i, j + 1):
+                r[order[k]] = (i + j) / 2.0
+            i = j + 1
+        return r
+    return pearson(xs, ys), pearson(ranks(xs), ranks(ys))
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("steps", help="steps file from `octbench steps`")
     ap.add_argument("--tile", default="8x4", help="pixels per warp, WxH with W*H = 32 (default 8x4)")
     ap.add_argument("--costs", default="", help="KEY=NUMBER,... overriding " +
                     ",".join("%s=%g" % kv for kv in DEFAULT_COSTS.items()))
+    ap.add_argument("--timeline", help="tile-times CSV of the same view to compare the nested model with")
     a = ap.parse_args(argv)
     try:
         tw, _, th = a.tile.partition("x")
@@ -170,6 +217,7 @@ def main(argv=None):
             raise ValueError("--tile: W*H must be 32, got %s" % a.tile)
         costs = parse_costs(a.costs)
         rays, w, h = load(a.steps)
+        measured = load_timeline(a.timeline, tw, th) if a.timeline else None
     except (ValueError, OSError) as e:
         print("warp_model.py: error: %s" % e, file=sys.stderr)
         return 2
@@ -185,6 +233,19 @@ def main(argv=None):
     print("flat / nested: slowest warp %.3f, p99 %.3f, sum %.3f" %
           (res["flat"]["max"] / res["nested"]["max"], res["flat"]["p99"] / res["nested"]["p99"],
            res["flat"]["sum"] / res["nested"]["sum"]))
+    if measured is not None:
+        model = {tile: nested(lanes, costs)[0] for tile, lanes in warps(rays, w, h, tw, th)}
+        keys = sorted(k for k in model if k in measured)
+        if len(keys) < 2:
+            print("warp_model.py: error: %s shares fewer than 2 warps with the steps file" % a.timeline,
+                  file=sys.stderr)
+            return 2
+        p, sp = correlations([model[k] for k in keys], [measured[k] for k in keys])
+        top = lambda d: sorted(keys, key=lambda k: -d[k])[:5]
+        print("timeline %s: %d warps in both; nested model against measured duration: Pearson %.3f, Spearman %.3f" %
+              (a.timeline, len(keys), p, sp))
+        print("  slowest by the model:  " + ", ".join("(%d, %d) %.1f us" % (k[0], k[1], measured[k]) for k in top(model)))
+        print("  slowest measured:      " + ", ".join("(%d, %d) %.0f" % (k[0], k[1], model[k]) for k in top(measured)))
     return 0
 
 

@@ -72,6 +72,36 @@ class WarpModel(unittest.TestCase):
         self.assertIn("exact=0", text)
         self.assertIn("flat / nested: slowest warp", text)
 
+    def test_timeline(self):
+        # Measured durations proportional to the model's costs: both correlations 1;
+        # a record of another shape is ignored.
+        rays, w, h = wm.load(self.path)
+        model = {t: wm.nested(l, C)[0] for t, l in wm.warps(rays, w, h, 32, 1)}
+        rows = ["record,sm,block,start_ns,end_ns,cycles,x0,y0,x1,y1"]
+        for i, ((x0, y0), cost) in enumerate(sorted(model.items())):
+            rows.append("%d,0,0,100,%d,0,%d,%d,%d,%d" % (i, 100 + 2 * int(cost), x0, y0, x0 + 32, y0 + 1))
+        rows.append("9,0,0,0,5,0,0,0,8,4")
+        f = tempfile.NamedTemporaryFile("w", suffix=".csv", delete=False)
+        f.write("\n".join(rows) + "\n")
+        f.close()
+        try:
+            t = wm.load_timeline(f.name, 32, 1)
+            self.assertEqual(sorted(t), sorted(model))
+            self.assertAlmostEqual(t[(0, 0)], 2 * model[(0, 0)] / 1000.0)
+            p, sp = wm.correlations([model[k] for k in sorted(t)], [t[k] for k in sorted(t)])
+            self.assertAlmostEqual(p, 1.0)
+            self.assertAlmostEqual(sp, 1.0)
+            out = io.StringIO()
+            with redirect_stdout(out):
+                self.assertEqual(wm.main([self.path, "--tile", "32x1", "--timeline", f.name]), 0)
+            self.assertIn("3 warps in both", out.getvalue())
+            with redirect_stderr(io.StringIO()), redirect_stdout(io.StringIO()):  # no 8x4 record but the odd one
+                self.assertEqual(wm.main([self.path, "--timeline", f.name]), 2)
+        finally:
+            os.unlink(f.name)
+        self.assertAlmostEqual(wm.correlations([1, 2, 3], [3, 2, 1])[1], -1.0)
+        self.assertAlmostEqual(wm.correlations([1, 1, 2], [5, 5, 9])[1], 1.0)  # ties share a rank
+
     def test_refusals(self):
         for args in ([self.path, "--tile", "8x8"], [self.path, "--costs", "bogus=1"], [self.path, "--costs", "cell="]):
             with redirect_stderr(io.StringIO()), redirect_stdout(io.StringIO()):
