@@ -188,7 +188,6 @@ OCT_HOSTDEV OCT_INLINE void storeRoot(T* roots, int i, T v) {
         if (j == i) roots[j] = v;
 }
 
-// Up to MaxRoots roots of f on [lo, 1], increasing, by the rules above.
 // True only when the exact test below finds no root of f anywhere in [0, 1]:
 // a cheap proof from the Bernstein form, which skips the extrema (a square
 // root and two divisions), the four evaluations and the sign logic for most
@@ -260,8 +259,9 @@ OCT_HOSTDEV OCT_INLINE int exactRootsSearch(const Cubic<T>& f, T lo, T* roots) {
     return count;
 }
 
-// The roots in [lo, 1]: none when provablyNoRoot says so, else the search
-// (the same result either way).
+// Up to MaxRoots roots of f on [lo, 1], increasing, by the rules above:
+// none when provablyNoRoot says so, else the search (the same result either
+// way).
 template <int MaxRoots, typename T>
 OCT_HOSTDEV OCT_INLINE int exactRootsFrom(const Cubic<T>& f, T lo, T* roots) {
     if (provablyNoRoot(f)) return 0;  // no root in [0, 1], hence none in [lo, 1]

@@ -106,18 +106,13 @@ class WarpModel(unittest.TestCase):
         for args in ([self.path, "--tile", "8x8"], [self.path, "--costs", "bogus=1"], [self.path, "--costs", "cell="]):
             with redirect_stderr(io.StringIO()), redirect_stdout(io.StringIO()):
                 self.assertEqual(wm.main(args), 2, args)
-        bad = steps_file([{0: "mMX"}])
-        try:
-            with self.assertRaises(ValueError):
-                wm.load(bad)
-        finally:
-            os.unlink(bad)
-        cells_first = steps_file([{0: "EmN"}])
-        try:
-            with self.assertRaises(ValueError):
-                wm.load(cells_first)
-        finally:
-            os.unlink(cells_first)
+        for steps in ("mMX", "EmN"):  # an unknown kind; cells before the first traversal step
+            bad = steps_file([{0: steps}])
+            try:
+                with self.assertRaises(ValueError):
+                    wm.load(bad)
+            finally:
+                os.unlink(bad)
 
 
 if __name__ == "__main__":

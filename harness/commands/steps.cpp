@@ -34,18 +34,15 @@ struct StepLog {
     float iso = 0;
 };
 
+// VolumeView and OctreeView themselves, with the reads a step makes
+// recorded: processCell's corner read (its empty test, on the same range,
+// core/render.h) and mayContain.
 template <typename V>
-struct RecordingVolume : VolumeSampling<RecordingVolume<V>> {
-    using Voxel = V;
-    VolumeView<V> view;
-    Int3 dims{0, 0, 0};
-    Vec3<float> spacing{1, 1, 1};
+struct StepRecordingVolume : VolumeView<V> {
     const StepLog* log = nullptr;
 
-    V voxel(int x, int y, int z) const { return view.voxel(x, y, z); }
-    // processCell's empty test, on the same range (core/render.h).
     CellVoxels<V> cornerVoxels(Int3 c) const {
-        const CellVoxels<V> r = view.cornerVoxels(c);
+        const CellVoxels<V> r = VolumeView<V>::cornerVoxels(c);
         const bool empty = log->iso < float(r.lo()) || log->iso > float(r.hi());
         if (log->steps) log->steps->push_back(empty ? 'E' : 'N');
         return r;
@@ -53,16 +50,12 @@ struct RecordingVolume : VolumeSampling<RecordingVolume<V>> {
 };
 
 template <typename V>
-struct RecordingTree {
-    using Voxel = V;
-    OctreeLayout layout;
-    OctreeView<V> tree;
+struct StepRecordingTree : OctreeView<V> {
     const StepLog* log = nullptr;
 
-    MinMax<V> node(int level, Int3 c) const { return tree.node(level, c); }
     bool mayContain(int level, Int3 c, float iso) const {
-        const bool r = tree.mayContain(level, c, iso);
-        if (log->steps) log->steps->push_back(layout.isLeafLevel(level) ? (r ? 'M' : 'm') : 'n');
+        const bool r = OctreeView<V>::mayContain(level, c, iso);
+        if (log->steps) log->steps->push_back(this->layout.isLeafLevel(level) ? (r ? 'M' : 'm') : 'n');
         return r;
     }
 };
@@ -78,12 +71,15 @@ void writeSteps(const StepsOptions& o, RendererKind kind, const PreparedVolume& 
     const HostVolume& hv = pv.volume();
     StepLog log;
     log.iso = o.iso;
-    RecordingVolume<V> vol;
-    vol.view.data = reinterpret_cast<const V*>(hv.data.data());
-    vol.view.dims = vol.dims = {int(hv.dims[0]), int(hv.dims[1]), int(hv.dims[2])};
-    vol.view.spacing = vol.spacing = {float(hv.spacing[0]), float(hv.spacing[1]), float(hv.spacing[2])};
+    StepRecordingVolume<V> vol;
+    vol.data = reinterpret_cast<const V*>(hv.data.data());
+    vol.dims = {int(hv.dims[0]), int(hv.dims[1]), int(hv.dims[2])};
+    vol.spacing = {float(hv.spacing[0]), float(hv.spacing[1]), float(hv.spacing[2])};
     vol.log = &log;
-    RecordingTree<V> tree{pv.layout(), {pv.layout(), static_cast<const MinMax<V>*>(pv.octreeNodes())}, &log};
+    StepRecordingTree<V> tree;
+    tree.layout = pv.layout();
+    tree.nodes = static_cast<const MinMax<V>*>(pv.octreeNodes());
+    tree.log = &log;
     RenderParams p;
     p.iso = o.iso;
     p.shading.lit = false;  // no gradient reads among the steps
