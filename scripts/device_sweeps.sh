@@ -8,7 +8,7 @@
 #   SHA=<commit> bash scripts/device_sweeps.sh build test ncu t61 ...
 # with the commit written out here (the host's copy has no usable .git: a
 # $(git rev-parse) evaluated there recorded a stale commit once).
-# Stages: build test tiles quick compare spec flat autocheck ncu t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad.
+# Stages: build test tiles quick compare spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad.
 # t62 needs a build with the caps: CAPS="0;32;40;48;64;96;128" B=/tmp/b3.
 # The build lives in $B (default /tmp/b2, outside the carried tree, so a warm
 # machine keeps it between calls); "build" is a no-op when it is up to date.
@@ -23,6 +23,8 @@ pack() { tar -czf "$OUT/sweeps.tar.gz" -C "$W" --exclude='*.ncu-rep' .; }
 bench() { local tag=$1 lim=$2; shift 2; local s=$(date +%s)
   timeout "$lim" "$BENCH" "$@" --benchmark_out="$W/bench-$tag.json" --benchmark_out_format=json > "$W/bench-$tag.log" 2>&1
   echo "$tag rc=$? $(( $(date +%s)-s )) s $(grep -ci 'error' "$W/bench-$tag.log") error lines"; pack; }
+# The shared pairs of the GPU agreement check (scripts/device_run.sh).
+SETS="bucky:128 tooth:160 engine:80 bonsai:40 aneurism:80 headsq:500 headsq:1150 cranium:226 cranium:-142 stent:300 brain1:1000"
 K4=dda,reference,fullstack,stackless; K5=$K4,oracle
 ALL=dda,reference,fullstack,parentstore,skipstore,stackless,stackless-thesis,oracle
 EXACT=dda,reference,fullstack,parentstore,skipstore,stackless,oracle
@@ -64,6 +66,19 @@ ncu)
     ncu -i "$W/ncu-$t.ncu-rep" --csv --page source --print-source sass > "$W/ncu-$t-sass.csv" 2>"$W/ncu-$t-sass.err"
     tar -czf "$OUT/ncu.tar.gz" -C "$W" $(cd "$W" && ls ncu-*.ncu-rep); pack
   done; done ;;
+ncuvol)
+  # Issue 10: instructions per step on every shared volume (512^2, L3, angle 0), every renderer, both kernel
+  # requests: one ncu process per volume and request profiles every timed kernel of `--renderer all` with the
+  # few metrics analysis/ncu_volumes.py needs; the same frames' per-ray counters from --stats.
+  for p in $SETS; do n=${p%%:*} i=${p##*:}; for kern in auto generic; do
+    t=$n-$i-$kern
+    timeout 120 ncu --kernel-name-base demangled -k 'regex:(\(bool\)0>\(|renderKernelCapped<)' \
+      --metrics gpu__time_duration.sum,smsp__thread_inst_executed.sum,smsp__inst_executed.sum,sm__cycles_active.avg,sm__cycles_elapsed.avg,launch__registers_per_thread \
+      -o "$W/ncuvol-$t" -f "$O" render "$D/$n.nrrd" --iso "$i" --renderer all --device gpu --size 512x512 \
+      --kernel $kern --stats "$W/ncuvol-$t-stats.json" > "$W/ncuvol-$t.log" 2>&1
+    echo "ncuvol $t rc=$?"
+    ncu -i "$W/ncuvol-$t.ncu-rep" --csv --page raw > "$W/ncuvol-$t-raw.csv" 2>/dev/null
+  done; pack; done ;;
 compare)
   # A change against its parent in one call: the source tree at $BASE (default .device/base, e.g.
   # `git archive <parent> | tar -x -C .device/base`) built in $BB, then the same bench with both builds,
@@ -89,6 +104,8 @@ tiles)
 # The new build alone, when a call has no room for the parent's build (compare): the exact renderers
 # that bound the study on four volumes, both schedules, no counting orbit.
 quick) bench quick 120 --levels 3 --renderers $K5 --datasets engine,aneurism,bonsai,headsq --no-counters --schedules blocks,persistent ;;
+# Issue 10: auto over L 2..5 against every fixed renderer and L on every shared pair.
+autoall) bench autoall 420 --renderers ${EXACT%,oracle},auto --levels all ;;
 autocheck) bench autocheck 150 --datasets stent,tooth,engine,headsq,aneurism,bonsai --renderers ${EXACT%,oracle},auto --levels 3 ;;
 spec) bench spec 330 --levels 3 --renderers $ALL,march,auto --kernels auto,generic ;;
 # Issue 10: the flat (unlit) kernels beside the lit ones, specialised and generic, in one run.
