@@ -81,7 +81,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("results", nargs="+")
     ap.add_argument("--levels", type=int, default=3, help="macro-cell levels of table 1 (default 3)")
-    ap.add_argument("--schedule", default="blocks", choices=("blocks", "persistent"),
+    ap.add_argument("--schedule", default="blocks", choices=("blocks", "persistent", "spread"),
                     help="launch schedule of the rows (runs without the axis are blocks; default blocks)")
     ap.add_argument("--agreement", nargs="*", default=[],
                     help="octbench render --device gpu --stats JSON files: print the GPU-vs-CPU agreement table")

@@ -106,24 +106,36 @@ __device__ __forceinline__ void stampEnd(TileTime* rec) {
     rec->endClock = (unsigned long long)clock64();
 }
 
-// One thread per pixel, pixel (x, y) from the block's position and the
-// run-time block shape; threads past the image edge only join the counting.
-// With `times`, each warp's span is record block * warpsPerBlock + warp.
+// One thread per pixel. Tiled (spreadWarps == 0): pixel (x, y) from the
+// block's position and the run-time block shape. Spread (spreadWarps = n =
+// ceil(width * height / 32), whole warps per block; Schedule::Spread): lane l
+// of the launch's warp k renders raster pixel k + l * n, so a warp's 32 rays
+// lie n pixels apart (at 512x512, 16 rows apart in one column) and the slow
+// rays of a silhouette fall into many warps instead of diverging inside a few
+// (issue 9). Threads past the image only join the counting. With `times`,
+// each warp's span is record block * warpsPerBlock + warp.
 template <typename Traversal, typename SceneT, bool Count>
 __device__ __forceinline__ void renderThread(const SceneT& blockScene, float4* __restrict__ out,
-                                             unsigned long long* __restrict__ counters, TileTime* times) {
+                                             unsigned long long* __restrict__ counters, TileTime* times,
+                                             unsigned spreadWarps) {
   const int tid = int(threadIdx.y * blockDim.x + threadIdx.x);
   const int threads = int(blockDim.x * blockDim.y);
   const unsigned blockId = blockIdx.y * gridDim.x + blockIdx.x;
   const unsigned record = blockId * unsigned((threads + 31) / 32) + unsigned(tid >> 5);
   if (times != nullptr && (tid & 31) == 0) stampStart(times + record, blockId);
   withBlockScene(blockScene, [&](const auto& scene) {
-    const int x = int(blockIdx.x * blockDim.x + threadIdx.x);
-    const int y = int(blockIdx.y * blockDim.y + threadIdx.y);
-    const int w = scene.camera.width;
+    const int w = scene.camera.width, h = scene.camera.height;
+    int x = int(blockIdx.x * blockDim.x + threadIdx.x), y = int(blockIdx.y * blockDim.y + threadIdx.y);
+    if (spreadWarps != 0) {
+        const unsigned warp = (blockId * unsigned(threads) + unsigned(tid)) >> 5;
+        const unsigned long long p = spreadPixel(warp, unsigned(tid & 31), spreadWarps);
+        const bool inside = warp < spreadWarps && p < (unsigned long long)w * (unsigned long long)h;
+        x = inside ? int(p % unsigned(w)) : w;
+        y = inside ? int(p / unsigned(w)) : h;
+    }
     [[maybe_unused]] RayCounters n{};
     [[maybe_unused]] bool hit = false;
-    if (x < w && y < scene.camera.height) {
+    if (x < w && y < h) {
         PixelResult<float> r = renderPixel<Traversal, float>(scene, x, y);
         out[std::size_t(y) * std::size_t(w) + std::size_t(x)] = make_float4(r.color.r, r.color.g, r.color.b, r.color.a);
         if constexpr (Count) n = r.counters, hit = r.hit;
@@ -141,8 +153,8 @@ __device__ __forceinline__ void renderThread(const SceneT& blockScene, float4* _
 // so ptxas allocates as it would for any kernel.
 template <typename Traversal, typename SceneT, bool Count>
 __global__ void renderKernel(const SceneT scene, float4* __restrict__ out, unsigned long long* __restrict__ counters,
-                             TileTime* times) {
-    renderThread<Traversal, SceneT, Count>(scene, out, counters, times);
+                             TileTime* times, unsigned spreadWarps) {
+    renderThread<Traversal, SceneT, Count>(scene, out, counters, times, spreadWarps);
 }
 
 // A capped timed kernel (thesis 6.1.2). __maxnreg__ caps registers per kernel
@@ -152,8 +164,8 @@ __global__ void renderKernel(const SceneT scene, float4* __restrict__ out, unsig
 template <typename Traversal, typename SceneT, int MaxRegisters>
 __global__ void __maxnreg__(MaxRegisters)
     renderKernelCapped(const SceneT scene, float4* __restrict__ out, unsigned long long* __restrict__ counters,
-                       TileTime* times) {
-    renderThread<Traversal, SceneT, false>(scene, out, counters, times);
+                       TileTime* times, unsigned spreadWarps) {
+    renderThread<Traversal, SceneT, false>(scene, out, counters, times, spreadWarps);
 }
 
 // Persistent warps (Aila & Laine, "Understanding the efficiency of ray
@@ -355,7 +367,14 @@ void RendererKernels<Traversal>::launch(const DeviceSceneView& s, cudaStream_t s
         }
         dim3 grid(unsigned((frame.width + int(block.x) - 1) / int(block.x)),
                   unsigned((frame.height + int(block.y) - 1) / int(block.y)));
-        void* args[] = {&scene, &out, &counters, &times};
+        // Spread lanes (renderThread): the grid covers width * height threads
+        // in whole warps, so it has at least ceil(width * height / 32) warps.
+        unsigned spreadWarps = 0;
+        if (frame.spreadLanes && role != KernelRole::Counting) {
+            if (block.x * block.y % 32 != 0) throw GpuError("spread lanes need whole warps per block");
+            spreadWarps = spreadWarpCount((unsigned long long)frame.width * (unsigned long long)frame.height);
+        }
+        void* args[] = {&scene, &out, &counters, &times, &spreadWarps};
         OCT_CUDA_CHECK(cudaLaunchKernel(fn, grid, block, args, 0, stream));
       });
     });

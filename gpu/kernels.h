@@ -37,6 +37,10 @@ struct FrameSpec {
     // RendererKernels has for the scene's accessors, or the generic one (the
     // counting kernel is always generic).
     SpecKey spec = specKey<GenericSpec>();
+    // The timed kernel's lanes spread over the image (Schedule::Spread,
+    // gpu/kernels.cuh renderThread) instead of tiling it; the counting kernel
+    // and the persistent schedule ignore it.
+    bool spreadLanes = false;
 };
 
 // Which kernel of a renderer: the timed one (maxRegisters picks one of

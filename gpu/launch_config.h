@@ -3,16 +3,31 @@
 // min(blockX, 32) x (32 / blockX) pixels. Plain data, no CUDA.
 #pragma once
 
+#include "core/hostdev.h"
+
 #include <cstdint>
 #include <string>
 
 namespace oct {
 
 // How pixels reach threads: one thread per pixel in blocks tiling the image
-// (the thesis' launch; block shape is its 6.1.3 axis), or persistent warps
-// that take 8x4-pixel tiles from a counter until none is left (Aila & Laine
-// 2009; gpu/kernels.cuh), in blocks of blockX * blockY threads.
-enum class Schedule : uint8_t { Blocks, Persistent };
+// (the thesis' launch; block shape is its 6.1.3 axis); persistent warps that
+// take 8x4-pixel tiles from a counter until none is left (Aila & Laine 2009);
+// or one thread per pixel with each warp's 32 lanes spread over the image,
+// ceil(width * height / 32) raster pixels apart (the same grid as blocks, in
+// whole warps per block; issue 9: the slow rays of a silhouette then share
+// their warps with fast ones). gpu/kernels.cuh has all three.
+enum class Schedule : uint8_t { Blocks, Persistent, Spread };
+
+// The spread schedule's mapping (gpu/kernels.cuh renderThread; the tile
+// records, harness/tile_times.cpp): of a frame of `pixels` raster pixels,
+// lane l of the launch's warp k renders pixel k + l * n with
+// n = spreadWarpCount(pixels), where k < n and that pixel < pixels; every
+// pixel has exactly one (k, l): k = p % n, l = p / n < 32.
+OCT_HOSTDEV OCT_INLINE unsigned spreadWarpCount(unsigned long long pixels) { return unsigned((pixels + 31) / 32); }
+OCT_HOSTDEV OCT_INLINE unsigned long long spreadPixel(unsigned warp, unsigned lane, unsigned n) {
+    return warp + (unsigned long long)lane * n;
+}
 
 // A persistent warp's tile of pixels (gpu/kernels.cuh).
 constexpr int kTileW = 8, kTileH = 4;
@@ -28,13 +43,22 @@ struct LaunchConfig {
     int threads() const { return blockX * blockY; }
 };
 
-inline const char* scheduleName(Schedule s) { return s == Schedule::Persistent ? "persistent" : "blocks"; }
+inline const char* scheduleName(Schedule s) {
+    return s == Schedule::Persistent ? "persistent" : (s == Schedule::Spread ? "spread" : "blocks");
+}
 
-// "256thr/16x16/reg0", with "/persistent" appended on that schedule and
-// "/treecache" with the shared-memory tree pre-cache
+// "blocks", "persistent" or "spread" to s; false for anything else.
+inline bool parseSchedule(const std::string& name, Schedule& s) {
+    for (Schedule c : {Schedule::Blocks, Schedule::Persistent, Schedule::Spread})
+        if (name == scheduleName(c)) return s = c, true;
+    return false;
+}
+
+// "256thr/16x16/reg0", with "/persistent" or "/spread" appended on those
+// schedules and "/treecache" with the shared-memory tree pre-cache
 inline std::string launchLabel(const LaunchConfig& c) {
     return std::to_string(c.threads()) + "thr/" + std::to_string(c.blockX) + "x" + std::to_string(c.blockY) + "/reg" +
-           std::to_string(c.maxRegisters) + (c.schedule == Schedule::Persistent ? "/persistent" : "") +
+           std::to_string(c.maxRegisters) + (c.schedule == Schedule::Blocks ? "" : std::string("/") + scheduleName(c.schedule)) +
            (c.treeCache ? "/treecache" : "");
 }
 

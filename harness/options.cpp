@@ -119,9 +119,10 @@ void addGpuOptions(CLI::App* c, GpuOptions& g) {
     c->add_option("--placement", g.placement, "GPU data placement VOLUME-TREE: tex3d|global - tex2d|linear (5.2.1)")
         ->capture_default_str();
     c->add_option("--schedule", g.schedule,
-                  "GPU pixels to threads: blocks (one thread per pixel, the thesis' launch) or persistent (warps "
-                  "take 8x4-pixel tiles from a counter until none is left; uncapped kernels only)")
-        ->check(CLI::IsMember({"blocks", "persistent"}))
+                  "GPU pixels to threads: blocks (one thread per pixel, the thesis' launch), persistent (warps "
+                  "take 8x4-pixel tiles from a counter until none is left; uncapped kernels only) or spread (one "
+                  "thread per pixel, a warp's 32 lanes ceil(pixels/32) raster pixels apart; whole warps per block)")
+        ->check(CLI::IsMember({"blocks", "persistent", "spread"}))
         ->capture_default_str();
     c->add_option("--tree-cache", g.treeCache,
                   "none, or shared: each block first copies the top 3 tree levels (73 nodes) into shared memory "
@@ -157,10 +158,13 @@ LaunchConfig parseLaunchOption(const std::string& flag, const GpuOptions& g) {
     LaunchConfig l;
     if (!parseBlockShape(g.block, l)) throw CLI::ValidationError(flag, "expected WxH, got '" + g.block + "'");
     l.maxRegisters = g.regCap;
-    l.schedule = g.schedule == "persistent" ? Schedule::Persistent : Schedule::Blocks;
+    if (!parseSchedule(g.schedule, l.schedule))
+        throw CLI::ValidationError("--schedule", "expected blocks|persistent|spread, got '" + g.schedule + "'");
     l.treeCache = g.treeCache == "shared";
     if (l.schedule == Schedule::Persistent && (l.maxRegisters != 0 || l.threads() % 32 != 0))
         throw CLI::ValidationError("--schedule", "persistent needs --reg-cap 0 and whole warps per block");
+    if (l.schedule == Schedule::Spread && l.threads() % 32 != 0)
+        throw CLI::ValidationError("--schedule", "spread needs whole warps per block (--block W x H a multiple of 32)");
     return l;
 }
 

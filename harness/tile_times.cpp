@@ -151,6 +151,18 @@ PixelRect tileRegion(const LaunchConfig& launch, int width, int height, std::siz
         r.y0 = int(record / tilesX) * kTileH;
         r.x1 = r.x0 + kTileW;
         r.y1 = r.y0 + kTileH;
+    } else if (launch.schedule == Schedule::Spread) {
+        // The bounding box of the warp's pixels (spreadPixel).
+        const unsigned long long pixels = (unsigned long long)width * (unsigned long long)height;
+        const unsigned n = spreadWarpCount(pixels);
+        r = {width, height, 0, 0};
+        for (unsigned l = 0; l < 32 && record < n; ++l) {
+            const unsigned long long p = spreadPixel(unsigned(record), l, n);
+            if (p >= pixels) break;
+            const int x = int(p % unsigned(width)), y = int(p / unsigned(width));
+            r.x0 = std::min(r.x0, x), r.y0 = std::min(r.y0, y);
+            r.x1 = std::max(r.x1, x + 1), r.y1 = std::max(r.y1, y + 1);
+        }
     } else {
         const int bw = launch.blockX, threads = launch.threads();
         const std::size_t warps = std::size_t((threads + 31) / 32);

@@ -66,7 +66,8 @@ struct PixelRect {
 // The pixels record i stands for, as the kernels number them
 // (gpu/kernels.cuh): blocks schedule, the bounding box of warp i %
 // warpsPerBlock of block i / warpsPerBlock (blocks row-major, threads x
-// fastest); persistent, tile i (row-major). Clipped to the image; empty for a
+// fastest); persistent, tile i (row-major); spread, the bounding box of warp
+// i's 32 pixels (gpu/launch_config.h spreadPixel). Clipped to the image; empty for a
 // warp wholly outside it. Throws std::out_of_range for i >= tileRecordCount.
 PixelRect tileRegion(const LaunchConfig& launch, int width, int height, std::size_t record);
 

@@ -8,7 +8,7 @@
 #   SHA=<commit> bash scripts/device_sweeps.sh build test ncu t61 ...
 # with the commit written out here (the host's copy has no usable .git: a
 # $(git rev-parse) evaluated there recorded a stale commit once).
-# Stages: build test tiles quick compare spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad.
+# Stages: build test tiles quick compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad.
 # t62 needs a build with the caps: CAPS="0;32;40;48;64;96;128" B=/tmp/b3.
 # The build lives in $B (default /tmp/b2, outside the carried tree, so a warm
 # machine keeps it between calls); "build" is a no-op when it is up to date.
@@ -95,7 +95,7 @@ compare)
 tiles)
   # Issue 9: every renderer's launch timeline (harness/tile_times.h) on engine at 512^2 and 2048^2, both
   # schedules: the summaries in the stats, and at 512^2 each warp's (tile's) SM, start and end as CSV.
-  for sz in ${TILE_SIZES:-512 2048}; do for sc in blocks persistent; do
+  for sz in ${TILE_SIZES:-512 2048}; do for sc in ${TILE_SCHEDULES:-blocks persistent spread}; do
     t=engine-$sz-$sc; csv=(); [ $sz = 512 ] && csv=(--tile-times "$W/tiles-$t.csv")
     timeout 60 "$O" render "$D/engine.nrrd" --iso 80 --renderer all --device gpu --size ${sz}x$sz --schedule $sc \
       "${csv[@]}" --stats "$W/tiles-$t.json" > "$W/tiles-$t.log" 2>&1
@@ -104,6 +104,12 @@ tiles)
 # The new build alone, when a call has no room for the parent's build (compare): the exact renderers
 # that bound the study on four volumes, both schedules, no counting orbit.
 quick) bench quick 120 --levels 3 --renderers $K5 --datasets engine,aneurism,bonsai,headsq --no-counters --schedules blocks,persistent ;;
+# Issue 9: the three schedules (blocks, persistent, spread lanes) on every shared pair at 512^2, and on
+# engine and aneurism at 2048^2 (many waves: the throughput regime).
+sched)
+  bench sched 200 --levels 3 --renderers $EXACT --no-counters --schedules blocks,persistent,spread
+  bench sched2048 150 --datasets engine,aneurism --levels 3 --renderers $EXACT --no-counters \
+    --schedules blocks,persistent,spread --size 2048x2048 --frames 90 ;;
 # Issue 10: auto over L 2..5 against every fixed renderer and L on every shared pair.
 autoall) bench autoall 420 --renderers ${EXACT%,oracle},auto --levels all ;;
 autocheck) bench autocheck 150 --datasets stent,tooth,engine,headsq,aneurism,bonsai --renderers ${EXACT%,oracle},auto --levels 3 ;;

@@ -58,6 +58,8 @@ add_test(NAME error_plot COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/er
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME ncu_summary COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/ncu_summary_test.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME ncu_volumes COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/ncu_volumes_test.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME compare_runs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs_test.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME tile_map COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tile_map_test.py

@@ -65,6 +65,13 @@ void expectAgrees(const PreparedVolume& pv, const FrameSettings& s, const std::s
             EXPECT_TRUE(d.passes()) << what << " " << rendererName(k) << " persistent: hit agreement "
                                     << d.hitAgreement() << ", " << d.colourMismatches << " colour mismatches";
         }
+        // The spread schedule runs the blocks launch's kernel with its lanes on other pixels: bit-identical.
+        LaunchConfig blocks{16, 8, 0}, spread{16, 8, 0};
+        spread.schedule = Schedule::Spread;
+        const GpuFrame a = renderGpu(k, scene, s, blocks, false), b = renderGpu(k, scene, s, spread, false);
+        ASSERT_EQ(a.rgba.size(), b.rgba.size());
+        EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0)
+            << what << " " << rendererName(k) << " spread";
     }
 }
 
@@ -145,14 +152,14 @@ TEST(GpuRender, TileTimesStampEveryWarpOnce) {
     auto pv = PreparedVolume::create(v, 3);
     DeviceScene scene(*pv);
     const FrameSettings s = frame(kMarschnerLobbIso, 30.0f);  // 203 x 157
-    for (Schedule sc : {Schedule::Blocks, Schedule::Persistent})
+    for (Schedule sc : {Schedule::Blocks, Schedule::Persistent, Schedule::Spread})
         for (RendererKind k : {kRendererOf<DdaTraversal>, kRendererOf<FullStackTraversal>}) {
             LaunchConfig l{16, 8, 0};
             l.schedule = sc;
             const TileTimeline t = recordTileTimes(k, scene, s, l);
-            const std::size_t expect = sc == Schedule::Blocks ? std::size_t(13 * 20 * 4) : std::size_t(26 * 40);
+            const std::size_t expect = sc == Schedule::Persistent ? std::size_t(26 * 40) : std::size_t(13 * 20 * 4);
             ASSERT_EQ(t.records.size(), expect) << scheduleName(sc);
-            EXPECT_EQ(t.perBlock, sc == Schedule::Blocks);
+            EXPECT_EQ(t.perBlock, sc != Schedule::Persistent);
             const TileTimeSummary sum = summariseTileTimes(t.records, t.smCount, t.perBlock);  // throws if unstamped
             EXPECT_GT(sum.spanUs, 0.0);
             EXPECT_LT(sum.spanUs, 1e6) << "one small frame took over a second";
@@ -160,7 +167,7 @@ TEST(GpuRender, TileTimesStampEveryWarpOnce) {
             EXPECT_LE(sum.smBusy, 1.0);
             EXPECT_GT(sum.cyclesPerNs, 0.1);  // an SM clock between 0.1 and 5 GHz
             EXPECT_LT(sum.cyclesPerNs, 5.0);
-            if (sc == Schedule::Blocks) {
+            if (sc != Schedule::Persistent) {
                 for (std::size_t i = 0; i < t.records.size(); ++i)
                     ASSERT_EQ(t.records[i].block, i / 4) << "record " << i;
             }

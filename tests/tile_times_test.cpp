@@ -116,6 +116,31 @@ TEST(TileTimes, RegionsFollowTheKernelsNumbering) {
     persistent.schedule = Schedule::Persistent;
     EXPECT_TRUE(eq(tileRegion(persistent, 20, 9, 3 + 2), 16, 4, 20, 8));  // 3 tiles per row
     EXPECT_THROW(tileRegion(persistent, 20, 9, 9), std::out_of_range);
+    LaunchConfig spread;  // 16x16 blocks as for blocks; warp k's lanes k + l * n apart
+    spread.schedule = Schedule::Spread;
+    EXPECT_EQ(tileRecordCount(spread, w, h), 3u * 2u * 8u);
+    // 40 x 20 = 800 pixels, n = 25: warp 0 has pixels 0, 25, ..., 775 (x 0, 5, ..., 35 over
+    // rows 0..19), warp 24 the last (24, 49, ..., 799).
+    EXPECT_TRUE(eq(tileRegion(spread, w, h, 0), 0, 0, 36, 20));  // x = 5j mod 40
+    EXPECT_TRUE(eq(tileRegion(spread, w, h, 1), 1, 0, 37, 20));
+    const PixelRect idle = tileRegion(spread, w, h, 25);  // warps past n render nothing
+    EXPECT_EQ(idle.x0, idle.x1);
+    EXPECT_TRUE(eq(tileRegion(spread, 512, 512, 600), 88, 1, 89, 498));  // x 600 % 512, rows 1, 17, ..., 497
+}
+
+// The spread schedule's lanes cover every pixel exactly once, whatever the
+// image's size (one not a multiple of 32 included), and no lane falls past it.
+TEST(TileTimes, SpreadLanesCoverEveryPixelOnce) {
+    for (unsigned long long pixels : {1ull, 31ull, 32ull, 33ull, 800ull, 203ull * 157ull, 512ull * 512ull}) {
+        const unsigned n = spreadWarpCount(pixels);
+        std::vector<int> seen(pixels, 0);
+        for (unsigned k = 0; k < n + 3; ++k)  // the grid may hold more warps than n
+            for (unsigned l = 0; l < 32; ++l) {
+                const unsigned long long p = spreadPixel(k, l, n);
+                if (k < n && p < pixels) ++seen[p];
+            }
+        for (unsigned long long p = 0; p < pixels; ++p) ASSERT_EQ(seen[p], 1) << pixels << " pixels, pixel " << p;
+    }
 }
 
 }  // namespace

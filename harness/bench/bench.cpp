@@ -20,7 +20,7 @@
 //   --shard i/N           keep benchmark k only if k % N == i (Slurm arrays)
 //   --renderers a,b|all|auto   --datasets stem,stem@1024,stem@XxYxZ,...|all   --levels 2,3,4
 //   --blocks 16x16,32x8   --regs 0,128,64,32        --placements tex3d-tex2d,global-linear|all
-//   --schedules blocks,persistent   --kernels auto,generic (core/spec.h)   --tree-caches none,shared
+//   --schedules blocks,persistent,spread   --kernels auto,generic (core/spec.h)   --tree-caches none,shared
 //   --march 0.5:4:0,0.25:4:1   the march renderer's (h, k, skip-empty) settings, one benchmark each
 //   --iso-tests exact,linear   --stackless-thresholds 0.001,0.1 (stackless-thesis)
 //   --compositing opaque,0.3:0.95   issue 12's quality knobs (alpha:ert-alpha = transparent)
@@ -89,7 +89,8 @@ Options parseOptions(int& argc, char** argv) {
     app.add_option("--blocks", blocks, "comma-separated block shapes WxH");
     app.add_option("--regs", regs, "comma-separated register caps (compiled: OCTBENCH_REGISTER_CAPS)");
     app.add_option("--schedules", schedules, "comma-separated: blocks (one thread per pixel, the thesis' launch), "
-                                             "persistent (warps take 8x4 tiles from a counter)");
+                                             "persistent (warps take 8x4 tiles from a counter), spread (a warp's lanes "
+                                             "ceil(pixels/32) raster pixels apart)");
     app.add_option("--kernels", kernels,
                    "comma-separated: auto (the scene's specialised kernel where the curated set has one, "
                    "core/spec.h), generic (the run-time generic kernel, the baseline)");
@@ -156,9 +157,10 @@ Options parseOptions(int& argc, char** argv) {
     }
     o.schedules.clear();
     for (const std::string& sc : splitList(schedules)) {
-        if (sc != "blocks" && sc != "persistent")
-            throw CLI::ValidationError("--schedules", "expected blocks|persistent, got '" + sc + "'");
-        o.schedules.push_back(sc == "persistent" ? Schedule::Persistent : Schedule::Blocks);
+        Schedule parsed{};
+        if (!parseSchedule(sc, parsed))
+            throw CLI::ValidationError("--schedules", "expected blocks|persistent|spread, got '" + sc + "'");
+        o.schedules.push_back(parsed);
     }
     o.placements.clear();
     if (placements == "all")
@@ -411,6 +413,7 @@ int main(int argc, char** argv) {
                         for (KernelRequest kr : o.kernels)
                             for (Case c : knobs(k)) {
                                 if (sc == Schedule::Persistent && reg != 0) continue;  // uncapped only
+                                if (sc == Schedule::Spread && b.threads() % 32 != 0) continue;  // whole warps only
                                 b.maxRegisters = reg;
                                 b.schedule = sc;
                                 b.treeCache = treeCache;

@@ -108,8 +108,10 @@ void launchFrame(RendererKind k, const DeviceScene::Impl& s, const gpu::FrameSpe
                  float4* out, unsigned long long* counters, TileTime* times = nullptr) {
     dim3 block(unsigned(l.blockX), unsigned(l.blockY));
     unsigned* work = counters == nullptr && l.schedule == Schedule::Persistent ? s.work : nullptr;
+    gpu::FrameSpec f = frame;
+    f.spreadLanes = l.schedule == Schedule::Spread;
     withTraversal(k, [&](auto t) {
-        gpu::RendererKernels<decltype(t)>::launch(s.view, s.stream, frame, block, l.maxRegisters, out, counters, work,
+        gpu::RendererKernels<decltype(t)>::launch(s.view, s.stream, f, block, l.maxRegisters, out, counters, work,
                                                   times);
     });
 }
@@ -270,7 +272,7 @@ TileTimeline recordTileTimes(RendererKind kind, const DeviceScene& scene, const 
     frame.spec = kernelChoice(scene, frame.render, launch, fs.kernel).key;
     checkLaunch(kind, launch, kernelInfo(kind, scene, launch, false, frame.spec), frame.width, frame.height);
     TileTimeline t;
-    t.perBlock = launch.schedule == Schedule::Blocks;
+    t.perBlock = launch.schedule != Schedule::Persistent;
     const std::size_t records = tileRecordCount(launch, frame.width, frame.height);
     OCT_CUDA_CHECK(cudaDeviceGetAttribute(&t.smCount, cudaDevAttrMultiProcessorCount, s.device));
     DeviceBuffer<float4> out(std::size_t(frame.width) * std::size_t(frame.height));
