@@ -7,7 +7,8 @@ STEPS.txt is what `octbench steps` writes: per pixel its sequence of steps,
 m / M a leaf test that excludes / admits the isovalue, n an inner node's
 test, E / N a cell whose corner range excludes / holds it (N: the exact test
 runs). A warp is a tile of pixels (8x4: the persistent schedule's; 16x2: a
-warp of a 16x16 block). Its lanes execute in lockstep; an iteration costs the
+warp of a 16x16 block), or with --tile spread the spread schedule's 32
+pixels ceil(pixels / 32) apart in raster order (gpu/launch_config.h). Its lanes execute in lockstep; an iteration costs the
 sum of the kinds of work its active lanes need, each kind once (a diverged
 branch runs once for all the lanes that take it). Two loop structures:
 
@@ -143,6 +144,14 @@ def nested(lanes, costs):
 
 
 def warps(rays, w, h, tw, th):
+    """(key, lanes' steps) per warp: tw x th tiles keyed by their corner, or with tw = 0 the spread
+    schedule's warps (lane l of warp k: raster pixel k + l * n, n = ceil(w * h / 32)) keyed by
+    warp k's first pixel."""
+    if tw == 0:
+        n = (w * h + 31) // 32
+        for k in range(n):
+            yield (k % w, k // w), [rays.get((p % w, p // w), "") for p in range(k, w * h, n)][:32]
+        return
     for y0 in range(0, h, th):
         for x0 in range(0, w, tw):
             yield (x0, y0), [rays.get((x, y), "") for y in range(y0, min(y0 + th, h)) for x in range(x0, min(x0 + tw, w))]
@@ -160,21 +169,28 @@ def summary(rays, w, h, tw, th, model, costs):
                 mean=total / len(results), sum=total, lone=lone, warps=len(results))
 
 
-def load_timeline(path, tw, th):
-    """{(x0, y0): duration in us} of the records whose pixels are a tw x th tile."""
+def load_timeline(path, tw, th, w=0, h=0):
+    """{(x0, y0): duration in us} of the records whose pixels are a tw x th tile; with tw = 0 (a spread
+    launch of a w x h image) record k is warp k, keyed as warps() keys it."""
     import csv
     out = {}
+    n = (w * h + 31) // 32
     with open(path, newline="") as f:
         for row in csv.DictReader(f):
             try:
                 x0, y0, x1, y1 = (int(row[k]) for k in ("x0", "y0", "x1", "y1"))
                 d = (int(row["end_ns"]) - int(row["start_ns"])) / 1000.0
+                k = int(row["record"])
             except (KeyError, ValueError):
-                raise ValueError("%s: not a tile-times CSV with pixel columns (x0, y0, x1, y1)" % path)
-            if (x1 - x0, y1 - y0) == (tw, th):
+                raise ValueError("%s: not a tile-times CSV with record and pixel columns (x0, y0, x1, y1)" % path)
+            if tw == 0:
+                if k < n and (x0, y0) == (k % w, k // w):
+                    out[(x0, y0)] = d
+            elif (x1 - x0, y1 - y0) == (tw, th):
                 out[(x0, y0)] = d
     if not out:
-        raise ValueError("%s: no record covers a %dx%d tile (--tile must match the launch's warps)" % (path, tw, th))
+        raise ValueError("%s: no record covers a %s (--tile must match the launch's warps)" %
+                         (path, "spread warp" if tw == 0 else "%dx%d tile" % (tw, th)))
     return out
 
 
@@ -205,24 +221,29 @@ def correlations(xs, ys):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("steps", help="steps file from `octbench steps`")
-    ap.add_argument("--tile", default="8x4", help="pixels per warp, WxH with W*H = 32 (default 8x4)")
+    ap.add_argument("--tile", default="8x4", help="pixels per warp, WxH with W*H = 32 (default 8x4), or spread: "
+                    "the spread schedule's warps (a warp's lanes ceil(pixels/32) raster pixels apart)")
     ap.add_argument("--costs", default="", help="KEY=NUMBER,... overriding " +
                     ",".join("%s=%g" % kv for kv in DEFAULT_COSTS.items()))
     ap.add_argument("--timeline", help="tile-times CSV of the same view to compare the nested model with")
     a = ap.parse_args(argv)
     try:
-        tw, _, th = a.tile.partition("x")
-        tw, th = int(tw), int(th)
-        if tw < 1 or th < 1 or tw * th != 32:
-            raise ValueError("--tile: W*H must be 32, got %s" % a.tile)
+        if a.tile == "spread":
+            tw, th = 0, 0
+        else:
+            tw, _, th = a.tile.partition("x")
+            tw, th = int(tw), int(th)
+            if tw < 1 or th < 1 or tw * th != 32:
+                raise ValueError("--tile: W*H must be 32, got %s" % a.tile)
         costs = parse_costs(a.costs)
         rays, w, h = load(a.steps)
-        measured = load_timeline(a.timeline, tw, th) if a.timeline else None
+        measured = load_timeline(a.timeline, tw, th, w, h) if a.timeline else None
     except (ValueError, OSError) as e:
         print("warp_model.py: error: %s" % e, file=sys.stderr)
         return 2
-    print("%s: %dx%d pixels, %d warps of %dx%d; costs %s" % (a.steps, w, h, len(list(warps(rays, w, h, tw, th))),
-                                                          tw, th, ",".join("%s=%g" % kv for kv in costs.items())))
+    print("%s: %dx%d pixels, %d warps of %s; costs %s" % (a.steps, w, h, len(list(warps(rays, w, h, tw, th))),
+                                                       "spread lanes" if tw == 0 else "%dx%d" % (tw, th),
+                                                       ",".join("%s=%g" % kv for kv in costs.items())))
     res = {}
     for name, model in (("nested", nested), ("flat", flat)):
         r = res[name] = summary(rays, w, h, tw, th, model, costs)

@@ -3,8 +3,8 @@
 
 A 32x3 image, one warp per row (--tile 32x1): row 0 two lanes "mME" and "MNE",
 row 1 no steps at all, row 2 one dda-like lane "EEN" (cells only). The costs
-of both loop models are worked out by hand from the default costs; malformed
-files and tiles are refused.
+of both loop models are worked out by hand from the default costs; the spread
+schedule's warps; malformed files and tiles are refused.
 """
 
 import importlib.util
@@ -101,6 +101,32 @@ class WarpModel(unittest.TestCase):
             os.unlink(f.name)
         self.assertAlmostEqual(wm.correlations([1, 2, 3], [3, 2, 1])[1], -1.0)
         self.assertAlmostEqual(wm.correlations([1, 1, 2], [5, 5, 9])[1], 1.0)  # ties share a rank
+
+    def test_spread_lanes(self):
+        # 96 pixels, n = 3 warps: warp k's lanes are raster pixels k, k + 3, ..., k + 93, so (0, 0) "mME"
+        # is warp 0's lane 0, (1, 0) "MNE" warp 1's lane 0 and (0, 2) "EEN" (pixel 64 = 1 + 3 * 21)
+        # warp 1's lane 21; warp 2 has no steps.
+        rays, w, h = wm.load(self.path)
+        ws = dict(wm.warps(rays, w, h, 0, 0))
+        self.assertEqual(sorted(ws), [(0, 0), (1, 0), (2, 0)])
+        self.assertEqual([len(l) for _, l in sorted(ws.items())], [32, 32, 32])
+        self.assertEqual([i for i, s in enumerate(ws[(1, 0)]) if s], [0, 21])
+        self.assertEqual((ws[(0, 0)][0], ws[(1, 0)][0], ws[(1, 0)][21]), ("mME", "MNE", "EEN"))
+        self.assertEqual(wm.nested(ws[(2, 0)], C)[0], C["idle"])
+        rows = ["record,sm,block,start_ns,end_ns,cycles,x0,y0,x1,y1", "0,0,0,0,1000,0,0,0,32,3",
+                "1,0,0,0,3000,0,1,0,32,3", "2,0,0,0,500,0,2,0,32,3", "3,0,0,0,9,0,32,3,32,3"]
+        f = tempfile.NamedTemporaryFile("w", suffix=".csv", delete=False)
+        f.write("\n".join(rows) + "\n")
+        f.close()
+        try:
+            self.assertEqual(wm.load_timeline(f.name, 0, 0, w, h), {(0, 0): 1.0, (1, 0): 3.0, (2, 0): 0.5})
+            out = io.StringIO()
+            with redirect_stdout(out):
+                self.assertEqual(wm.main([self.path, "--tile", "spread", "--timeline", f.name]), 0)
+            self.assertIn("3 warps of spread lanes", out.getvalue())
+            self.assertIn("3 warps in both", out.getvalue())
+        finally:
+            os.unlink(f.name)
 
     def test_refusals(self):
         for args in ([self.path, "--tile", "8x8"], [self.path, "--costs", "bogus=1"], [self.path, "--costs", "cell="]):
