@@ -2,6 +2,7 @@
 """A change against its base, measured in one call (scripts/device_sweeps.sh compare).
 
     analysis/compare_runs.py BASE.json NEW.json [--out compare.md]
+    analysis/compare_runs.py RUN.json --axis schedule=blocks,spread [--out compare.md]
 
 Both are octbench-bench JSON (octbench_results.py reads them). Benchmarks are
 matched by their axes (renderer, dataset, iso, levels, launch, placement,
@@ -10,7 +11,10 @@ per pair the median FPS of each side, their ratio new/base, and the kernels'
 registers and local bytes. Per renderer the geometric mean, minimum and
 maximum ratio. A benchmark on one side only is listed, never dropped
 silently. The two files must come from the same card (the context's gpu);
-the commits are printed. Standard library only.
+the commits are printed. With --axis AXIS=BASE,NEW (one of the axes above,
+e.g. schedule=blocks,spread or kernel_request=generic,auto) the two sides
+are the benchmarks whose AXIS is BASE and NEW, from one file (or from each
+of two), matched by every other axis. Standard library only.
 """
 
 import argparse
@@ -29,31 +33,47 @@ KNOBS = ("iso_test", "stackless_threshold", "alpha", "ert_alpha", "shading", "ma
          "march_skip_empty")
 
 
-def key_of(row):
+def key_of(row, axis=None):
+    """The benchmark's axes and knobs; `axis` (compared across) left out as "*"."""
     kv = dict(i.split("=", 1) for i in row["raw"].get("label", "").split() if "=" in i)
-    return tuple(row[a] for a in AXES) + tuple(kv.get(k, "") for k in KNOBS)
+    return tuple("*" if a == axis else row[a] for a in AXES) + tuple(kv.get(k, "") for k in KNOBS)
 
 
-def side(path):
+def side(path, axis=None, value=None):
+    """{key: runs} of the file's benchmarks (those whose `axis` is `value`, if given)."""
     rows, ctx = load(path)
     runs = defaultdict(list)
     for r in rows:
-        if r["fps"] is not None and r["renderer"] != "auto":
-            runs[key_of(r)].append(r)
+        if r["fps"] is not None and r["renderer"] != "auto" and (axis is None or str(r[axis]) == value):
+            runs[key_of(r, axis)].append(r)
     return runs, ctx
 
 
-def compare(base_path, new_path):
-    base, bctx = side(base_path)
-    new, nctx = side(new_path)
+def parse_axis(text):
+    """"schedule=blocks,spread" -> ("schedule", "blocks", "spread"); SystemExit if malformed."""
+    name, _, values = (text or "").partition("=")
+    base, _, new = values.partition(",")
+    if name not in AXES or not base or not new or "," in new:
+        raise SystemExit(f"compare_runs.py: --axis expects AXIS=BASE,NEW with AXIS one of {', '.join(AXES)}, "
+                         f"got '{text}'")
+    return name, base, new
+
+
+def compare(base_path, new_path, axis=None):
+    """The markdown and {renderer: [new / base]}; axis = (name, base value, new value) or None."""
+    name, bv, nv = axis if axis else (None, None, None)
+    base, bctx = side(base_path, name, bv)
+    new, nctx = side(new_path, name, nv)
     if not base or not new:
-        raise SystemExit("compare_runs.py: no benchmark runs in " + (base_path if not base else new_path))
+        what = f" with {name}={bv if not base else nv}" if name else ""
+        raise SystemExit("compare_runs.py: no benchmark runs in " + (base_path if not base else new_path) + what)
     if bctx.get("gpu") != nctx.get("gpu"):
         raise SystemExit(f"compare_runs.py: different cards ({bctx.get('gpu')} vs {nctx.get('gpu')}): "
                          "a ratio is measured on one card")
     lines = [f"Card: **{nctx.get('gpu', '?')}** ({nctx.get('gpu_sm_count', '?')} SMs, driver "
              f"{nctx.get('cuda_driver', '?')}). Base commit {bctx.get('octbench_git_sha', '?')[:10]}, new commit "
-             f"{nctx.get('octbench_git_sha', '?')[:10]}; {nctx.get('octbench_protocol', '')}.", "",
+             f"{nctx.get('octbench_git_sha', '?')[:10]}; {nctx.get('octbench_protocol', '')}." +
+             (f" Base: {name}={bv}; new: {name}={nv}." if name else ""), "",
              "| renderer | dataset | base FPS | new FPS | new / base | regs base / new | local B base / new |",
              "|---|---|---:|---:|---:|---|---|"]
     ratios = defaultdict(list)
@@ -81,10 +101,13 @@ def compare(base_path, new_path):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("base")
-    ap.add_argument("new")
+    ap.add_argument("new", nargs="?", help="default: BASE itself (with --axis)")
+    ap.add_argument("--axis", help="AXIS=BASE,NEW: compare the benchmarks whose AXIS has these values")
     ap.add_argument("--out", help="write the markdown here instead of stdout")
     args = ap.parse_args()
-    text, _ = compare(args.base, args.new)
+    if args.new is None and not args.axis:
+        ap.error("one file needs --axis AXIS=BASE,NEW")
+    text, _ = compare(args.base, args.new or args.base, parse_axis(args.axis) if args.axis else None)
     if args.out:
         with open(args.out, "w") as f:
             f.write(text)

@@ -3,7 +3,8 @@
 
 Base and new share two benchmarks (dda and reference on engine), new has one
 more (fullstack): the ratios, the per-renderer geomean, the one-side-only
-listing, and the refusal of two different cards are checked.
+listing, and the refusal of two different cards are checked; and one file
+compared across its schedule axis.
 """
 
 import importlib.util
@@ -20,9 +21,10 @@ sys.path.insert(0, os.path.join(HERE, "..", "analysis"))
 spec.loader.exec_module(compare_runs)
 
 
-def bench(renderer, fps, regs=100):
+def bench(renderer, fps, regs=100, schedule="blocks"):
     label = (f"renderer={renderer} dataset=engine iso=80 levels=3 threads=256 block=16x16 reg=0 "
-             f"placement=tex3d-tex2d size=512x512 schedule=blocks kernel_request=auto kernel=generic iso_test=exact")
+             f"placement=tex3d-tex2d size=512x512 schedule={schedule} kernel_request=auto kernel=generic "
+             f"iso_test=exact")
     return {"name": f"fps/{renderer}/engine/L3/iso80/256thr/16x16/reg0/tex3d-tex2d/512x512", "run_type": "iteration",
             "label": label, "fps": fps, "registers": regs, "local_bytes": 0}
 
@@ -50,6 +52,23 @@ class CompareRuns(unittest.TestCase):
             self.assertIn("| reference | 1 | 1.500 | 1.500 | 1.500 |", text)
             self.assertIn("Only in new: fullstack engine 80", text)
             self.assertIn("Base commit aaaaaaaaaa, new commit bbbbbbbbbb", text)
+
+    def test_within_one_file_across_an_axis(self):
+        with tempfile.TemporaryDirectory() as d:
+            run = write(d, "run.json", "H100", "cccccccccccc",
+                        [bench("dda", 1000), bench("dda", 800, schedule="spread"), bench("reference", 2000),
+                         bench("reference", 3000, schedule="spread"), bench("fullstack", 500, schedule="persistent")])
+            text, ratios = compare_runs.compare(run, run, compare_runs.parse_axis("schedule=blocks,spread"))
+            self.assertAlmostEqual(ratios["dda"][0], 0.8)
+            self.assertAlmostEqual(ratios["reference"][0], 1.5)
+            self.assertNotIn("fullstack", ratios)  # persistent: on neither side
+            self.assertNotIn("Only in", text)
+            self.assertIn("Base: schedule=blocks; new: schedule=spread.", text)
+            with self.assertRaises(SystemExit):
+                compare_runs.compare(run, run, compare_runs.parse_axis("schedule=blocks,nothing"))
+            for bad in ("schedule=blocks", "colour=a,b", "schedule=a,b,c"):
+                with self.assertRaises(SystemExit):
+                    compare_runs.parse_axis(bad)
 
     def test_refuses_two_cards(self):
         with tempfile.TemporaryDirectory() as d:
