@@ -27,8 +27,11 @@ ParentStoreTraversal parentstore, SkipStoreTraversal skipstore,
 StacklessTraversal stackless, StacklessThesisTraversal stackless-thesis,
 MarchTraversal march, OracleTraversal oracle; another <Name>Traversal becomes
 <name> in lower case, hyphenated at its capitals. A kernel without a
-traversal is left out (noted). A renderer profiled twice in one file: the
-first row (lowest ID) is used, and the notes say so. A renderer of the stats
+traversal is left out (noted). `render` launches each renderer's timed
+kernel LAUNCHES_PER_RENDERER = 4 times (warm-up and timed frame, then the
+same for the tile-times record, harness/gpu/gpu_render.cpp): of several rows
+of one renderer the second (by ID) is used, the timed frame; another count
+than 1 or 4 is noted. A renderer of the stats
 (or of the other request's profile, or of another pair) with no kernel row
 is reported missing, with the log's first ==ERROR== line if there is one.
 
@@ -102,6 +105,8 @@ TIME_UNITS, METRICS = ncu_summary.TIME_UNITS, ncu_summary.METRICS
 RENDERERS = ["dda", "reference", "fullstack", "parentstore", "skipstore", "stackless", "stackless-thesis", "march",
              "oracle"]
 KERNELS = ["auto", "generic"]
+# Timed-kernel launches per renderer in one `render` (warm-up and timed frame, twice: the frame and its tile times).
+LAUNCHES_PER_RENDERER = 4
 TRAVERSALS = {"DdaTraversal": "dda", "ReferenceTraversal": "reference", "FullStackTraversal": "fullstack",
               "ParentStoreTraversal": "parentstore", "SkipStoreTraversal": "skipstore",
               "StacklessTraversal": "stackless", "StacklessThesisTraversal": "stackless-thesis",
@@ -241,11 +246,12 @@ def read_run(d, name, iso, kernel):
             run["notes"].append(f"kernel {short_kernel(kname) or '?'} (ID {kid}) has no traversal, left out")
             continue
         seen.setdefault(r, []).append(kid)
-        if r not in run["profiled"]:
+        if len(seen[r]) <= 2:  # the second of several: the timed frame after the warm-up
             run["profiled"][r] = (kid, kname, m)
     for r, ids in seen.items():
-        if len(ids) > 1:
-            run["renderer_notes"][r] = f"{len(ids)} kernels profiled (IDs {', '.join(ids)}), the first used"
+        if len(ids) not in (1, LAUNCHES_PER_RENDERER):
+            run["renderer_notes"][r] = (f"{len(ids)} kernels profiled (IDs {', '.join(ids)}), the "
+                                        f"{'second' if len(ids) > 1 else 'first'} used")
     run["stats"], gpu, run["stats_note"] = load_stats(stem + "-stats.json")
     for e in run["stats"].values():
         g = device_name(str(e.get("gpu") or ""))

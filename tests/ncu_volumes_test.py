@@ -11,7 +11,9 @@ row per kernel, 1000 rays (40 x 25) per frame:
                   macro 3 + cells 5 steps (100.00 / 125.00 per traversal
                   step, 200.00 / 250.00 per cell step), 90 us (usecond) /
                   0.12 msecond; stackless-thesis (oct:: namespaces) profiled
-                  twice in auto (IDs 1 and 4: the first used); oracle in the
+                  twice in auto (IDs 1 and 4: the second used), dda four
+                  times in generic (as render launches it: the second used,
+                  no note); oracle in the
                   stats but not in the auto profile (the log's ==ERROR==);
                   an oracleHintsKernel row (no traversal) in generic
   cranium -142    the auto run fell back to the generic kernel (the stats'
@@ -105,9 +107,13 @@ def build(d):
             stem = os.path.join(d, f"ncuvol-{name}-{iso}-{k}")
             act = "800" if k == "auto" else "700"
             rows = [("0", kname("dda", spec), dur, ti, "40,000", act, "1,000", "107" if spec else "96")]
-            if name == "engine" and k == "auto":  # stackless-thesis twice; no oracle
-                rows += [("1", kname("stackless-thesis", True), "30", "600,000", "20,000", "500", "1,000", "120"),
-                         ("4", kname("stackless-thesis", True), "99", "9,999,999", "1", "1", "1,000", "1")]
+            if name == "engine" and k == "generic":  # dda as render launches it: 4 times, the second used
+                bogus = ("1", "9,999,999", "1", "1", "1,000", "1")
+                rows = [("0", kname("dda", spec)) + bogus, ("3",) + rows[0][1:], ("5", kname("dda", spec)) + bogus,
+                        ("7", kname("dda", spec)) + bogus]
+            if name == "engine" and k == "auto":  # stackless-thesis twice (the second used); no oracle
+                rows += [("1", kname("stackless-thesis", True), "99", "9,999,999", "1", "1", "1,000", "1"),
+                         ("4", kname("stackless-thesis", True), "30", "600,000", "20,000", "500", "1,000", "120")]
             else:
                 rows += [("1", kname("stackless-thesis", spec), "30" if k == "auto" else "0.03",
                           "600,000", "20,000", "500", "1,000", "120")]
@@ -201,10 +207,12 @@ class NcuVolumesTest(unittest.TestCase):
             "inst_per_cell_step": "", "inst_per_traversal_step": "200.00"})
 
     def test_duplicate_and_fallback(self):
+        self.check(("engine", "80", "dda", "generic"), {
+            "status": "ok", "kernel_id": "3", "thread_inst": "1250000", "notes": ""})
         self.check(("engine", "80", "stackless-thesis", "auto"), {
-            "status": "ok", "kernel_id": "1", "duration_us": "30.00", "thread_inst": "600000",
+            "status": "ok", "kernel_id": "4", "duration_us": "30.00", "thread_inst": "600000",
             "registers_per_thread": "120", "inst_per_traversal_step": "60.00", "inst_per_cell_step": "120.00",
-            "notes": "2 kernels profiled (IDs 1, 4), the first used"})
+            "notes": "2 kernels profiled (IDs 1, 4), the second used"})
         self.check(("cranium", "-142", "dda", "auto"), {
             "status": "ok", "octbench_kernel": "generic", "kernel_specialised": "no", "cuda_kernel": "renderKernel",
             "duration_us": "100.00", "inst_per_traversal_step": "300.00"})
@@ -223,7 +231,7 @@ class NcuVolumesTest(unittest.TestCase):
         self.assertIn("- engine 80 oracle auto: not profiled; log: ==ERROR== Failed to profile", section)
         self.assertIn("- bonsai 40 dda auto: raw csv empty; stats missing; log: ==ERROR== The application "
                       "returned an error code (1).\n", section)
-        self.assertIn("- engine 80 stackless-thesis auto (ok): 2 kernels profiled (IDs 1, 4), the first used\n",
+        self.assertIn("- engine 80 stackless-thesis auto (ok): 2 kernels profiled (IDs 1, 4), the second used\n",
                       section)
         self.assertIn("- engine 80 generic: kernel oracleHintsKernel (ID 9) has no traversal, left out\n", section)
         self.assertNotIn("- engine 80 dda", section)
@@ -266,7 +274,7 @@ class NcuVolumesTest(unittest.TestCase):
         s = self.md.split("## Summary: auto / generic over the pairs\n", 1)[1].split("\n## ", 1)[0]
         # duration 0.75, 1.2, 1.0: geomean 0.9^(1/3); thread inst 0.8, 0.9, 0.5: 0.36^(1/3). cranium left out.
         self.assertIn("| dda | 3 | 0.965 | 0.750 | 1.200 | 3 | 0.711 | 0.500 | 0.900 | cranium -142 |\n", s)
-        # stackless-thesis: every ratio 1 (30 us, 0.03 ms; same inst); engine's auto row is the first of two.
+        # stackless-thesis: every ratio 1 (30 us, 0.03 ms; same inst); engine's auto row is the second of two.
         self.assertIn("| stackless-thesis | 3 | 1.000 | 1.000 | 1.000 | 3 | 1.000 | 1.000 | 1.000 | cranium -142 |\n",
                       s)
         # oracle: engine's auto missing, so headsq 500 and 1150 only.
