@@ -105,10 +105,10 @@ tiles)
 # that bound the study on four volumes, both schedules, no counting orbit.
 quick) bench quick 120 --levels 3 --renderers $K5 --datasets engine,aneurism,bonsai,headsq --no-counters --schedules blocks,persistent ;;
 # Issue 9: the three schedules (blocks, persistent, spread lanes) on every shared pair at 512^2, and on
-# engine and aneurism at 2048^2 (many waves: the throughput regime).
+# engine and aneurism at 2048^2 (many waves: the throughput regime; SCHED_2048=0 leaves it out).
 sched)
-  bench sched 200 --levels 3 --renderers $EXACT --no-counters --schedules blocks,persistent,spread
-  bench sched2048 150 --datasets engine,aneurism --levels 3 --renderers $EXACT --no-counters \
+  bench sched 200 --levels 3 --renderers $EXACT --no-counters --schedules ${SCHEDULES:-blocks,persistent,spread}
+  [ "${SCHED_2048:-1}" = 0 ] || bench sched2048 150 --datasets engine,aneurism --levels 3 --renderers $EXACT --no-counters \
     --schedules blocks,persistent,spread --size 2048x2048 --frames 90 ;;
 # Issue 10: auto over L 2..5 against every fixed renderer and L on every shared pair.
 autoall) bench autoall 420 --renderers ${EXACT%,oracle},auto --levels all ;;
