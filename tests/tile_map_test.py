@@ -3,7 +3,8 @@
 
 Four 8x4 tiles of a 16x8 image, one four times slower than the others: the
 map's pixels, the PNG's header and size, the summary's slowest record and the
-refusal of a CSV without the pixel columns are checked.
+refusal of a CSV without the pixel columns are checked; and a spread launch's
+records painted by their lanes' pixels.
 """
 
 import importlib.util
@@ -68,6 +69,27 @@ class TileMap(unittest.TestCase):
             self.assertIn("span 4.5 us", text)
             self.assertIn("(0,4)-(8,8)", text)
             self.assertIn("covers 25.0% of the pixels", text)
+
+    def test_spread_records_paint_their_lanes(self):
+        # A 16x8 spread launch: n = 4 warps, record k's lanes are raster pixels k, k + 4, ..., k + 124
+        # (x = k, k + 4, k + 8, k + 12 in every row), its box (k, 0)-(k + 13, 8); record 2 is the slowest.
+        spread = "record,sm,block,start_ns,end_ns,cycles,x0,y0,x1,y1\n" + "".join(
+            f"{k},0,0,0,{4000 if k == 2 else 1000},0,{k},0,{k + 13},8\n" for k in range(4))
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "spread.csv")
+            with open(path, "w") as f:
+                f.write(spread)
+            rows = tile_map.load(path)
+            w, h, gray = tile_map.render_map(rows, "duration", spread=True)
+            self.assertEqual((w, h), (16, 8))
+            for x, y in ((2, 0), (6, 3), (14, 7)):
+                self.assertEqual(gray[y][x], 255, (x, y))
+            for x, y in ((3, 0), (5, 3), (0, 7)):
+                self.assertEqual(gray[y][x], round(255 / 4), (x, y))
+            self.assertIn("covers 25.0% of the pixels", tile_map.summary(rows, 1, spread=True))
+            _, _, boxes = tile_map.render_map(rows, "duration")  # as boxes: later records paint over record 2
+            self.assertEqual(boxes[0][6], round(255 / 4))
+            self.assertEqual(tile_map.main([path, "--spread", "--out", os.path.join(d, "m.png")]), 0)
 
     def test_refuses_other_files(self):
         with tempfile.TemporaryDirectory() as d:
