@@ -11,8 +11,9 @@ per pair the median FPS of each side, their ratio new/base, and the kernels'
 registers and local bytes. Per renderer the geometric mean, minimum and
 maximum ratio. A benchmark on one side only is listed, never dropped
 silently. The two files must come from the same card (the context's gpu);
-the commits are printed. With --axis AXIS=BASE,NEW (one of the axes above,
-e.g. schedule=blocks,spread or kernel_request=generic,auto) the two sides
+the commits are printed. With --axis AXIS=BASE,NEW (one of the axes above
+but renderer, dataset and iso, e.g. schedule=blocks,spread or
+kernel_request=generic,auto) the two sides
 are the benchmarks whose AXIS is BASE and NEW, from one file (or from each
 of two), matched by every other axis. Standard library only.
 """
@@ -53,8 +54,9 @@ def parse_axis(text):
     """"schedule=blocks,spread" -> ("schedule", "blocks", "spread"); SystemExit if malformed."""
     name, _, values = (text or "").partition("=")
     base, _, new = values.partition(",")
-    if name not in AXES or not base or not new or "," in new:
-        raise SystemExit(f"compare_runs.py: --axis expects AXIS=BASE,NEW with AXIS one of {', '.join(AXES)}, "
+    allowed = AXES[3:]  # renderer, dataset and iso name the table's rows
+    if name not in allowed or not base or not new or "," in new:
+        raise SystemExit(f"compare_runs.py: --axis expects AXIS=BASE,NEW with AXIS one of {', '.join(allowed)}, "
                          f"got '{text}'")
     return name, base, new
 

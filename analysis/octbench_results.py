@@ -89,12 +89,20 @@ def _kernel_fields(r):
             "tree_cache": r.get("tree_cache", DEFAULTS["tree_cache"])}
 
 
+def _launch_fields(launch):
+    """block, reg and schedule of a launch label ("256thr/16x16/reg0", then "/persistent" or "/spread",
+    then "/treecache": gpu/launch_config.h launchLabel); "-" where a CPU record has no launch."""
+    parts = (launch or "-").split("/")
+    reg = next((p for p in parts[2:] if p.startswith("reg")), "reg0")
+    schedule = next((p for p in parts[3:] if p in ("persistent", "spread")), DEFAULTS["schedule"])
+    return {"block": parts[1] if len(parts) > 1 else "-", "reg": reg, "schedule": schedule}
+
+
 def _render(j):
     rows = []
     for r in j["renderers"]:
         rows.append({"renderer": r["renderer"], "dataset": _stem(j["volume"]), "iso": _g(r["iso"]),
-                     "levels": r["macro_levels"], "block": r.get("launch", "-/-/-").split("/")[1],
-                     "reg": "reg" + r.get("launch", "-/-/reg0").split("/reg")[-1],
+                     "levels": r["macro_levels"], **_launch_fields(r.get("launch")),
                      "placement": r.get("placement", "cpu"), "size": f"{r['width']}x{r['height']}",
                      **_kernel_fields(r), "fps": None, "raw": r})
     return rows, j.get("provenance", {})
@@ -103,10 +111,9 @@ def _render(j):
 def _sweep(lines):
     rows = []
     for r in lines:
-        launch = r.get("launch", "-/-/reg0")
         rows.append({"renderer": r["renderer"], "dataset": _stem(r["volume"]), "iso": _g(r["iso"]),
-                     "levels": r["macro_levels"], "block": launch.split("/")[1] if "/" in launch else "-",
-                     "reg": "reg" + launch.split("/reg")[-1], "placement": r.get("placement", r.get("device", "cpu")),
+                     "levels": r["macro_levels"], **_launch_fields(r.get("launch")),
+                     "placement": r.get("placement", r.get("device", "cpu")),
                      "size": f"{r['width']}x{r['height']}", **_kernel_fields(r), "fps": r.get("fps_avg"), "raw": r})
     return rows, (lines[0].get("provenance", {}) if lines else {})
 

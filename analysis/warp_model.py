@@ -184,8 +184,8 @@ def load_timeline(path, tw, th, w=0, h=0):
             except (KeyError, ValueError):
                 raise ValueError("%s: not a tile-times CSV with record and pixel columns (x0, y0, x1, y1)" % path)
             if tw == 0:
-                if k < n and (x0, y0) == (k % w, k // w):
-                    out[(x0, y0)] = d
+                if k < n:  # its box only bounds the lanes' pixels: the record index is the warp
+                    out[(k % w, k // w)] = d
             elif (x1 - x0, y1 - y0) == (tw, th):
                 out[(x0, y0)] = d
     if not out:

@@ -128,8 +128,8 @@ __device__ __forceinline__ void renderThread(const SceneT& blockScene, float4* _
     int x = int(blockIdx.x * blockDim.x + threadIdx.x), y = int(blockIdx.y * blockDim.y + threadIdx.y);
     if (spreadWarps != 0) {
         const unsigned warp = (blockId * unsigned(threads) + unsigned(tid)) >> 5;
-        const unsigned long long p = spreadPixel(warp, unsigned(tid & 31), spreadWarps);
-        const bool inside = warp < spreadWarps && p < (unsigned long long)w * (unsigned long long)h;
+        const unsigned p = spreadPixel(warp, unsigned(tid & 31), spreadWarps);
+        const bool inside = warp < spreadWarps && p < unsigned(w) * unsigned(h);  // <= kMaxSpreadPixels
         x = inside ? int(p % unsigned(w)) : w;
         y = inside ? int(p / unsigned(w)) : h;
     }
@@ -372,7 +372,10 @@ void RendererKernels<Traversal>::launch(const DeviceSceneView& s, cudaStream_t s
         unsigned spreadWarps = 0;
         if (frame.spreadLanes && role != KernelRole::Counting) {
             if (block.x * block.y % 32 != 0) throw GpuError("spread lanes need whole warps per block");
-            spreadWarps = spreadWarpCount((unsigned long long)frame.width * (unsigned long long)frame.height);
+            const unsigned long long pixels = (unsigned long long)frame.width * (unsigned long long)frame.height;
+            if (pixels > kMaxSpreadPixels)
+                throw GpuError("spread lanes take frames of at most 2^31 pixels, not " + std::to_string(pixels));
+            spreadWarps = spreadWarpCount(unsigned(pixels));
         }
         void* args[] = {&scene, &out, &counters, &times, &spreadWarps};
         OCT_CUDA_CHECK(cudaLaunchKernel(fn, grid, block, args, 0, stream));

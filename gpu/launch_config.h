@@ -23,11 +23,12 @@ enum class Schedule : uint8_t { Blocks, Persistent, Spread };
 // records, harness/tile_times.cpp): of a frame of `pixels` raster pixels,
 // lane l of the launch's warp k renders pixel k + l * n with
 // n = spreadWarpCount(pixels), where k < n and that pixel < pixels; every
-// pixel has exactly one (k, l): k = p % n, l = p / n < 32.
-OCT_HOSTDEV OCT_INLINE unsigned spreadWarpCount(unsigned long long pixels) { return unsigned((pixels + 31) / 32); }
-OCT_HOSTDEV OCT_INLINE unsigned long long spreadPixel(unsigned warp, unsigned lane, unsigned n) {
-    return warp + (unsigned long long)lane * n;
-}
+// pixel has exactly one (k, l): k = p % n, l = p / n < 32. 32-bit
+// arithmetic (a 64-bit division would cost the kernels a call frame):
+// frames of at most kMaxSpreadPixels pixels, so k + 31 n < 2^32.
+constexpr unsigned kMaxSpreadPixels = 1u << 31;
+OCT_HOSTDEV OCT_INLINE unsigned spreadWarpCount(unsigned pixels) { return (pixels + 31u) / 32u; }
+OCT_HOSTDEV OCT_INLINE unsigned spreadPixel(unsigned warp, unsigned lane, unsigned n) { return warp + lane * n; }
 
 // A persistent warp's tile of pixels (gpu/kernels.cuh).
 constexpr int kTileW = 8, kTileH = 4;

@@ -154,10 +154,11 @@ PixelRect tileRegion(const LaunchConfig& launch, int width, int height, std::siz
     } else if (launch.schedule == Schedule::Spread) {
         // The bounding box of the warp's pixels (spreadPixel).
         const unsigned long long pixels = (unsigned long long)width * (unsigned long long)height;
-        const unsigned n = spreadWarpCount(pixels);
+        if (pixels > kMaxSpreadPixels) throw std::invalid_argument("spread lanes take frames of at most 2^31 pixels");
+        const unsigned n = spreadWarpCount(unsigned(pixels));
         r = {width, height, 0, 0};
         for (unsigned l = 0; l < 32 && record < n; ++l) {
-            const unsigned long long p = spreadPixel(unsigned(record), l, n);
+            const unsigned p = spreadPixel(unsigned(record), l, n);
             if (p >= pixels) break;
             const int x = int(p % unsigned(width)), y = int(p / unsigned(width));
             r.x0 = std::min(r.x0, x), r.y0 = std::min(r.y0, y);

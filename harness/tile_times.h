@@ -1,6 +1,6 @@
 // The timeline of one timed launch (issue 9: "the distribution of per-tile
 // durations against the frame time"): the kernels record when each warp
-// (blocks schedule) or tile (persistent schedule) starts and ends
+// (blocks and spread schedules) or tile (persistent schedule) starts and ends
 // (gpu/tile_time.h); this summarises those records on the host.
 //
 //   span         first start to last end (%globaltimer, one clock for all SMs)
@@ -13,7 +13,7 @@
 //                how long the frame waits for its slowest tenth
 //   longest_share  the longest record over the span: near 1 means one
 //                warp's serial path is the frame
-// Durations per block (blocks schedule: its warps' first start to last end)
+// Durations per block (blocks and spread schedules: its warps' first start to last end)
 // are summarised the same way.
 #pragma once
 
@@ -38,7 +38,7 @@ struct TileTimeSummary {
     int smCount = 0;    // of the device
     int smsUsed = 0;    // SMs that ran at least one record
     double spanUs = 0;
-    DurationStats perRecord, perBlock;  // perBlock: blocks schedule only (count 0 otherwise)
+    DurationStats perRecord, perBlock;  // perBlock: blocks and spread schedules only (count 0 otherwise)
     double smBusy = 0;
     double tailShare = 0;
     double longestShare = 0;
@@ -55,7 +55,7 @@ nlohmann::json tileTimesJson(const TileTimeSummary& s);
 // of the span"; unit names a record ("warp" or "tile").
 std::string tileTimesLine(const TileTimeSummary& s, const char* unit);
 // The records a launch of `launch` over a width x height image writes: one
-// per warp of every block (blocks schedule), or one per kTileW x kTileH tile
+// per warp of every block (blocks and spread schedules), or one per kTileW x kTileH tile
 // (persistent schedule).
 std::size_t tileRecordCount(const LaunchConfig& launch, int width, int height);
 

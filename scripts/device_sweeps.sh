@@ -93,8 +93,8 @@ compare)
   BENCH=$BB/harness/octbench-bench bench cmp-base 200 $CMP
   bench cmp-new 200 $CMP ;;
 tiles)
-  # Issue 9: every renderer's launch timeline (harness/tile_times.h) on engine at 512^2 and 2048^2, both
-  # schedules: the summaries in the stats, and at 512^2 each warp's (tile's) SM, start and end as CSV.
+  # Issue 9: every renderer's launch timeline (harness/tile_times.h) on engine at 512^2 and 2048^2, every
+  # schedule (TILE_SCHEDULES): the summaries in the stats, and at 512^2 each warp's (tile's) SM, start and end as CSV.
   for sz in ${TILE_SIZES:-512 2048}; do for sc in ${TILE_SCHEDULES:-blocks persistent spread}; do
     t=engine-$sz-$sc; csv=(); [ $sz = 512 ] && csv=(--tile-times "$W/tiles-$t.csv")
     timeout 60 "$O" render "$D/engine.nrrd" --iso 80 --renderer all --device gpu --size ${sz}x$sz --schedule $sc \
@@ -109,7 +109,7 @@ quick) bench quick 120 --levels 3 --renderers $K5 --datasets engine,aneurism,bon
 sched)
   bench sched 200 --levels 3 --renderers $EXACT --no-counters --schedules ${SCHEDULES:-blocks,persistent,spread}
   [ "${SCHED_2048:-1}" = 0 ] || bench sched2048 150 --datasets engine,aneurism --levels 3 --renderers $EXACT --no-counters \
-    --schedules blocks,persistent,spread --size 2048x2048 --frames 90 ;;
+    --schedules ${SCHEDULES:-blocks,persistent,spread} --size 2048x2048 --frames 90 ;;
 # Issue 10: auto over L 2..5 against every fixed renderer and L on every shared pair.
 autoall) bench autoall 420 --renderers ${EXACT%,oracle},auto --levels all ;;
 autocheck) bench autocheck 150 --datasets stent,tooth,engine,headsq,aneurism,bonsai --renderers ${EXACT%,oracle},auto --levels 3 ;;
@@ -120,8 +120,8 @@ t61) bench t61 150 --datasets engine,cranium@512x512x174,engine@1004x525x439 --l
 scaled) bench scaled 120 --datasets engine@512,engine@1024,aneurism@512,aneurism@1024 --renderers $K5 --levels 3 --schedules blocks,persistent ;;
 s2048) bench s2048 90 --datasets engine,aneurism --renderers $K5 --levels 3 --schedules blocks,persistent --size 2048x2048 --frames 90 ;;
 sanitize)
-  for tool in memcheck racecheck; do for sc in blocks persistent; do
-    [ $tool = racecheck ] && [ $sc = persistent ] && continue
+  for tool in memcheck racecheck; do for sc in blocks persistent spread; do
+    [ $tool = racecheck ] && [ $sc != blocks ] && continue
     timeout 40 compute-sanitizer --tool $tool --error-exitcode 9 "$O" render "$D/bucky.nrrd" --iso 128 \
       --renderer all --device gpu --size 64x64 --schedule $sc > "$W/sanitize-$tool-$sc.log" 2>&1
     echo "$tool $sc rc=$? $(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$W/sanitize-$tool-$sc.log" | tail -1)"; done; done; pack ;;

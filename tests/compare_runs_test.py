@@ -66,7 +66,7 @@ class CompareRuns(unittest.TestCase):
             self.assertIn("Base: schedule=blocks; new: schedule=spread.", text)
             with self.assertRaises(SystemExit):
                 compare_runs.compare(run, run, compare_runs.parse_axis("schedule=blocks,nothing"))
-            for bad in ("schedule=blocks", "colour=a,b", "schedule=a,b,c"):
+            for bad in ("schedule=blocks", "colour=a,b", "schedule=a,b,c", "renderer=dda,reference"):
                 with self.assertRaises(SystemExit):
                     compare_runs.parse_axis(bad)
 

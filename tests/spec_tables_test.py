@@ -145,6 +145,15 @@ class Parsing(Temp):
         self.assertEqual((a["kernel_request"], a["kernel"], a["precache"], a.get("precache_depth")),
                          ("generic", "generic", "off", None))
 
+    def test_render_and_sweep_launch_labels(self):
+        # gpu/launch_config.h launchLabel: the register cap and the schedule after it, the cache last.
+        for launch, want in (("256thr/16x16/reg0", ("16x16", "reg0", "blocks")),
+                             ("256thr/16x16/reg64/spread/treecache", ("16x16", "reg64", "spread")),
+                             ("128thr/16x8/reg0/persistent", ("16x8", "reg0", "persistent")),
+                             (None, ("-", "reg0", "blocks"))):
+            f = obr._launch_fields(launch)
+            self.assertEqual((f["block"], f["reg"], f["schedule"]), want, launch)
+
     def test_committed_results_read_as_generic(self):
         rows, _ = obr.load(os.path.join(ROOT, "results", "h100-80gb-hbm3", "bench-L3.json"))
         self.assertTrue(rows)

@@ -131,16 +131,22 @@ TEST(TileTimes, RegionsFollowTheKernelsNumbering) {
 // The spread schedule's lanes cover every pixel exactly once, whatever the
 // image's size (one not a multiple of 32 included), and no lane falls past it.
 TEST(TileTimes, SpreadLanesCoverEveryPixelOnce) {
-    for (unsigned long long pixels : {1ull, 31ull, 32ull, 33ull, 800ull, 203ull * 157ull, 512ull * 512ull}) {
+    for (unsigned pixels : {1u, 31u, 32u, 33u, 800u, 203u * 157u, 512u * 512u}) {
         const unsigned n = spreadWarpCount(pixels);
         std::vector<int> seen(pixels, 0);
         for (unsigned k = 0; k < n + 3; ++k)  // the grid may hold more warps than n
             for (unsigned l = 0; l < 32; ++l) {
-                const unsigned long long p = spreadPixel(k, l, n);
+                const unsigned p = spreadPixel(k, l, n);
                 if (k < n && p < pixels) ++seen[p];
             }
-        for (unsigned long long p = 0; p < pixels; ++p) ASSERT_EQ(seen[p], 1) << pixels << " pixels, pixel " << p;
+        for (unsigned p = 0; p < pixels; ++p) ASSERT_EQ(seen[p], 1) << pixels << " pixels, pixel " << p;
     }
+    // The largest frame's last warp and lane stay below 2^32 (no wrap-around in 32 bits).
+    const unsigned n = spreadWarpCount(kMaxSpreadPixels);
+    EXPECT_EQ(spreadPixel(n - 1, 31, n), kMaxSpreadPixels - 1);
+    LaunchConfig spread;
+    spread.schedule = Schedule::Spread;
+    EXPECT_THROW(tileRegion(spread, 65536, 32769, 0), std::invalid_argument);  // 2^31 + 2^16 pixels
 }
 
 }  // namespace

@@ -303,6 +303,7 @@ void runCase(benchmark::State& state, const Case& asked, const Options& o, Scene
         ctr["block_y"] = c.launch.blockY;
         ctr["reg_cap"] = c.launch.maxRegisters;
         ctr["persistent"] = c.launch.schedule == Schedule::Persistent ? 1 : 0;
+        ctr["spread"] = c.launch.schedule == Schedule::Spread ? 1 : 0;
         ctr["tree_cache"] = c.launch.treeCache ? 1 : 0;
         ctr["tree_cache_nodes"] = c.launch.treeCache ? cachedTopNodeCount(scene.layout()) : 0;
         ctr["specialised"] = choice.specialised ? 1 : 0;

@@ -318,8 +318,8 @@ Command addRenderCommand(CLI::App& app) {
     c->add_option("--out", o->out, "image path (.png 8-bit or .exr float); with --renderer all, -NAME is appended");
     c->add_option("--stats", o->stats, "write per-renderer statistics as JSON");
     c->add_option("--tile-times", o->tileTimes,
-                  "GPU: write every warp's (persistent: tile's) SM, start, end and pixels of one more timed launch "
-                  "as CSV (analysis/tile_map.py maps it); with --renderer all, -NAME is appended (the summary is in "
+                  "GPU: write every warp's (persistent: tile's) SM, start, end and pixels (spread: their bounding "
+                  "box) of one more timed launch as CSV (analysis/tile_map.py maps it); with --renderer all, -NAME is appended (the summary is in "
                   "--stats and printed either way)");
     c->add_option("--threads", o->threads, "CPU threads (0 = all)")->capture_default_str();
     addGpuOptions(c, o->gpu);

@@ -97,13 +97,13 @@ GpuFrame renderGpu(RendererKind kind, const DeviceScene& scene, const Camera& ca
                    KernelRequest request = KernelRequest::Auto);
 
 // One timed launch of the frame at s.camera (after an untimed warm-up) that
-// records when each warp (blocks schedule) or 8x4 tile (persistent) starts
+// records when each warp (blocks, spread) or 8x4 tile (persistent) starts
 // and ends: the input of harness/tile_times.h. The same kernel as the FPS
 // test; the two stamps per warp are its only extra work.
 struct TileTimeline {
     std::vector<TileTime> records;
     int smCount = 0;
-    bool perBlock = false;  // blocks schedule: records group into blocks
+    bool perBlock = false;  // blocks and spread: records group into blocks
 };
 TileTimeline recordTileTimes(RendererKind kind, const DeviceScene& scene, const FrameSettings& s,
                              const LaunchConfig& launch);
