@@ -76,6 +76,8 @@ import sys
 
 RENDERERS = ["dda", "reference", "fullstack", "parentstore", "skipstore", "stackless", "stackless-thesis", "oracle"]
 KERNELS = ["auto", "generic"]
+# The per-ray counters of the per-step figures (core/render.h OCT_RAY_COUNTERS).
+COUNTERS = ["cells_stepped", "nodes_entered", "macro_cells_visited"]
 FILE_RE = re.compile(r"^ncu-(?P<r>.+)-(?P<k>auto|generic)(?:-raw\.csv|-details\.csv|-stats\.json|\.log|\.ncu-rep)$")
 
 # Durations to microseconds.
@@ -148,26 +150,35 @@ def read_rows(path):
     return []
 
 
-def read_raw(path):
-    """Raw page: (kernel count, {column: (value, unit, text)} of the first kernel)."""
+def read_raw_kernels(path):
+    """Raw page: every kernel row, lowest ID first (ties in file order):
+    [(ID text, {column: (value, unit, text)})]; [] for a missing or empty file."""
     rows = read_rows(path)
     if not rows:
-        return 0, {}
+        return []
     head, body = rows[0], rows[1:]
     units = [""] * len(head)
     if body and not body[0][0].strip():  # the units row: no ID
         units = body[0] + [""] * (len(head) - len(body[0]))
         body = body[1:]
-    kernels = [r for r in body if r[0].strip()]
-    if not kernels:
-        return 0, {}
-    first = min(kernels, key=lambda r: (number(r[0]) if number(r[0]) is not None else math.inf))
-    m = {}
-    for j, name in enumerate(head):
-        if name and name not in m:
-            text = first[j] if j < len(first) else ""
-            m[name] = (number(text), units[j].strip(), text.strip())
-    return len(kernels), m
+    out = []
+    for pos, r in enumerate(body):
+        if not r[0].strip():
+            continue
+        m = {}
+        for j, name in enumerate(head):
+            if name and name not in m:
+                text = r[j] if j < len(r) else ""
+                m[name] = (number(text), units[j].strip(), text.strip())
+        kid = number(r[0])
+        out.append(((math.inf if kid is None else kid, pos), r[0].strip(), m))
+    return [(kid, m) for _, kid, m in sorted(out, key=lambda t: t[0])]
+
+
+def read_raw(path):
+    """Raw page: (kernel count, {column: (value, unit, text)} of the first kernel)."""
+    kernels = read_raw_kernels(path)
+    return (len(kernels), kernels[0][1]) if kernels else (0, {})
 
 
 def _is_sol(section):
@@ -316,6 +327,30 @@ def ratio(a, b):
     return a / b if a is not None and b not in (None, 0) else None
 
 
+def to_microseconds(v, unit):
+    """(a duration in microseconds, or None; a note when its unit is unknown, else None)."""
+    if v is None:
+        return None, None
+    scale = TIME_UNITS.get(unit, TIME_UNITS.get(unit.lower()))
+    return (None, f"duration unit '{unit}' unknown") if scale is None else (v * scale, None)
+
+
+def per_step(thread_inst, stats):
+    """(rays, {counter: per-ray mean}, instructions per cell step, per traversal step) of one frame's
+    `render --stats` entry and its kernel's thread instructions, by the formulas above."""
+    per = stats.get("per_ray") if stats and isinstance(stats.get("per_ray"), dict) else {}
+    w, h = (number(stats.get("width")), number(stats.get("height"))) if stats else (None, None)
+    rays = w * h if w and h else None
+    c = {k: number(per.get(k)) for k in COUNTERS}
+    per_cell = per_traversal = None
+    if thread_inst is not None and rays:
+        if c["cells_stepped"]:
+            per_cell = thread_inst / (rays * c["cells_stepped"])
+        if None not in c.values() and sum(c.values()) > 0:
+            per_traversal = thread_inst / (rays * sum(c.values()))
+    return rays, c, per_cell, per_traversal
+
+
 def summarise(d, renderer, kernel):
     """Everything one row needs, as numbers and strings (formatting is left to the writers)."""
     stem = f"ncu-{renderer}-{kernel}"
@@ -356,11 +391,9 @@ def summarise(d, renderer, kernel):
     vals = {}
     for key in METRICS:
         vals[key] = lookup(raw, details, key)
-    v, unit = vals["duration"]
-    scale = TIME_UNITS.get(unit, TIME_UNITS.get(unit.lower()))
-    if v is not None and scale is None:
-        r["notes"].append(f"duration unit '{unit}' unknown")
-    r["duration_us"] = None if v is None or scale is None else v * scale
+    r["duration_us"], note = to_microseconds(*vals["duration"])
+    if note:
+        r["notes"].append(note)
     for key in ("thread_inst", "warp_inst", "sm_pct", "mem_pct", "occ_achieved", "occ_theoretical", "registers"):
         r[key] = vals[key][0]
     r["threads_per_warp"] = ratio(r["thread_inst"], r["warp_inst"])
@@ -372,18 +405,7 @@ def summarise(d, renderer, kernel):
     r["gpu_stats"] = device_name(str(stats.get("gpu", ""))) if stats else None
     r["cc"] = info.get("CC") or raw.get("CC", (None, "", ""))[2] or ""
 
-    per = stats.get("per_ray") if stats and isinstance(stats.get("per_ray"), dict) else {}
-    w, h = (number(stats.get("width")), number(stats.get("height"))) if stats else (None, None)
-    rays = w * h if w and h else None
-    r["rays"] = rays
-    c = {k: number(per.get(k)) for k in ("cells_stepped", "nodes_entered", "macro_cells_visited")}
-    r["counters"] = c
-    r["inst_per_cell"] = r["inst_per_step"] = None
-    if r["thread_inst"] is not None and rays:
-        if c["cells_stepped"]:
-            r["inst_per_cell"] = r["thread_inst"] / (rays * c["cells_stepped"])
-        if None not in c.values() and sum(c.values()) > 0:
-            r["inst_per_step"] = r["thread_inst"] / (rays * sum(c.values()))
+    r["rays"], r["counters"], r["inst_per_cell"], r["inst_per_step"] = per_step(r["thread_inst"], stats)
     return r
 
 
@@ -522,6 +544,17 @@ def markdown(rows):
     return "\n".join(out) + "\n"
 
 
+def write_outputs(out, stem, columns, csv_rows, md_text):
+    """out/stem.csv (the columns, then the rows) and out/stem.md; out is created if need be."""
+    os.makedirs(out, exist_ok=True)
+    with open(os.path.join(out, stem + ".csv"), "w", newline="") as fh:
+        w = csv.writer(fh, lineterminator="\n")
+        w.writerow(columns)
+        w.writerows(csv_rows)
+    with open(os.path.join(out, stem + ".md"), "w") as fh:
+        fh.write(md_text)
+
+
 def runs_in(d):
     """(renderer, kernel) of every ncu-* file in d, in the fixed order; and whether any raw/details csv is there."""
     found, any_csv = set(), False
@@ -549,14 +582,7 @@ def main(argv=None):
         return 1
     rows = [summarise(a.dir, r, k) for r, k in runs]
     out = a.out or a.dir
-    os.makedirs(out, exist_ok=True)
-    with open(os.path.join(out, "ncu_summary.csv"), "w", newline="") as fh:
-        w = csv.writer(fh, lineterminator="\n")
-        w.writerow(CSV_COLUMNS)
-        for r in rows:
-            w.writerow(csv_row(r))
-    with open(os.path.join(out, "ncu_summary.md"), "w") as fh:
-        fh.write(markdown(rows))
+    write_outputs(out, "ncu_summary", CSV_COLUMNS, [csv_row(r) for r in rows], markdown(rows))
     n_missing = sum(r["status"] == "missing" for r in rows)
     print(f"ncu_summary.py: {len(rows)} run(s), {n_missing} missing -> {out}")
     return 0

@@ -86,7 +86,6 @@ Standard library only; the reading helpers are analysis/ncu_summary.py's.
 """
 
 import argparse
-import csv
 import importlib.util
 import json
 import math
@@ -98,9 +97,10 @@ _HERE = os.path.dirname(os.path.abspath(__file__))
 _spec = importlib.util.spec_from_file_location("ncu_summary", os.path.join(_HERE, "ncu_summary.py"))
 ncu_summary = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(ncu_summary)
-number, read_rows, short_kernel = ncu_summary.number, ncu_summary.read_rows, ncu_summary.short_kernel
+number, short_kernel, read_kernels = ncu_summary.number, ncu_summary.short_kernel, ncu_summary.read_raw_kernels
 device_name, first_error, ratio = ncu_summary.device_name, ncu_summary.first_error, ncu_summary.ratio
-TIME_UNITS, METRICS = ncu_summary.TIME_UNITS, ncu_summary.METRICS
+to_microseconds, per_step, write_outputs = ncu_summary.to_microseconds, ncu_summary.per_step, ncu_summary.write_outputs
+f, md_cell, METRICS, COUNTERS = ncu_summary.f, ncu_summary.md_cell, ncu_summary.METRICS, ncu_summary.COUNTERS
 
 RENDERERS = ["dda", "reference", "fullstack", "parentstore", "skipstore", "stackless", "stackless-thesis", "march",
              "oracle"]
@@ -114,7 +114,6 @@ TRAVERSALS = {"DdaTraversal": "dda", "ReferenceTraversal": "reference", "FullSta
 FILE_RE = re.compile(r"^ncuvol-(?P<name>[A-Za-z0-9_]+)-(?P<iso>-?[0-9.]+)-(?P<k>auto|generic)"
                      r"(?P<suffix>-raw\.csv|-stats\.json|\.log|\.ncu-rep)$")
 FIGURES = ["duration", "thread_inst", "warp_inst", "registers", "sm_active", "sm_elapsed"]
-COUNTERS = ["cells_stepped", "nodes_entered", "macro_cells_visited"]
 
 CSV_COLUMNS = ["volume", "iso", "renderer", "kernel_request", "status", "octbench_kernel", "kernel_specialised",
                "cuda_kernel", "kernel_id", "duration_us", "thread_inst", "warp_inst", "active_threads_per_warp",
@@ -167,30 +166,6 @@ def renderer_of(kernel):
         base = t[:-len("Traversal")]
         return re.sub(r"(?<=[a-z0-9])(?=[A-Z])", "-", base).lower(), t
     return None, t
-
-
-def read_kernels(path):
-    """Every kernel row of a raw page, lowest ID first: [(ID text, {column: (value, unit, text)})]."""
-    rows = read_rows(path)
-    if not rows:
-        return []
-    head, body = rows[0], rows[1:]
-    units = [""] * len(head)
-    if body and not body[0][0].strip():  # the units row: no ID
-        units = body[0] + [""] * (len(head) - len(body[0]))
-        body = body[1:]
-    out = []
-    for pos, r in enumerate(body):
-        if not r[0].strip():
-            continue
-        m = {}
-        for j, name in enumerate(head):
-            if name and name not in m:
-                text = r[j] if j < len(r) else ""
-                m[name] = (number(text), units[j].strip(), text.strip())
-        kid = number(r[0])
-        out.append(((math.inf if kid is None else kid, pos), r[0].strip(), m))
-    return [(kid, m) for _, kid, m in sorted(out, key=lambda t: t[0])]
 
 
 def load_stats(path):
@@ -302,31 +277,21 @@ def summarise(name, iso, renderer, kernel, run):
     spec = stats.get("kernel_specialised") if stats else None
     r["specialised"] = None if spec is None else bool(spec)
     v = {k: figure(m, k) for k in FIGURES}
-    d, unit = v["duration"]
-    scale = TIME_UNITS.get(unit, TIME_UNITS.get(unit.lower()))
-    if d is not None and scale is None:
-        r["notes"].append(f"duration unit '{unit}' unknown")
-    r["duration_us"] = nonzero(None if d is None or scale is None else d * scale)
+    d, note = to_microseconds(*v["duration"])
+    if note:
+        r["notes"].append(note)
+    r["duration_us"] = nonzero(d)
     r["thread_inst"], r["warp_inst"] = nonzero(v["thread_inst"][0]), nonzero(v["warp_inst"][0])
     r["registers"] = nonzero(v["registers"][0])
     r["threads_per_warp"] = ratio(r["thread_inst"], r["warp_inst"])
     r["sm_busy"] = ratio(v["sm_active"][0], v["sm_elapsed"][0])
-    per = stats.get("per_ray") if stats and isinstance(stats.get("per_ray"), dict) else {}
-    w, h = (number(stats.get("width")), number(stats.get("height"))) if stats else (None, None)
-    r["rays"] = w * h if w and h else None
-    r["counters"] = c = {k: number(per.get(k)) for k in COUNTERS}
+    r["rays"], r["counters"], r["inst_per_cell"], r["inst_per_step"] = per_step(r["thread_inst"], stats)
     r["frame"] = None
     if stats:
         lv, angle = number(stats.get("macro_levels")), number(stats.get("angle"))
-        parts = [f"{stats['width']}x{stats['height']}"] if w and h else []
+        parts = [f"{stats['width']}x{stats['height']}"] if r["rays"] else []
         parts += ([] if lv is None else [f"L{lv:g}"]) + ([] if angle is None else [f"angle {angle:g}"])
         r["frame"] = ", ".join(parts) or None
-    r["inst_per_cell"] = r["inst_per_step"] = None
-    if r["thread_inst"] and r["rays"]:
-        if c["cells_stepped"]:
-            r["inst_per_cell"] = r["thread_inst"] / (r["rays"] * c["cells_stepped"])
-        if None not in c.values() and sum(c.values()) > 0:
-            r["inst_per_step"] = r["thread_inst"] / (r["rays"] * sum(c.values()))
     return r
 
 
@@ -363,14 +328,6 @@ def collect(d):
 
 # ---------------------------------------------------------------------------
 # Writing.
-
-def f(v, fmt):
-    return "" if v is None else fmt.format(v)
-
-
-def md_cell(v, fmt):
-    return "-" if v is None else fmt.format(v)
-
 
 def spec_text(s):
     return "" if s is None else ("yes" if s else "no")
@@ -483,14 +440,8 @@ def main(argv=None):
         return 1
     rows, order, gpu, frames, file_notes = got
     out = a.out or a.dir
-    os.makedirs(out, exist_ok=True)
-    with open(os.path.join(out, "ncu_volumes.csv"), "w", newline="") as fh:
-        w = csv.writer(fh, lineterminator="\n")
-        w.writerow(CSV_COLUMNS)
-        for r in rows:
-            w.writerow(csv_row(r))
-    with open(os.path.join(out, "ncu_volumes.md"), "w") as fh:
-        fh.write(markdown(rows, order, gpu, frames, file_notes))
+    write_outputs(out, "ncu_volumes", CSV_COLUMNS, [csv_row(r) for r in rows],
+                  markdown(rows, order, gpu, frames, file_notes))
     n_missing = sum(r["status"] == "missing" for r in rows)
     print(f"ncu_volumes.py: {len(rows)} row(s), {n_missing} missing -> {out}")
     return 0
