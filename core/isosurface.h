@@ -181,6 +181,13 @@ OCT_HOSTDEV OCT_INLINE int cubicExtrema(const Cubic<T>& f, T lo, T e[2]) {
     return n;
 }
 
+// a_k for k in 0..3 by selects, never an index into memory (see
+// exactRootsSearch).
+template <typename T>
+OCT_HOSTDEV OCT_INLINE T pick4(int k, T a0, T a1, T a2, T a3) {
+    return k == 0 ? a0 : (k == 1 ? a1 : (k == 2 ? a2 : a3));
+}
+
 // Writes v to roots[i] through constant indices only (see cubicExtrema).
 template <int MaxRoots, typename T>
 OCT_HOSTDEV OCT_INLINE void storeRoot(T* roots, int i, T v) {
@@ -227,32 +234,32 @@ OCT_HOSTDEV OCT_INLINE int exactRootsSearch(const Cubic<T>& f, T lo, T* roots) {
         roots[0] = lo;
         return 1;
     }
-    // Breakpoints lo, the extrema inside, 1. The loops run over all four
-    // slots with constant indices (k < n guards them), so b[] and F[] stay in
-    // GPU registers instead of local memory.
-    T b[4], F[4];
+    // Breakpoints lo, the extrema inside, 1, and f there, in scalars: the
+    // loop below runs over all four slots (k < n guards them) and picks them
+    // by its constant k, so they stay in GPU registers whatever the compiler
+    // decides to unroll (an array here went to local memory once a caller's
+    // loop grew).
     T e[2];
     const int extrema = cubicExtrema(f, lo, e);
-    b[0] = lo;
-    b[1] = extrema > 0 ? e[0] : T(1);
-    b[2] = extrema > 1 ? e[1] : T(1);
-    b[3] = T(1);
+    const T b0 = lo, b1 = extrema > 0 ? e[0] : T(1), b2 = extrema > 1 ? e[1] : T(1), b3 = T(1);
     const int n = 1 + extrema + (lo < T(1) ? 1 : 0);
-    OCT_UNROLL for (int k = 0; k < 4; ++k) F[k] = f.at(b[k]);
+    const T F0 = f.at(b0), F1 = f.at(b1), F2 = f.at(b2), F3 = f.at(b3);
+    const auto b = [&](int k) { return pick4(k, b0, b1, b2, b3); };
+    const auto F = [&](int k) { return pick4(k, F0, F1, F2, F3); };
     T tol = T(16) * IsoTraits<T>::eps() *
             (std::fabs(f.d3) + std::fabs(f.d2) + std::fabs(f.d1) + std::fabs(f.d0));
     int count = 0;
     OCT_UNROLL for (int k = 0; k < 4; ++k) {
         if (k >= n) break;
-        bool zero = F[k] == T(0);
-        if (!zero && k > 0 && k + 1 < n && std::fabs(F[k]) <= tol)  // grazing touch, see the header
-            zero = sameSign(F[k - 1], F[k]) && sameSign(F[k], F[k + 1]);  // no root beside it
+        bool zero = F(k) == T(0);
+        if (!zero && k > 0 && k + 1 < n && std::fabs(F(k)) <= tol)  // grazing touch, see the header
+            zero = sameSign(F(k - 1), F(k)) && sameSign(F(k), F(k + 1));  // no root beside it
         if (zero) {
-            storeRoot<MaxRoots>(roots, count++, b[k]);
+            storeRoot<MaxRoots>(roots, count++, b(k));
             if (count == MaxRoots) return count;
         }
-        if (k + 1 < n && oppositeSigns(F[k], F[k + 1])) {
-            storeRoot<MaxRoots>(roots, count++, refineRoot(f, b[k], b[k + 1], F[k], F[k + 1]));
+        if (k + 1 < n && oppositeSigns(F(k), F(k + 1))) {
+            storeRoot<MaxRoots>(roots, count++, refineRoot(f, b(k), b(k + 1), F(k), F(k + 1)));
             if (count == MaxRoots) return count;
         }
     }

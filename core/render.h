@@ -121,10 +121,12 @@ struct Scene {
     RenderParams params;
 };
 
-// Observers see the macro cells a ray enters (equivalence tests record them;
-// renderers use the no-op).
+// Observers see the macro cells a ray enters (equivalence tests record them)
+// and the cells it steps, with whether their corner range holds the isovalue
+// (`octbench steps` records them); renderers use the no-op.
 struct NullObserver {
     OCT_HOSTDEV void macroCell(Int3) {}
+    OCT_HOSTDEV void cell(Int3, bool /*holdsIso*/) {}
 };
 
 // A traversal's run of macro cells (RayContext::walkMacroCellRun): the cell
@@ -181,7 +183,10 @@ struct RayContext {
     // whichever walk delivers them, so the segment is the cell's own (the
     // maximum/minimum of its planes' t, the data box included) and the pixel
     // depends only on the cells, never on the traversal.
-    OCT_HOSTDEV bool processCell(Int3 c, const Event<T>& in, const Event<T>& out) {
+    // voxels: c's corners as stored (the volume's cornerVoxels(c), read
+    // ahead by the walk).
+    template <typename Voxels>
+    OCT_HOSTDEV bool processCell(Int3 c, const Voxels& voxels, const Event<T>& in, const Event<T>& out) {
         ++counters.cellsStepped;
         const RenderParams& p = scene.params;
         // The empty test on the voxels as stored: two conversions instead of
@@ -189,9 +194,9 @@ struct RayContext {
         // instructions for the integer types). Its bounds are those of the
         // converted corners exactly (CellVoxels). Both bounds are always
         // computed: no branch between them in the hottest loop.
-        const auto voxels = scene.volume.cornerVoxels(c);
         const T iso = T(p.iso);
         const bool below = iso < T(float(voxels.lo())), above = iso > T(float(voxels.hi()));
+        if (observer) observer->cell(c, !(below | above));
         if (below | above) return true;  // the trilinear field stays inside its corner range
         ++counters.isoTests;
         const CellCorners<T> k = voxels.template as<T>();
@@ -310,11 +315,24 @@ private:
 
     // Walks w's cells from its current one until the ray is finished (false)
     // or leaves w's range (true); `left` is then the event that left it.
+    // Each cell's corners are read one step ahead: the next cell's fetch is
+    // issued before this cell is tested, so its latency (the dda's top
+    // stall) passes while this cell's empty test and exact test run. The
+    // next cell is the neighbour across `left`'s plane, clamped into the
+    // data; when the walk ends there instead, the read is discarded. The
+    // values are the ones the cell's own read would give, so nothing else
+    // changes.
     OCT_HOSTDEV bool walkOn(GridWalker<T, true>& w, Event<T>& left) {
+        auto voxels = scene.volume.cornerVoxels(w.cell);
         for (;;) {
             left = w.nextEvent(grid);
-            if (!processCell(w.cell, w.current, left)) return false;
+            Int3 ahead = w.cell;
+            OCT_UNROLL for (int a = 0; a < 3; ++a)  // constant indices, as processCell
+                if (a == left.axis) ahead[a] = clampTo(ahead[a] + grid.step[a], 0, grid.cells[a] - 1);
+            const auto next = scene.volume.cornerVoxels(ahead);
+            if (!processCell(w.cell, voxels, w.current, left)) return false;
             if (!w.advanceTo(grid, left)) return true;
+            voxels = next;
         }
     }
 };

@@ -35,7 +35,7 @@ uint64_t Frame::imageHash() const {
 
 namespace {
 
-struct RecordingObserver {
+struct RecordingObserver : NullObserver {
     std::vector<Int3>* cells;
     void macroCell(Int3 c) { cells->push_back(c); }
 };
@@ -60,7 +60,7 @@ public:
                                 std::vector<Int3>* macroCells) const override {
         // Verification rays are given in world space; the camera is unused.
         SceneT scene{mView, mTree.view(), Camera{}, p};
-        RecordingObserver obs{macroCells};
+        RecordingObserver obs{{}, macroCells};
         return withTraversal(kind, [&](auto traversal) {
             return oct::traceRay<decltype(traversal), float>(scene, ray, macroCells ? &obs : nullptr);
         });

@@ -1,11 +1,11 @@
 // octbench steps VOLUME --iso X --out FILE: every pixel's sequence of
-// traversal steps, traced on the CPU through recording accessors, for the
+// traversal steps, traced on the CPU and recorded as they are made, for the
 // SIMT warp model of analysis/warp_model.py (issue 9: at 512x512 an octree
 // renderer's frame is its slowest warps'; the model says what a warp of 32
 // such rays pays under a given loop structure).
 //
-// A step is one read of the tree or of a cell's corners, the operations a
-// traversal is made of: m / M a leaf's min/max test that excludes / admits
+// A step is one test of a tree node or of a cell's corner range, the
+// operations a traversal is made of: m / M a leaf's min/max test that excludes / admits
 // the isovalue, n an inner node's test, E / N a cell whose corner range
 // excludes / holds the isovalue (N: the exact test runs). The same
 // renderer code runs as for `render` (renderPixel over Scene, the generic
@@ -31,21 +31,16 @@ namespace {
 // Where the accessors append their steps (null: not recording).
 struct StepLog {
     std::string* steps = nullptr;
-    float iso = 0;
 };
 
-// VolumeView and OctreeView themselves, with the reads a step makes
-// recorded: processCell's corner read (its empty test, on the same range,
-// core/render.h) and mayContain.
-template <typename V>
-struct StepRecordingVolume : VolumeView<V> {
+// The steps, recorded as the renderer's own code makes them: the cells
+// processCell tests, with the outcome of its empty test (core/render.h; the
+// walk reads each cell's corners one step ahead, so the reads themselves
+// are not the steps), and OctreeView with its mayContain recorded.
+struct StepRecordingObserver : NullObserver {
     const StepLog* log = nullptr;
-
-    CellVoxels<V> cornerVoxels(Int3 c) const {
-        const CellVoxels<V> r = VolumeView<V>::cornerVoxels(c);
-        const bool empty = log->iso < float(r.lo()) || log->iso > float(r.hi());
-        if (log->steps) log->steps->push_back(empty ? 'E' : 'N');
-        return r;
+    void cell(Int3, bool holdsIso) const {
+        if (log->steps) log->steps->push_back(holdsIso ? 'N' : 'E');
     }
 };
 
@@ -70,12 +65,12 @@ template <typename V>
 void writeSteps(const StepsOptions& o, RendererKind kind, const PreparedVolume& pv, int w, int h, std::ostream& os) {
     const HostVolume& hv = pv.volume();
     StepLog log;
-    log.iso = o.iso;
-    StepRecordingVolume<V> vol;
+    VolumeView<V> vol;
     vol.data = reinterpret_cast<const V*>(hv.data.data());
     vol.dims = {int(hv.dims[0]), int(hv.dims[1]), int(hv.dims[2])};
     vol.spacing = {float(hv.spacing[0]), float(hv.spacing[1]), float(hv.spacing[2])};
-    vol.log = &log;
+    StepRecordingObserver cells;
+    cells.log = &log;
     StepRecordingTree<V> tree;
     tree.layout = pv.layout();
     tree.nodes = static_cast<const MinMax<V>*>(pv.octreeNodes());
@@ -94,7 +89,7 @@ void writeSteps(const StepsOptions& o, RendererKind kind, const PreparedVolume& 
             for (int x = 0; x < w; ++x) {
                 steps.clear();
                 log.steps = &steps;
-                const PixelResult<float> r = renderPixel<Traversal, float>(scene, x, y);
+                const PixelResult<float> r = renderPixel<Traversal, float>(scene, x, y, &cells);
                 log.steps = nullptr;
                 os << x << ' ' << y << ' ' << (r.hit ? 1 : 0) << ' ' << (steps.empty() ? "-" : steps) << '\n';
             }

@@ -32,7 +32,7 @@ struct OracleTraversal {
 
 // The pre-pass observer: the last macro cell a ray entered, which for an
 // opaque reference ray that hits is the one holding the hit.
-struct LastMacroCellObserver {
+struct LastMacroCellObserver : NullObserver {
     uint32_t leaf = kNoOracleLeaf;
     OCT_HOSTDEV void macroCell(Int3 c) { leaf = PackedNode::pack(0, c).bits; }
 };
