@@ -5,9 +5,9 @@
 // such rays pays under a given loop structure).
 //
 // A step is one test of a tree node or of a cell's corner range, the
-// operations a traversal is made of: m / M a leaf's min/max test that excludes / admits
-// the isovalue, n an inner node's test, E / N a cell whose corner range
-// excludes / holds the isovalue (N: the exact test runs). The same
+// operations a traversal is made of: m / M a leaf's min/max test that
+// excludes / admits the isovalue, n an inner node's test, E / N a cell whose
+// corner range excludes / holds the isovalue (N: the exact test runs). The same
 // renderer code runs as for `render` (renderPixel over Scene, the generic
 // spec), opaque, with flat shading so that no gradient read is recorded.
 #include "harness/commands/commands.h"
@@ -28,7 +28,8 @@ namespace oct {
 
 namespace {
 
-// Where the accessors append their steps (null: not recording).
+// Where the observer and the tree accessor append their steps (null: not
+// recording).
 struct StepLog {
     std::string* steps = nullptr;
 };
