@@ -215,6 +215,16 @@ struct GridWalker {
     }
     OCT_HOSTDEV bool advance(const GridRay<T>& g) { return advanceTo(g, nextEvent(g)); }
 
+    // The cell behind event e (= nextEvent(g)) clamped into [lo, hi]: the
+    // one advanceTo(g, e) steps into when the walk stays in its range, else
+    // one it never enters. What the cell walk reads ahead (RayContext::walkOn).
+    OCT_HOSTDEV Int3 ahead(const GridRay<T>& g, const Event<T>& e) const {
+        Int3 c = cell;
+        OCT_UNROLL for (int a = 0; a < 3; ++a)  // constant indices: no local memory
+            if (a == e.axis) c[a] = clampTo(c[a] + g.step[a], lo[a], hi[a]);
+        return c;
+    }
+
     // Makes [lo_, hi_] the walk's range and steps into the cell behind event
     // e (= nextEvent(g), which left the old range): the state start(g, e,
     // lo_, hi_, shift) would set, bit for bit, when e is also the event at

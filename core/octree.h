@@ -107,6 +107,14 @@ struct MinMax {
     V lo, hi;
 };
 
+// The min/max test of a node (thesis 5.4.2, "Searching for non-empty
+// child"): may the trilinear field under it take the value iso? Every tree
+// accessor's mayContain compares by this.
+template <typename V>
+OCT_HOSTDEV OCT_INLINE bool holds(const MinMax<V>& n, float iso) {
+    return float(n.lo) <= iso && iso <= float(n.hi);
+}
+
 template <typename V>
 struct OctreeView {
     using Voxel = V;
@@ -116,10 +124,7 @@ struct OctreeView {
     OCT_HOSTDEV MinMax<V> node(int level, Int3 c) const { return nodes[layout.linearIndex(level, c)]; }
     // The one place a traversal reads the tree (thesis 5.4.2, "Searching for
     // non-empty child").
-    OCT_HOSTDEV bool mayContain(int level, Int3 c, float iso) const {
-        MinMax<V> n = node(level, c);
-        return float(n.lo) <= iso && iso <= float(n.hi);
-    }
+    OCT_HOSTDEV bool mayContain(int level, Int3 c, float iso) const { return holds(node(level, c), iso); }
 };
 
 // The top levels of the tree pre-cached (thesis 5.4.1, table 6.5: depth 3,
@@ -168,10 +173,7 @@ struct TopCachedTree {
     OCT_HOSTDEV MinMax<V> node(int level, Int3 c) const {
         return level < kCachedTopLevels ? top[layout.linearIndex(level, c)] : tree.node(level, c);
     }
-    OCT_HOSTDEV bool mayContain(int level, Int3 c, float iso) const {
-        MinMax<V> n = node(level, c);
-        return float(n.lo) <= iso && iso <= float(n.hi);
-    }
+    OCT_HOSTDEV bool mayContain(int level, Int3 c, float iso) const { return holds(node(level, c), iso); }
 };
 
 template <typename V>

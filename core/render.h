@@ -121,11 +121,13 @@ struct Scene {
     RenderParams params;
 };
 
-// Observers see the macro cells a ray enters (equivalence tests record them)
-// and the cells it steps, with whether their corner range holds the isovalue
-// (`octbench steps` records them); renderers use the no-op.
+// Observers see the macro cells a ray enters (equivalence tests record them),
+// and each node test and cell step with its outcome: whether the node's or
+// the cell's range holds the isovalue (`octbench steps` records them);
+// renderers use the no-op.
 struct NullObserver {
     OCT_HOSTDEV void macroCell(Int3) {}
+    OCT_HOSTDEV void nodeTest(int /*level*/, bool /*holdsIso*/) {}
     OCT_HOSTDEV void cell(Int3, bool /*holdsIso*/) {}
 };
 
@@ -165,7 +167,12 @@ struct RayContext {
     }
 
     OCT_HOSTDEV const OctreeLayout& layout() const { return scene.octree.layout; }
-    OCT_HOSTDEV bool mayContain(int level, Int3 c) const { return scene.octree.mayContain(level, c, scene.params.iso); }
+    // The min/max test of node (level, c); the observer sees it.
+    OCT_HOSTDEV bool mayContain(int level, Int3 c) const {
+        const bool r = scene.octree.mayContain(level, c, scene.params.iso);
+        if (observer) observer->nodeTest(level, r);
+        return r;
+    }
 
     // Box of trilinear cells covered by a level-`level` node, clipped to data.
     OCT_HOSTDEV void nodeCells(int level, Int3 c, Int3& lo, Int3& hi) const {
@@ -318,18 +325,14 @@ private:
     // Each cell's corners are read one step ahead: the next cell's fetch is
     // issued before this cell is tested, so its latency (the dda's top
     // stall) passes while this cell's empty test and exact test run. The
-    // next cell is the neighbour across `left`'s plane, clamped into the
-    // data; when the walk ends there instead, the read is discarded. The
-    // values are the ones the cell's own read would give, so nothing else
-    // changes.
+    // next cell is the one behind `left` (GridWalker::ahead); when the walk
+    // ends there instead, the read is discarded. The values are the ones
+    // the cell's own read would give, so nothing else changes.
     OCT_HOSTDEV bool walkOn(GridWalker<T, true>& w, Event<T>& left) {
         auto voxels = scene.volume.cornerVoxels(w.cell);
         for (;;) {
             left = w.nextEvent(grid);
-            Int3 ahead = w.cell;
-            OCT_UNROLL for (int a = 0; a < 3; ++a)  // constant indices, as processCell
-                if (a == left.axis) ahead[a] = clampTo(ahead[a] + grid.step[a], 0, grid.cells[a] - 1);
-            const auto next = scene.volume.cornerVoxels(ahead);
+            const auto next = scene.volume.cornerVoxels(w.ahead(grid, left));
             if (!processCell(w.cell, voxels, w.current, left)) return false;
             if (!w.advanceTo(grid, left)) return true;
             voxels = next;

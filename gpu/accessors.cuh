@@ -98,10 +98,7 @@ struct TexOctreeView {
         return {V(1), V(0)};  // never called: the host renders through OctreeView
 #endif
     }
-    OCT_HOSTDEV bool mayContain(int level, Int3 c, float iso) const {
-        MinMax<V> n = node(level, c);
-        return float(n.lo) <= iso && iso <= float(n.hi);
-    }
+    OCT_HOSTDEV bool mayContain(int level, Int3 c, float iso) const { return holds(node(level, c), iso); }
 };
 
 }  // namespace oct

@@ -28,32 +28,17 @@ namespace oct {
 
 namespace {
 
-// Where the observer and the tree accessor append their steps (null: not
-// recording).
-struct StepLog {
-    std::string* steps = nullptr;
-};
-
-// The steps, recorded as the renderer's own code makes them: the cells
-// processCell tests, with the outcome of its empty test (core/render.h; the
-// walk reads each cell's corners one step ahead, so the reads themselves
-// are not the steps), and OctreeView with its mayContain recorded.
+// The steps, recorded as the renderer's own code makes them (the observer
+// hooks of core/render.h): every node test, m / M / n, and every cell
+// processCell tests, E / N. (The walks read corners and macro cells one
+// step ahead, so the reads themselves are not the steps.)
 struct StepRecordingObserver : NullObserver {
-    const StepLog* log = nullptr;
-    void cell(Int3, bool holdsIso) const {
-        if (log->steps) log->steps->push_back(holdsIso ? 'N' : 'E');
+    std::string* steps = nullptr;
+    const OctreeLayout* layout = nullptr;
+    void nodeTest(int level, bool holdsIso) const {
+        steps->push_back(layout->isLeafLevel(level) ? (holdsIso ? 'M' : 'm') : 'n');
     }
-};
-
-template <typename V>
-struct StepRecordingTree : OctreeView<V> {
-    const StepLog* log = nullptr;
-
-    bool mayContain(int level, Int3 c, float iso) const {
-        const bool r = OctreeView<V>::mayContain(level, c, iso);
-        if (log->steps) log->steps->push_back(this->layout.isLeafLevel(level) ? (r ? 'M' : 'm') : 'n');
-        return r;
-    }
+    void cell(Int3, bool holdsIso) const { steps->push_back(holdsIso ? 'N' : 'E'); }
 };
 
 struct StepsOptions {
@@ -65,17 +50,13 @@ struct StepsOptions {
 template <typename V>
 void writeSteps(const StepsOptions& o, RendererKind kind, const PreparedVolume& pv, int w, int h, std::ostream& os) {
     const HostVolume& hv = pv.volume();
-    StepLog log;
     VolumeView<V> vol;
     vol.data = reinterpret_cast<const V*>(hv.data.data());
     vol.dims = {int(hv.dims[0]), int(hv.dims[1]), int(hv.dims[2])};
     vol.spacing = {float(hv.spacing[0]), float(hv.spacing[1]), float(hv.spacing[2])};
-    StepRecordingObserver cells;
-    cells.log = &log;
-    StepRecordingTree<V> tree;
+    OctreeView<V> tree;
     tree.layout = pv.layout();
     tree.nodes = static_cast<const MinMax<V>*>(pv.octreeNodes());
-    tree.log = &log;
     RenderParams p;
     p.iso = o.iso;
     p.shading.lit = false;  // no gradient reads among the steps
@@ -84,14 +65,15 @@ void writeSteps(const StepsOptions& o, RendererKind kind, const PreparedVolume& 
     cam.elevationDeg = o.elevation;
     const auto scene = makeScene(vol, tree, cam, w, h, p);
     std::string steps;
+    StepRecordingObserver recorder;
+    recorder.steps = &steps;
+    recorder.layout = &tree.layout;
     withTraversal(kind, [&](auto t) {
         using Traversal = decltype(t);
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x) {
                 steps.clear();
-                log.steps = &steps;
-                const PixelResult<float> r = renderPixel<Traversal, float>(scene, x, y, &cells);
-                log.steps = nullptr;
+                const PixelResult<float> r = renderPixel<Traversal, float>(scene, x, y, &recorder);
                 os << x << ' ' << y << ' ' << (r.hit ? 1 : 0) << ' ' << (steps.empty() ? "-" : steps) << '\n';
             }
     });
