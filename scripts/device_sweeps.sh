@@ -8,7 +8,7 @@
 #   SHA=<commit> bash scripts/device_sweeps.sh build test ncu t61 ...
 # with the commit written out here (the host's copy has no usable .git: a
 # $(git rev-parse) evaluated there recorded a stale commit once).
-# Stages: build test tiles quick compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad.
+# Stages: build test tiles quick pair compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad.
 # t62 needs a build with the caps: CAPS="0;32;40;48;64;96;128" B=/tmp/b3.
 # The build lives in $B (default /tmp/b2, outside the carried tree, so a warm
 # machine keeps it between calls); "build" is a no-op when it is up to date.
@@ -79,6 +79,23 @@ ncuvol)
     echo "ncuvol $t rc=$?"
     ncu -i "$W/ncuvol-$t.ncu-rep" --csv --page raw > "$W/ncuvol-$t-raw.csv" 2>/dev/null
   done; pack; done ;;
+pair)
+  # A change and its parent from one call's start, for a short device budget: both trees built at once (the
+  # change in $B, the parent $BASE in $BB as in compare), then the change's bench first, gpu_render_test, and
+  # the parent's bench, each packed as it ends (flags: $CMP; default every exact renderer on every shared
+  # volume, L3, blocks and spread schedules, no counting orbit).
+  BB=${BB:-/tmp/bbase}; BASE=${BASE:-$R/.device/base}
+  CMP=${CMP:---levels 3 --renderers $EXACT --no-counters --schedules blocks,spread}
+  bash "$0" build &
+  ( [ -f "$BB/build.ninja" ] || cmake -S "$BASE" -B "$BB" -G Ninja -DCMAKE_BUILD_TYPE=Release -DOCTBENCH_WITH_OIIO=OFF \
+      -DCMAKE_PREFIX_PATH="$R/.device/cli11" -DOCTBENCH_GIT_SHA="${BASE_SHA:-unknown}" -DOCTBENCH_GIT_DIRTY=0 \
+      -DOCTBENCH_REGISTER_CAPS=0 -DOCTBENCH_CUDA_SPLIT_COMPILE=2 > "$W/conf-base.log" 2>&1 || tail "$W/conf-base.log"
+    s=$(date +%s); ninja -C "$BB" octbench-bench > "$W/build-base.log" 2>&1
+    echo "build base rc=$? $(( $(date +%s)-s )) s" ) &
+  wait
+  bench cmp-new 200 $CMP
+  bash "$0" test
+  BENCH=$BB/harness/octbench-bench bench cmp-base 200 $CMP ;;
 compare)
   # A change against its parent in one call: the source tree at $BASE (default .device/base, e.g.
   # `git archive <parent> | tar -x -C .device/base`) built in $BB, then the same bench with both builds,
