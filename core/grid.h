@@ -217,12 +217,14 @@ struct GridWalker {
 
     // The cell behind event e (= nextEvent(g)) clamped into [lo, hi]: the
     // one advanceTo(g, e) steps into when the walk stays in its range, else
-    // one it never enters. What the cell walk reads ahead (RayContext::walkOn).
+    // the current cell itself. What the cell walk reads ahead
+    // (RayContext::walkOn). Plain selects per axis: a loop writing c[a]
+    // under a == e.axis compiled to a store at a run-time offset, in GPU
+    // local memory.
     OCT_HOSTDEV Int3 ahead(const GridRay<T>& g, const Event<T>& e) const {
-        Int3 c = cell;
-        OCT_UNROLL for (int a = 0; a < 3; ++a)  // constant indices: no local memory
-            if (a == e.axis) c[a] = clampTo(c[a] + g.step[a], lo[a], hi[a]);
-        return c;
+        return {e.axis == 0 ? clampTo(cell.x + g.step.x, lo.x, hi.x) : cell.x,
+                e.axis == 1 ? clampTo(cell.y + g.step.y, lo.y, hi.y) : cell.y,
+                e.axis == 2 ? clampTo(cell.z + g.step.z, lo.z, hi.z) : cell.z};
     }
 
     // Makes [lo_, hi_] the walk's range and steps into the cell behind event

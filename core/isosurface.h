@@ -236,9 +236,9 @@ OCT_HOSTDEV OCT_INLINE int exactRootsSearch(const Cubic<T>& f, T lo, T* roots) {
     }
     // Breakpoints lo, the extrema inside, 1, and f there, in scalars: the
     // loop below runs over all four slots (k < n guards them) and picks them
-    // by its constant k, so they stay in GPU registers whatever the compiler
-    // decides to unroll (an array here went to local memory once a caller's
-    // loop grew).
+    // by selects (pick4), so they stay in registers whether or not the loop
+    // is unrolled (an array here went to local memory once a caller's loop
+    // grew).
     T e[2];
     const int extrema = cubicExtrema(f, lo, e);
     const T b0 = lo, b1 = extrema > 0 ? e[0] : T(1), b2 = extrema > 1 ? e[1] : T(1), b3 = T(1);
