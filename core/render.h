@@ -128,7 +128,7 @@ struct Scene {
 struct NullObserver {
     OCT_HOSTDEV void macroCell(Int3) {}
     OCT_HOSTDEV void nodeTest(int /*level*/, bool /*holdsIso*/) {}
-    OCT_HOSTDEV void cell(Int3, bool /*holdsIso*/) {}
+    OCT_HOSTDEV void cell(bool /*holdsIso*/) {}
 };
 
 // A traversal's run of macro cells (RayContext::walkMacroCellRun): the cell
@@ -203,7 +203,7 @@ struct RayContext {
         // computed: no branch between them in the hottest loop.
         const T iso = T(p.iso);
         const bool below = iso < T(float(voxels.lo())), above = iso > T(float(voxels.hi()));
-        if (observer) observer->cell(c, !(below | above));
+        if (observer) observer->cell(!(below | above));
         if (below | above) return true;  // the trilinear field stays inside its corner range
         ++counters.isoTests;
         const CellCorners<T> k = voxels.template as<T>();

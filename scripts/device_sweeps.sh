@@ -39,8 +39,9 @@ build)
   [ -f "$B/build.ninja" ] || cmake -S "$R" -B "$B" -G Ninja -DCMAKE_BUILD_TYPE=Release -DOCTBENCH_WITH_OIIO=OFF \
     -DCMAKE_PREFIX_PATH="$R/.device/cli11" -DOCTBENCH_GIT_SHA="${SHA:-unknown}" -DOCTBENCH_GIT_DIRTY=0 \
     -DOCTBENCH_REGISTER_CAPS="${CAPS:-0}" -DOCTBENCH_CUDA_SPLIT_COMPILE=2 > "$W/conf.log" 2>&1 || tail "$W/conf.log"
-  s=$(date +%s); ninja -C "$B" octbench octbench-bench gpu_render_test > "$W/build.log" 2>&1
-  echo "build rc=$? $(( $(date +%s)-s )) s"; grep -m3 -i ' error' "$W/build.log" ;;
+  s=$(date +%s); ninja -C "$B" octbench octbench-bench gpu_render_test > "$W/build.log" 2>&1; brc=$?
+  echo "build rc=$brc $(( $(date +%s)-s )) s"; grep -m3 -i ' error' "$W/build.log"
+  [ $brc = 0 ] ;;  # the stage's status: pair checks it
 test)
   timeout 150 "$B/tests/gpu_render_test" > "$W/gpu_render_test.log" 2>&1
   echo "gpu_render_test rc=$? $(grep -E '^\[  (PASSED|FAILED)' "$W/gpu_render_test.log" | tr '\n' ' ')"; pack ;;
@@ -86,13 +87,15 @@ pair)
   # volume, L3, blocks and spread schedules, no counting orbit).
   BB=${BB:-/tmp/bbase}; BASE=${BASE:-$R/.device/base}
   CMP=${CMP:---levels 3 --renderers $EXACT --no-counters --schedules blocks,spread}
-  bash "$0" build &
+  bash "$0" build & pn=$!
   ( [ -f "$BB/build.ninja" ] || cmake -S "$BASE" -B "$BB" -G Ninja -DCMAKE_BUILD_TYPE=Release -DOCTBENCH_WITH_OIIO=OFF \
       -DCMAKE_PREFIX_PATH="$R/.device/cli11" -DOCTBENCH_GIT_SHA="${BASE_SHA:-unknown}" -DOCTBENCH_GIT_DIRTY=0 \
       -DOCTBENCH_REGISTER_CAPS=0 -DOCTBENCH_CUDA_SPLIT_COMPILE=2 > "$W/conf-base.log" 2>&1 || tail "$W/conf-base.log"
-    s=$(date +%s); ninja -C "$BB" octbench-bench > "$W/build-base.log" 2>&1
-    echo "build base rc=$? $(( $(date +%s)-s )) s" ) &
-  wait
+    s=$(date +%s); ninja -C "$BB" octbench-bench > "$W/build-base.log" 2>&1; rc=$?
+    echo "build base rc=$rc $(( $(date +%s)-s )) s"; exit $rc ) & pb=$!
+  wait $pn; rn=$?; wait $pb; rb=$?; pack
+  # A failed build leaves an old binary on a warm machine: bench nothing then.
+  [ $rn = 0 ] && [ $rb = 0 ] || { echo "pair: build failed (new rc=$rn, base rc=$rb)"; continue; }
   bench cmp-new 200 $CMP
   bash "$0" test
   BENCH=$BB/harness/octbench-bench bench cmp-base 200 $CMP ;;

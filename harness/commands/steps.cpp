@@ -38,7 +38,7 @@ struct StepRecordingObserver : NullObserver {
     void nodeTest(int level, bool holdsIso) const {
         steps->push_back(layout->isLeafLevel(level) ? (holdsIso ? 'M' : 'm') : 'n');
     }
-    void cell(Int3, bool holdsIso) const { steps->push_back(holdsIso ? 'N' : 'E'); }
+    void cell(bool holdsIso) const { steps->push_back(holdsIso ? 'N' : 'E'); }
 };
 
 struct StepsOptions {
