@@ -137,7 +137,8 @@ spec) bench spec 330 --levels 3 --renderers $ALL,march,auto --kernels auto,gener
 # Issue 10: the flat (unlit) kernels beside the lit ones, specialised and generic, in one run.
 flat) bench flat 200 --datasets ${FLAT_SETS:-engine,bonsai,headsq,aneurism} --levels 3 --renderers ${EXACT%,oracle} --shadings lit,flat --kernels auto,generic ;;
 t61) bench t61 150 --datasets engine,cranium@512x512x174,engine@1004x525x439 --levels 2,3,4,5 --kernels generic ;;
-scaled) bench scaled 120 --datasets engine@512,engine@1024,aneurism@512,aneurism@1024 --renderers $K5 --levels 3 --schedules blocks,persistent ;;
+# Issue 9's growth target (256 -> 1024 on the longest side): the shipped volume beside its resamplings, one run.
+scaled) bench scaled 150 --datasets engine,engine@512,engine@1024,aneurism,aneurism@512,aneurism@1024 --renderers $K5 --levels 3 --schedules blocks,persistent,spread ;;
 s2048) bench s2048 90 --datasets engine,aneurism --renderers $K5 --levels 3 --schedules blocks,persistent --size 2048x2048 --frames 90 ;;
 sanitize)
   for tool in memcheck racecheck; do for sc in blocks persistent spread; do
