@@ -29,6 +29,7 @@ the first render/sweep record.
 
 import json
 import os
+import sys
 
 
 def _g(x):
@@ -118,14 +119,35 @@ def _sweep(lines):
     return rows, (lines[0].get("provenance", {}) if lines else {})
 
 
+def _truncated_bench(text):
+    """The complete benchmarks of a Google Benchmark JSON file cut short (its
+    run killed by a timeout: the reporter writes each run as it ends and the
+    closing brackets last), as parsed JSON; None when text is not one."""
+    start = text.find('"benchmarks": [')
+    if not text.lstrip().startswith("{") or start < 0:
+        return None
+    end = text.rfind("\n    }")  # the last closed benchmark record (records sit at indent 4)
+    if end < start:
+        return None
+    try:
+        return json.loads(text[:end + 6] + "\n  ]\n}")
+    except json.JSONDecodeError:
+        return None
+
+
 def load(path):
-    """(rows, context) of one octbench output file of any kind."""
+    """(rows, context) of one octbench output file of any kind. A bench file
+    cut short is read up to its last complete benchmark, with a warning."""
     with open(path) as f:
         text = f.read()
     try:
         j = json.loads(text)
     except json.JSONDecodeError:
-        return _sweep([json.loads(line) for line in text.splitlines() if line.strip()])
+        j = _truncated_bench(text)
+        if j is None:
+            return _sweep([json.loads(line) for line in text.splitlines() if line.strip()])
+        print(f"warning: {path} is cut short; read its {len(j['benchmarks'])} complete benchmark records",
+              file=sys.stderr)
     if isinstance(j, dict) and "benchmarks" in j:
         return _bench(j)
     if isinstance(j, dict) and "renderers" in j:

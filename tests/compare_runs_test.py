@@ -70,6 +70,24 @@ class CompareRuns(unittest.TestCase):
                 with self.assertRaises(SystemExit):
                     compare_runs.parse_axis(bad)
 
+    def test_reads_a_file_cut_short(self):
+        # Google Benchmark's layout (records at indent 4), cut inside the third
+        # record as a run killed by its timeout leaves it: the first two are read.
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "cut.json")
+            text = json.dumps({"context": {"gpu": "H100", "octbench_git_sha": "d", "gpu_sm_count": "132"},
+                               "benchmarks": [bench("dda", 1000), bench("reference", 2000), bench("fullstack", 500)]},
+                              indent=2)
+            with open(path, "w") as f:
+                f.write(text[:text.find("fps/fullstack") + 20])
+            rows, context = compare_runs.load(path)
+            self.assertEqual([r["renderer"] for r in rows], ["dda", "reference"])
+            self.assertEqual(context["gpu"], "H100")
+            with open(path, "w") as f:  # cut before any record closed: not a bench file
+                f.write(text[:text.find("fps/dda")])
+            with self.assertRaises(json.JSONDecodeError):
+                compare_runs.load(path)
+
     def test_refuses_two_cards(self):
         with tempfile.TemporaryDirectory() as d:
             base = write(d, "base.json", "H100", "a", [bench("dda", 1000)])
