@@ -62,6 +62,8 @@ add_test(NAME ncu_volumes COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/n
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME compare_runs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs_test.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME scaling COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scaling_test.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME tile_map COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tile_map_test.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
