@@ -82,9 +82,9 @@ ncuvol)
   done; pack; done ;;
 pair)
   # A change and its parent from one call's start, for a short device budget: both trees built at once (the
-  # change in $B, the parent $BASE in $BB as in compare), then the change's bench first, gpu_render_test, and
-  # the parent's bench, each packed as it ends (flags: $CMP; default every exact renderer on every shared
-  # volume, L3, blocks and spread schedules, no counting orbit).
+  # change in $B, the parent $BASE in $BB as in compare), then the change's bench, the parent's bench and
+  # gpu_render_test, each packed as it ends, so a call cut short keeps the comparison first (flags: $CMP;
+  # default every exact renderer on every shared volume, L3, blocks and spread schedules, no counting orbit).
   BB=${BB:-/tmp/bbase}; BASE=${BASE:-$R/.device/base}
   CMP=${CMP:---levels 3 --renderers $EXACT --no-counters --schedules blocks,spread}
   bash "$0" build & pn=$!
@@ -97,8 +97,8 @@ pair)
   # A failed build leaves an old binary on a warm machine: bench nothing then.
   [ $rn = 0 ] && [ $rb = 0 ] || { echo "pair: build failed (new rc=$rn, base rc=$rb)"; continue; }
   bench cmp-new 200 $CMP
-  bash "$0" test
-  BENCH=$BB/harness/octbench-bench bench cmp-base 200 $CMP ;;
+  BENCH=$BB/harness/octbench-bench bench cmp-base 200 $CMP
+  bash "$0" test ;;
 compare)
   # A change against its parent in one call: the source tree at $BASE (default .device/base, e.g.
   # `git archive <parent> | tar -x -C .device/base`) built in $BB, then the same bench with both builds,
