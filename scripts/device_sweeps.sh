@@ -14,8 +14,19 @@
 # machine keeps it between calls); "build" is a no-op when it is up to date.
 # Each stage tars its results to $OUT/sweeps.tar.gz (Nsight reports to
 # $OUT/ncu.tar.gz), so a run cut short keeps what finished.
+# With PREBUILT=.device/prebuilt-NAME.tar.xz (scripts/device_prebuild.sh, built
+# on the CPU machine) "build" unpacks those binaries instead of building, into
+# .device/unpacked-new under the repository (where repositoryRoot() finds
+# tests/data from the binaries); PREBUILT_BASE does the same for pair's parent
+# (.device/unpacked-base).
 set -uo pipefail
 R=$PWD; W=${W:-/tmp/w2}; B=${B:-/tmp/b2}; mkdir -p "$W"
+[ -n "${PREBUILT:-}" ] && B=$R/.device/unpacked-new
+[ -n "${PREBUILT_BASE:-}" ] && BB=$R/.device/unpacked-base
+export LD_LIBRARY_PATH=$R/.device/unpacked-new/lib:$R/.device/unpacked-base/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
+# unpack TARBALL DIR: a prebuilt tree into DIR; its status is whether its octbench runs here.
+unpack() { rm -rf "$2"; mkdir -p "$2" && tar -xJf "$1" -C "$2" && sed -n 1p "$2/BUILD_INFO" \
+  && "$2/harness/octbench" --help > /dev/null || { echo "unpack $1: failed"; ldd "$2/harness/octbench" | grep 'not found'; return 1; }; }
 export OCTBENCH_DATA=${OCTBENCH_DATA:-$R/.device/data}
 D=$OCTBENCH_DATA
 O=$B/harness/octbench; BENCH=$B/harness/octbench-bench
@@ -36,11 +47,12 @@ MARCH=$(for h in 2 1 0.5 0.25 0.125 0.0625; do for k in 0 4; do for s in 0 1; do
 for stage in "$@"; do case $stage in
 build)
   nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm,temperature.gpu --format=csv | tee "$W/gpu.csv"
+  if [ -n "${PREBUILT:-}" ]; then unpack "$PREBUILT" "$B"; brc=$?; else
   [ -f "$B/build.ninja" ] || cmake -S "$R" -B "$B" -G Ninja -DCMAKE_BUILD_TYPE=Release -DOCTBENCH_WITH_OIIO=OFF \
     -DCMAKE_PREFIX_PATH="$R/.device/cli11" -DOCTBENCH_GIT_SHA="${SHA:-unknown}" -DOCTBENCH_GIT_DIRTY=0 \
     -DOCTBENCH_REGISTER_CAPS="${CAPS:-0}" -DOCTBENCH_CUDA_SPLIT_COMPILE=2 > "$W/conf.log" 2>&1 || tail "$W/conf.log"
   s=$(date +%s); ninja -C "$B" octbench octbench-bench gpu_render_test > "$W/build.log" 2>&1; brc=$?
-  echo "build rc=$brc $(( $(date +%s)-s )) s"; grep -m3 -i ' error' "$W/build.log"
+  echo "build rc=$brc $(( $(date +%s)-s )) s"; grep -m3 -i ' error' "$W/build.log"; fi
   [ $brc = 0 ] ;;  # the stage's status: pair checks it
 test)
   timeout 150 "$B/tests/gpu_render_test" > "$W/gpu_render_test.log" 2>&1
@@ -88,7 +100,8 @@ pair)
   BB=${BB:-/tmp/bbase}; BASE=${BASE:-$R/.device/base}
   CMP=${CMP:---levels 3 --renderers $EXACT --no-counters --schedules blocks,spread}
   bash "$0" build & pn=$!
-  ( [ -f "$BB/build.ninja" ] || cmake -S "$BASE" -B "$BB" -G Ninja -DCMAKE_BUILD_TYPE=Release -DOCTBENCH_WITH_OIIO=OFF \
+  ( [ -n "${PREBUILT_BASE:-}" ] && { unpack "$PREBUILT_BASE" "$BB"; exit; }
+    [ -f "$BB/build.ninja" ] || cmake -S "$BASE" -B "$BB" -G Ninja -DCMAKE_BUILD_TYPE=Release -DOCTBENCH_WITH_OIIO=OFF \
       -DCMAKE_PREFIX_PATH="$R/.device/cli11" -DOCTBENCH_GIT_SHA="${BASE_SHA:-unknown}" -DOCTBENCH_GIT_DIRTY=0 \
       -DOCTBENCH_REGISTER_CAPS=0 -DOCTBENCH_CUDA_SPLIT_COMPILE=2 > "$W/conf-base.log" 2>&1 || tail "$W/conf-base.log"
     s=$(date +%s); ninja -C "$BB" octbench-bench > "$W/build-base.log" 2>&1; rc=$?
