@@ -8,11 +8,13 @@
 # and sm_90 code only (no PTX, which halves the binaries), and octbench,
 # octbench-bench and gpu_render_test are packed with the one shared library
 # the GPU host lacks (Debian's libbenchmark) into .device/prebuilt-NAME.tar.xz
-# (about 22 MB; carry it with .device/data, leaving out .device/base and cli11),
+# (about 22 MB: with the tracked tree and .device/data one archive fits a
+# call's 64 MiB, two do not),
 # with its commit SHA (default: SRC's HEAD) in BUILD_INFO. On the host,
 # device_sweeps.sh unpacks it instead of building:
 #   PREBUILT=.device/prebuilt-new.tar.xz SHA=... bash scripts/device_sweeps.sh build test ...
-#   PREBUILT=.device/prebuilt-new.tar.xz PREBUILT_BASE=.device/prebuilt-base.tar.xz ... pair
+#   PREBUILT=.device/prebuilt-new.tar.xz SHA=... BASE_SHA=... bash scripts/device_sweeps.sh pair
+#     (the parent built there from .device/base; PREBUILT_BASE= unpacks it too, where the carry allows)
 # What makes the binaries run there: glibc (2.36 here, 2.39 there) and
 # libstdc++ (g++ 12 here, 13 there) are backward compatible, the CUDA runtime
 # is linked statically (gpu/CMakeLists.txt) and the host's driver runs CUDA
