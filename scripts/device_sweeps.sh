@@ -17,16 +17,29 @@
 # With PREBUILT=.device/prebuilt-NAME.tar.xz (scripts/device_prebuild.sh, built
 # on the CPU machine) "build" unpacks those binaries instead of building, into
 # .device/unpacked-new under the repository (where repositoryRoot() finds
-# tests/data from the binaries); PREBUILT_BASE does the same for pair's parent
-# (.device/unpacked-base).
+# tests/data from the binaries); PREBUILT_BASE does the same for the parent of
+# pair and compare (.device/unpacked-base).
 set -uo pipefail
 R=$PWD; W=${W:-/tmp/w2}; B=${B:-/tmp/b2}; mkdir -p "$W"
+# The parent of pair and compare: its source tree and its build.
+BASE=${BASE:-$R/.device/base}; BB=${BB:-/tmp/bbase}
 [ -n "${PREBUILT:-}" ] && B=$R/.device/unpacked-new
 [ -n "${PREBUILT_BASE:-}" ] && BB=$R/.device/unpacked-base
 export LD_LIBRARY_PATH=$R/.device/unpacked-new/lib:$R/.device/unpacked-base/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
 # unpack TARBALL DIR: a prebuilt tree into DIR; its status is whether its octbench runs here.
 unpack() { rm -rf "$2"; mkdir -p "$2" && tar -xJf "$1" -C "$2" && sed -n 1p "$2/BUILD_INFO" \
   && "$2/harness/octbench" --help > /dev/null || { echo "unpack $1: failed"; ldd "$2/harness/octbench" | grep 'not found'; return 1; }; }
+# build_tree SRC DIR SHA CAPS TAG TARGETS...: configures DIR once with the device build's settings and builds
+# TARGETS, logging to conf$TAG.log and build$TAG.log; its status is ninja's.
+build_tree() { local src=$1 dir=$2 sha=$3 caps=$4 tag=$5 s rc; shift 5
+  [ -f "$dir/build.ninja" ] || cmake -S "$src" -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DOCTBENCH_WITH_OIIO=OFF \
+    -DCMAKE_PREFIX_PATH="$R/.device/cli11" -DOCTBENCH_GIT_SHA="$sha" -DOCTBENCH_GIT_DIRTY=0 \
+    -DOCTBENCH_REGISTER_CAPS="$caps" -DOCTBENCH_CUDA_SPLIT_COMPILE=2 > "$W/conf$tag.log" 2>&1 || tail "$W/conf$tag.log"
+  s=$(date +%s); ninja -C "$dir" "$@" > "$W/build$tag.log" 2>&1; rc=$?
+  echo "build${tag/-/ } rc=$rc $(( $(date +%s)-s )) s"; grep -m3 -i ' error' "$W/build$tag.log"; return $rc; }
+# The parent's octbench-bench in $BB: unpacked from $PREBUILT_BASE, else built from $BASE.
+base_tree() { if [ -n "${PREBUILT_BASE:-}" ]; then unpack "$PREBUILT_BASE" "$BB"
+  else build_tree "$BASE" "$BB" "${BASE_SHA:-unknown}" 0 -base octbench-bench; fi; }
 export OCTBENCH_DATA=${OCTBENCH_DATA:-$R/.device/data}
 D=$OCTBENCH_DATA
 O=$B/harness/octbench; BENCH=$B/harness/octbench-bench
@@ -47,13 +60,9 @@ MARCH=$(for h in 2 1 0.5 0.25 0.125 0.0625; do for k in 0 4; do for s in 0 1; do
 for stage in "$@"; do case $stage in
 build)
   nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm,temperature.gpu --format=csv | tee "$W/gpu.csv"
-  if [ -n "${PREBUILT:-}" ]; then unpack "$PREBUILT" "$B"; brc=$?; else
-  [ -f "$B/build.ninja" ] || cmake -S "$R" -B "$B" -G Ninja -DCMAKE_BUILD_TYPE=Release -DOCTBENCH_WITH_OIIO=OFF \
-    -DCMAKE_PREFIX_PATH="$R/.device/cli11" -DOCTBENCH_GIT_SHA="${SHA:-unknown}" -DOCTBENCH_GIT_DIRTY=0 \
-    -DOCTBENCH_REGISTER_CAPS="${CAPS:-0}" -DOCTBENCH_CUDA_SPLIT_COMPILE=2 > "$W/conf.log" 2>&1 || tail "$W/conf.log"
-  s=$(date +%s); ninja -C "$B" octbench octbench-bench gpu_render_test > "$W/build.log" 2>&1; brc=$?
-  echo "build rc=$brc $(( $(date +%s)-s )) s"; grep -m3 -i ' error' "$W/build.log"; fi
-  [ $brc = 0 ] ;;  # the stage's status: pair checks it
+  # The stage's status (pair checks it): whether the binaries are there.
+  if [ -n "${PREBUILT:-}" ]; then unpack "$PREBUILT" "$B"
+  else build_tree "$R" "$B" "${SHA:-unknown}" "${CAPS:-0}" "" octbench octbench-bench gpu_render_test; fi ;;
 test)
   timeout 150 "$B/tests/gpu_render_test" > "$W/gpu_render_test.log" 2>&1
   echo "gpu_render_test rc=$? $(grep -E '^\[  (PASSED|FAILED)' "$W/gpu_render_test.log" | tr '\n' ' ')"; pack ;;
@@ -97,15 +106,9 @@ pair)
   # change in $B, the parent $BASE in $BB as in compare), then the change's bench, the parent's bench and
   # gpu_render_test, each packed as it ends, so a call cut short keeps the comparison first (flags: $CMP;
   # default every exact renderer on every shared volume, L3, blocks and spread schedules, no counting orbit).
-  BB=${BB:-/tmp/bbase}; BASE=${BASE:-$R/.device/base}
   CMP=${CMP:---levels 3 --renderers $EXACT --no-counters --schedules blocks,spread}
   bash "$0" build & pn=$!
-  ( [ -n "${PREBUILT_BASE:-}" ] && { unpack "$PREBUILT_BASE" "$BB"; exit; }
-    [ -f "$BB/build.ninja" ] || cmake -S "$BASE" -B "$BB" -G Ninja -DCMAKE_BUILD_TYPE=Release -DOCTBENCH_WITH_OIIO=OFF \
-      -DCMAKE_PREFIX_PATH="$R/.device/cli11" -DOCTBENCH_GIT_SHA="${BASE_SHA:-unknown}" -DOCTBENCH_GIT_DIRTY=0 \
-      -DOCTBENCH_REGISTER_CAPS=0 -DOCTBENCH_CUDA_SPLIT_COMPILE=2 > "$W/conf-base.log" 2>&1 || tail "$W/conf-base.log"
-    s=$(date +%s); ninja -C "$BB" octbench-bench > "$W/build-base.log" 2>&1; rc=$?
-    echo "build base rc=$rc $(( $(date +%s)-s )) s"; exit $rc ) & pb=$!
+  base_tree & pb=$!
   wait $pn; rn=$?; wait $pb; rb=$?; pack
   # A failed build leaves an old binary on a warm machine: bench nothing then.
   [ $rn = 0 ] && [ $rb = 0 ] || { echo "pair: build failed (new rc=$rn, base rc=$rb)"; continue; }
@@ -116,13 +119,8 @@ compare)
   # A change against its parent in one call: the source tree at $BASE (default .device/base, e.g.
   # `git archive <parent> | tar -x -C .device/base`) built in $BB, then the same bench with both builds,
   # base first: every exact renderer on every shared volume, L3, no counting orbit (flags: $CMP).
-  BB=${BB:-/tmp/bbase}; BASE=${BASE:-$R/.device/base}
   CMP=${CMP:---levels 3 --renderers $EXACT --no-counters}
-  [ -f "$BB/build.ninja" ] || cmake -S "$BASE" -B "$BB" -G Ninja -DCMAKE_BUILD_TYPE=Release -DOCTBENCH_WITH_OIIO=OFF \
-    -DCMAKE_PREFIX_PATH="$R/.device/cli11" -DOCTBENCH_GIT_SHA="${BASE_SHA:-unknown}" -DOCTBENCH_GIT_DIRTY=0 \
-    -DOCTBENCH_REGISTER_CAPS=0 -DOCTBENCH_CUDA_SPLIT_COMPILE=2 > "$W/conf-base.log" 2>&1 || tail "$W/conf-base.log"
-  s=$(date +%s); ninja -C "$BB" octbench-bench > "$W/build-base.log" 2>&1
-  echo "build base rc=$? $(( $(date +%s)-s )) s"
+  base_tree
   BENCH=$BB/harness/octbench-bench bench cmp-base 200 $CMP
   bench cmp-new 200 $CMP ;;
 tiles)
