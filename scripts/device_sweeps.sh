@@ -105,9 +105,9 @@ pair)
   # A change and its parent from one call's start, for a short device budget: both trees built at once (the
   # change in $B, the parent $BASE in $BB as in compare); gpu_render_test and compute-sanitizer on the change
   # as soon as it is there, while the GPU would idle for the parent's build (a prebuilt change is there in
-  # seconds); then the
-  # change's bench and the parent's, each packed as it ends (flags: $CMP; default every exact renderer on
-  # every shared volume, L3, blocks and spread schedules, no counting orbit). Nothing timed runs beside a build.
+  # seconds); then the change's bench and the parent's, each packed as it ends (flags: $CMP; default every
+  # exact renderer on every shared volume, L3, blocks and spread schedules, no counting orbit). Nothing timed
+  # runs beside a build.
   CMP=${CMP:---levels 3 --renderers $EXACT --no-counters --schedules blocks,spread}
   bash "$0" build & pn=$!
   base_tree & pb=$!
