@@ -6,7 +6,8 @@
 STEPS.txt is what `octbench steps` writes: per pixel its sequence of steps,
 m / M a leaf test that excludes / admits the isovalue, n an inner node's
 test, E / N a cell whose corner range excludes / holds it (N: the exact test
-runs). A warp is a tile of pixels (8x4: the persistent schedule's; 16x2: a
+runs). A hit ray's last N is its hit, where the exact test's root search
+runs; the model charges the search there only (see the costs below). A warp is a tile of pixels (8x4: the persistent schedule's; 16x2: a
 warp of a 16x16 block), or with --tile spread the spread schedule's 32
 pixels ceil(pixels / 32) apart in raster order (gpu/launch_config.h). Its lanes execute in lockstep; an iteration costs the
 sum of the kinds of work its active lanes need, each kind once (a diverged
@@ -22,9 +23,15 @@ branch runs once for all the lanes that take it). Two loop structures:
 Costs, in instructions per lane-step kind (--costs; the defaults are rough
 figures for the exact kernels, to be replaced by measured ones):
 leaf=60 a leaf test with its walker's advance, node=200 an inner node's step,
-enter=120 entering a leaf's cell walk, cell=90 a cell step, exact=300 the
-exact test on top of a cell step (N), ray=900 ray setup and shading for a
-warp with any step, idle=100 a warp whose rays take none. The model ignores
+enter=120 entering a leaf's cell walk, cell=90 a cell step, exact=100 the
+exact test's cubic and no-root proof on top of a cell step (N), search=200
+the root search on top of that (extrema, four evaluations, refinement) at a
+hit ray's last N, ray=900 ray setup and shading for a warp with any step,
+idle=100 a warp whose rays take none. The search is charged at hits only
+because the proof (core/isosurface.h provablyNoRoot) rules out nearly every
+other cell: counted on the CPU at 13a22b8 (reference, 512x512, angle 0, the
+11 shared pairs), 28,567-161,648 exact tests per pair, of which every search
+but 0-125 per pair found a root. The model ignores
 memory latency, occupancy and scheduling; what it is good for is the ratio
 of two loop structures, and which warps are slowest and why.
 
@@ -41,9 +48,11 @@ and the slowest five of each. Standard library only.
 import argparse
 import sys
 
-DEFAULT_COSTS = dict(leaf=60, node=200, enter=120, cell=90, exact=300, ray=900, idle=100)
+DEFAULT_COSTS = dict(leaf=60, node=200, enter=120, cell=90, exact=100, search=200, ray=900, idle=100)
 TRAVERSAL = set("mMn")
+SEARCH = "H"  # internal: the hit cell of a hit ray (an N whose root search runs)
 CELLS = set("EN")
+KINDS = ("leaf", "node", "enter", "cell", "exact", "search")
 
 
 def parse_costs(s):
@@ -71,7 +80,11 @@ def load(path):
                 raise ValueError("%s:%d: unknown step kinds %s" % (path, n, "".join(sorted(set(steps) - TRAVERSAL - CELLS))))
             if steps != "-" and steps[0] in CELLS and set(steps) & TRAVERSAL:
                 raise ValueError("%s:%d: cells before the first traversal step" % (path, n))
-            rays[(x, y)] = "" if steps == "-" else steps
+            if steps == "-":
+                steps = ""
+            elif parts[2] == "1" and steps[-1] == "N":
+                steps = steps[:-1] + SEARCH  # the hit: the one cell whose search runs
+            rays[(x, y)] = steps
             w, h = max(w, x + 1), max(h, y + 1)
     if not rays:
         raise ValueError("%s: no pixels" % path)
@@ -88,17 +101,19 @@ def kinds(active):
             need.add("enter")
         if s == "n":
             need.add("node")
-        if s in ("E", "N"):
+        if s in ("E", "N", SEARCH):
             need.add("cell")
-        if s == "N":
+        if s in ("N", SEARCH):
             need.add("exact")
+        if s == SEARCH:
+            need.add("search")
     return need
 
 
 def flat(lanes, costs):
     """Cost and per-kind iteration counts of one warp, one loop."""
     lanes = [s for s in lanes if s]
-    tally = dict.fromkeys(("leaf", "node", "enter", "cell", "exact"), 0)
+    tally = dict.fromkeys(KINDS, 0)
     if not lanes:
         return costs["idle"], tally
     cost = costs["ray"]
@@ -112,7 +127,7 @@ def flat(lanes, costs):
 def split(steps):
     """A ray's steps as [(traversal step, cells after it)]; a dda ray (cells only) is one cell loop
     after no traversal step ("")."""
-    if steps and steps[0] in CELLS:
+    if steps and steps[0] not in TRAVERSAL:
         return [("", steps)]
     groups = []
     for s in steps:
@@ -126,7 +141,7 @@ def split(steps):
 def nested(lanes, costs):
     """Cost and per-kind iteration counts of one warp, cell loops nested in the traversal's loop."""
     lanes = [split(s) for s in lanes if s]
-    tally = dict.fromkeys(("leaf", "node", "enter", "cell", "exact"), 0)
+    tally = dict.fromkeys(KINDS, 0)
     if not lanes:
         return costs["idle"], tally
     cost = costs["ray"]

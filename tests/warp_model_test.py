@@ -3,8 +3,9 @@
 
 A 32x3 image, one warp per row (--tile 32x1): row 0 two lanes "mME" and "MNE",
 row 1 no steps at all, row 2 one dda-like lane "EEN" (cells only). The costs
-of both loop models are worked out by hand from the default costs; the spread
-schedule's warps; malformed files and tiles are refused.
+of both loop models are worked out by hand from the default costs; the root
+search is charged at a hit ray's last N only; the spread schedule's warps;
+malformed files and tiles are refused.
 """
 
 import importlib.util
@@ -22,11 +23,11 @@ spec.loader.exec_module(wm)
 C = wm.DEFAULT_COSTS
 
 
-def steps_file(rows):
+def steps_file(rows, hits=()):
     lines = ["# octbench steps: test", "# per pixel: x y hit steps"]
     for y, row in enumerate(rows):
         for x in range(32):
-            lines.append("%d %d 0 %s" % (x, y, row.get(x, "-")))
+            lines.append("%d %d %d %s" % (x, y, 1 if (x, y) in hits else 0, row.get(x, "-")))
     f = tempfile.NamedTemporaryFile("w", suffix=".txt", delete=False)
     f.write("\n".join(lines) + "\n")
     f.close()
@@ -52,7 +53,7 @@ class WarpModel(unittest.TestCase):
         # nested: {m, M} then M's cells N, E; then M and its cell E
         nested = C["ray"] + leaf_enter + nonempty + C["cell"] + leaf_enter + C["cell"]
         self.assertEqual(wm.nested(row0, C)[0], nested)
-        self.assertEqual(wm.flat(row0, C)[1], dict(leaf=2, node=0, enter=2, cell=2, exact=1))
+        self.assertEqual(wm.flat(row0, C)[1], dict(leaf=2, node=0, enter=2, cell=2, exact=1, search=0))
         self.assertEqual(wm.flat([""] * 32, C)[0], C["idle"])
         dda = C["ray"] + 2 * C["cell"] + nonempty  # a cell loop alone: the same in both models
         self.assertEqual(wm.flat(["EEN"], C)[0], dda)
@@ -101,6 +102,28 @@ class WarpModel(unittest.TestCase):
             os.unlink(f.name)
         self.assertAlmostEqual(wm.correlations([1, 2, 3], [3, 2, 1])[1], -1.0)
         self.assertAlmostEqual(wm.correlations([1, 1, 2], [5, 5, 9])[1], 1.0)  # ties share a rank
+
+    def test_search_at_hits(self):
+        # A hit ray ends at its hit cell, where the search runs: "mMNN" (a hit) shares row 0's warp with
+        # "MNE" (no hit); row 1 holds a dda ray whose only step is its hit.
+        path = steps_file([{0: "mMNN", 1: "MNE"}, {0: "N"}], hits={(0, 0), (0, 1)})
+        try:
+            rays, w, h = wm.load(path)
+            self.assertEqual((rays[(0, 0)], rays[(1, 0)], rays[(0, 1)]), ("mMN" + wm.SEARCH, "MNE", wm.SEARCH))
+            lanes = [rays[(0, 0)], rays[(1, 0)]]
+            leaf_enter = C["leaf"] + C["enter"]
+            nonempty = C["cell"] + C["exact"]
+            # flat: {m, M} | {M, N} | {N, E} | {H}
+            flat = C["ray"] + leaf_enter + (leaf_enter + nonempty) + nonempty + (nonempty + C["search"])
+            self.assertEqual(wm.flat(lanes, C)[0], flat)
+            self.assertEqual(wm.flat(lanes, C)[1], dict(leaf=2, node=0, enter=2, cell=3, exact=3, search=1))
+            # nested: {m, M}, then lane 1's cells N, E; lane 0's M, then its cells N, H
+            nested = C["ray"] + leaf_enter + nonempty + C["cell"] + leaf_enter + nonempty + (nonempty + C["search"])
+            self.assertEqual(wm.nested(lanes, C)[0], nested)
+            self.assertEqual(wm.nested([rays[(0, 1)]], C)[0], C["ray"] + nonempty + C["search"])
+            self.assertEqual(wm.nested([rays[(1, 0)]], C)[1]["search"], 0)  # no hit: no search
+        finally:
+            os.unlink(path)
 
     def test_spread_lanes(self):
         # 96 pixels, n = 3 warps: warp k's lanes are raster pixels k, k + 3, ..., k + 93, so (0, 0) "mME"
