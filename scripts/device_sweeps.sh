@@ -60,9 +60,12 @@ MARCH=$(for h in 2 1 0.5 0.25 0.125 0.0625; do for k in 0 4; do for s in 0 1; do
 for stage in "$@"; do case $stage in
 build)
   nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm,temperature.gpu --format=csv | tee "$W/gpu.csv"
-  # The stage's status (pair checks it): whether the binaries are there.
-  if [ -n "${PREBUILT:-}" ]; then unpack "$PREBUILT" "$B"
-  else build_tree "$R" "$B" "${SHA:-unknown}" "${CAPS:-0}" "" octbench octbench-bench gpu_render_test; fi ;;
+  # The stage's status (pair checks it): whether the binaries are there. Prebuilt binaries that do not run
+  # here (never yet tried on a GPU host) fall back to building the carried tree in the same place, so a
+  # call still measures; $SHA should then name a commit whose built sources equal the tree's.
+  if [ -n "${PREBUILT:-}" ] && unpack "$PREBUILT" "$B"; then :
+  else [ -n "${PREBUILT:-}" ] && { echo "build: building the carried tree instead"; rm -rf "$B"; }
+    build_tree "$R" "$B" "${SHA:-unknown}" "${CAPS:-0}" "" octbench octbench-bench gpu_render_test; fi ;;
 test)
   timeout 150 "$B/tests/gpu_render_test" > "$W/gpu_render_test.log" 2>&1
   echo "gpu_render_test rc=$? $(grep -E '^\[  (PASSED|FAILED)' "$W/gpu_render_test.log" | tr '\n' ' ')"; pack ;;
