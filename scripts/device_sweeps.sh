@@ -17,8 +17,9 @@
 # With PREBUILT=.device/prebuilt-NAME.tar.xz (scripts/device_prebuild.sh, built
 # on the CPU machine) "build" unpacks those binaries instead of building, into
 # .device/unpacked-new under the repository (where repositoryRoot() finds
-# tests/data from the binaries); PREBUILT_BASE does the same for the parent of
-# pair and compare (.device/unpacked-base).
+# tests/data from the binaries), or builds the carried tree there if they do
+# not run; PREBUILT_BASE does the same for the parent of pair and compare
+# (.device/unpacked-base).
 set -uo pipefail
 R=$PWD; W=${W:-/tmp/w2}; B=${B:-/tmp/b2}; mkdir -p "$W"
 # The parent of pair and compare: its source tree and its build.
