@@ -38,9 +38,10 @@ build_tree() { local src=$1 dir=$2 sha=$3 caps=$4 tag=$5 s rc; shift 5
     -DOCTBENCH_REGISTER_CAPS="$caps" -DOCTBENCH_CUDA_SPLIT_COMPILE=2 > "$W/conf$tag.log" 2>&1 || tail "$W/conf$tag.log"
   s=$(date +%s); ninja -C "$dir" "$@" > "$W/build$tag.log" 2>&1; rc=$?
   echo "build${tag/-/ } rc=$rc $(( $(date +%s)-s )) s"; grep -m3 -i ' error' "$W/build$tag.log"; return $rc; }
-# The parent's octbench-bench in $BB: unpacked from $PREBUILT_BASE, else built from $BASE.
-base_tree() { if [ -n "${PREBUILT_BASE:-}" ]; then unpack "$PREBUILT_BASE" "$BB"
-  else build_tree "$BASE" "$BB" "${BASE_SHA:-unknown}" 0 -base octbench-bench; fi; }
+# The parent's octbench-bench in $BB: unpacked from $PREBUILT_BASE, else (or if those do not run) built from $BASE.
+base_tree() { if [ -n "${PREBUILT_BASE:-}" ] && unpack "$PREBUILT_BASE" "$BB"; then :
+  else [ -n "${PREBUILT_BASE:-}" ] && { echo "base: building $BASE instead"; rm -rf "$BB"; }
+    build_tree "$BASE" "$BB" "${BASE_SHA:-unknown}" 0 -base octbench-bench; fi; }
 export OCTBENCH_DATA=${OCTBENCH_DATA:-$R/.device/data}
 D=$OCTBENCH_DATA
 O=$B/harness/octbench; BENCH=$B/harness/octbench-bench
