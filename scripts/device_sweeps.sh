@@ -3,7 +3,8 @@
 # stand-ins, 6.3/6.4 block sizes and shapes, 2D vs linear tree), resampled
 # volumes and 2048^2 images, Nsight Compute summaries of every timed kernel,
 # compute-sanitizer on both schedules and the stability suite on the GPU.
-# Run on the GPU host from the repository root, carrying .device/ (CLI11 and a
+# Run on the GPU host from the repository root, carrying .device/ (made by
+# scripts/device_prepare.sh on the CPU machine: CLI11, the parent tree and a
 # copy of ../shared/data, see device_run.sh), with the stages to run:
 #   SHA=<commit> bash scripts/device_sweeps.sh build test ncu t61 ...
 # with the commit written out here (the host's copy has no usable .git: a
