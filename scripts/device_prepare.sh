@@ -15,7 +15,9 @@
 # that pair and compare measure the change against.
 set -euo pipefail
 R=$(cd "$(dirname "$0")/.." && pwd); cd "$R"
-# What the binaries are built from (tests/data: gpu_render_test's volumes; the Python tests are not).
+# What the binaries are built from or read (tests/data: gpu_render_test's volumes). tests/CMakeLists.txt
+# also registers the Python tests, so a commit that adds one counts too (040bfbe; the kernels last
+# changed in c05591f). git's pathspec * crosses /, so tests/*.cpp takes tests/fuzz/ in as well.
 BUILT=(core gpu variants harness io truth cmake CMakeLists.txt 'tests/*.cpp' 'tests/*.h' tests/CMakeLists.txt tests/data)
 SHA=${1:-$(git log -1 --format=%h -- "${BUILT[@]}")}
 BASE_SHA=${2:-f3541a9}
@@ -31,28 +33,39 @@ mkdir -p .device
 if [ ! -f .device/cli11/share/cmake/CLI11/CLI11Config.cmake ]; then
   [ -f /usr/share/cmake/CLI11/CLI11Config.cmake ] || { echo "device_prepare.sh: install libcli11-dev (scripts/deps.sh)" >&2; exit 1; }
   mkdir -p .device/cli11/include .device/cli11/share/cmake
-  cp -r /usr/include/CLI .device/cli11/include/ && cp -r /usr/share/cmake/CLI11 .device/cli11/share/cmake/
+  [ -d /usr/include/CLI ] || { echo "device_prepare.sh: no /usr/include/CLI (libcli11-dev)" >&2; exit 1; }
+  rm -rf .device/cli11 && mkdir -p .device/cli11/include .device/cli11/share/cmake
+  cp -r /usr/include/CLI .device/cli11/include/
+  cp -r /usr/share/cmake/CLI11 .device/cli11/share/cmake/
   echo "cli11: copied from libcli11-dev"
 fi
 DATA=${OCTBENCH_DATA:-$R/../shared/data}
-if [ ! -d .device/data ]; then
-  ls "$DATA"/*.nrrd > /dev/null 2>&1 || { echo "device_prepare.sh: no datasets in $DATA (set OCTBENCH_DATA)" >&2; exit 1; }
-  mkdir -p .device/data && cp "$DATA"/*.nrrd .device/data/ && cp "$DATA"/README.md .device/data/ 2>/dev/null || true
+# Copied again whenever a volume there differs from (or is missing in) .device/data.
+ls "$DATA"/*.nrrd > /dev/null 2>&1 || { echo "device_prepare.sh: no datasets in $DATA (set OCTBENCH_DATA)" >&2; exit 1; }
+if ! (for f in "$DATA"/*.nrrd; do cmp -s "$f" ".device/data/${f##*/}" || exit 1; done); then
+  rm -rf .device/data.tmp && mkdir -p .device/data.tmp
+  cp "$DATA"/*.nrrd .device/data.tmp/
+  cp "$DATA"/README.md .device/data.tmp/ 2>/dev/null || true
+  rm -rf .device/data && mv .device/data.tmp .device/data
   echo "data: $(ls .device/data/*.nrrd | wc -l) volumes from $DATA"
 fi
 if [ "$(cat .device/base/.sha 2>/dev/null)" != "$(git rev-parse "$BASE_SHA")" ]; then
   rm -rf .device/base && mkdir -p .device/base
-  git archive "$BASE_SHA" | tar -x -C .device/base && rm -rf .device/base/results
+  git archive "$BASE_SHA" | tar -x -C .device/base
+  rm -rf .device/base/results
   git rev-parse "$BASE_SHA" > .device/base/.sha
   echo "base: $BASE_SHA's tree, results/ left out"
 fi
-if [ -f .device/prebuilt-new.tar.xz ] && tar -xJOf .device/prebuilt-new.tar.xz ./BUILD_INFO 2>/dev/null | grep -qx "sha $SHA"; then
+# The archive's commit (device_prebuild.sh writes it as given: short or full) against SHA.
+have=$( { tar -xJOf .device/prebuilt-new.tar.xz ./BUILD_INFO 2>/dev/null || true; } | sed -n 's/^sha //p')
+if [ -n "$have" ] && [ "$(git rev-parse -q --verify "$have^{commit}" || true)" = "$(git rev-parse "$SHA")" ]; then
   echo "prebuilt-new: kept (sha $SHA)"
 else
   bash scripts/device_prebuild.sh new "$R" "$SHA"
 fi
 CARRY=(.device/data .device/prebuilt-new.tar.xz .device/base .device/cli11)
-tracked=$(git ls-files -z | xargs -0 du -cb | tail -1 | cut -f1)
+tracked=$( { git ls-files -z | du -cb --files0-from=- 2>/dev/null || true; } | tail -1 | cut -f1)
 carried=$(du -cb "${CARRY[@]}" | tail -1 | cut -f1)
 echo "carry: [$(printf '"%s", ' "${CARRY[@]}" | sed 's/, $//')]: $(( (tracked + carried) >> 20 )) MiB with the tracked tree (limit 64)"
 echo "run:   PREBUILT=.device/prebuilt-new.tar.xz SHA=$SHA BASE_SHA=$BASE_SHA bash scripts/device_sweeps.sh pair scaled"
+echo "       (pair is about 450 s, scaled up to 150 more, so a 600 s call may lose scaled: each stage packs what it finished)"
