@@ -24,15 +24,15 @@ BASE_SHA=${2:-f3541a9}
 git rev-parse -q --verify "$SHA^{commit}" > /dev/null || { echo "device_prepare.sh: no commit $SHA" >&2; exit 2; }
 git rev-parse -q --verify "$BASE_SHA^{commit}" > /dev/null || { echo "device_prepare.sh: no commit $BASE_SHA" >&2; exit 2; }
 SHA=$(git rev-parse --short=7 "$SHA")
-if [ -n "$(git diff --name-only "$SHA" -- "${BUILT[@]}")" ] || [ -n "$(git status --porcelain -- "${BUILT[@]}")" ]; then
+changed=$( { git diff --name-only "$SHA" -- "${BUILT[@]}"; git status --porcelain -- "${BUILT[@]}"; } | sort -u)
+if [ -n "$changed" ]; then
   echo "device_prepare.sh: the built sources here differ from $SHA's:" >&2
-  { git diff --name-only "$SHA" -- "${BUILT[@]}"; git status --porcelain -- "${BUILT[@]}"; } | sort -u | head >&2
+  head <<< "$changed" >&2
   exit 2
 fi
 mkdir -p .device
 if [ ! -f .device/cli11/share/cmake/CLI11/CLI11Config.cmake ]; then
   [ -f /usr/share/cmake/CLI11/CLI11Config.cmake ] || { echo "device_prepare.sh: install libcli11-dev (scripts/deps.sh)" >&2; exit 1; }
-  mkdir -p .device/cli11/include .device/cli11/share/cmake
   [ -d /usr/include/CLI ] || { echo "device_prepare.sh: no /usr/include/CLI (libcli11-dev)" >&2; exit 1; }
   rm -rf .device/cli11 && mkdir -p .device/cli11/include .device/cli11/share/cmake
   cp -r /usr/include/CLI .device/cli11/include/
