@@ -12,20 +12,30 @@ option(OCTBENCH_WITH_OIIO "Write PNG/EXR images through OpenImageIO" ON)
 option(OCTBENCH_WITH_CUDA "Build the CUDA kernels when nvcc is found" ON)
 option(OCTBENCH_BUILD_TESTS "Build the GoogleTest suite" ON)
 
-# CUDA is optional: the CPU build and every test work without nvcc. No GPU is
-# probed at configure time (STYLE.md: pbrt-v4's CI has to work around that).
+# CUDA is optional: the CPU build and every test work without nvcc. The
+# kernels' architectures (cmake/cuda_arch.cmake, issue 27): the user's
+# CMAKE_CUDA_ARCHITECTURES (or CUDAARCHS), else every compute capability that
+# nvidia-smi reports here, else 90. nvidia-smi is the only probe: no CUDA
+# program is compiled or run at configure time (STYLE.md: pbrt-v4's CI has to
+# work around that), and without nvidia-smi or a GPU the result is 90.
+option(OCTBENCH_DETECT_CUDA_ARCH
+       "Without CMAKE_CUDA_ARCHITECTURES, build for the GPUs nvidia-smi reports (else 90)" ON)
 set(OCTBENCH_HAVE_CUDA OFF)
 if(OCTBENCH_WITH_CUDA)
   include(CheckLanguage)
   check_language(CUDA)
   if(CMAKE_CUDA_COMPILER)
+    include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/cuda_arch.cmake)
+    octbench_select_cuda_architectures(OCTBENCH_CUDA_ARCHS_SELECTED OCTBENCH_CUDA_ARCHS_REASON
+                                       NVCC "${CMAKE_CUDA_COMPILER}")
     if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
-      set(CMAKE_CUDA_ARCHITECTURES 90)
+      set(CMAKE_CUDA_ARCHITECTURES ${OCTBENCH_CUDA_ARCHS_SELECTED})
     endif()
     enable_language(CUDA)
     set(CMAKE_CUDA_STANDARD 17)
     set(CMAKE_CUDA_STANDARD_REQUIRED ON)
     set(OCTBENCH_HAVE_CUDA ON)
+    message(STATUS "octbench: CUDA architectures ${CMAKE_CUDA_ARCHITECTURES} (${OCTBENCH_CUDA_ARCHS_REASON})")
   endif()
 endif()
 message(STATUS "octbench: CUDA kernels ${OCTBENCH_HAVE_CUDA}")

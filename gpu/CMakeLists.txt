@@ -30,6 +30,16 @@ set_target_properties(octbench_kernels PROPERTIES CUDA_RUNTIME_LIBRARY Static)
 # --expt-relaxed-constexpr: core/ calls std::numeric_limits<T>::infinity()
 # and other constexpr host functions from host/device code.
 target_compile_options(octbench_kernels PRIVATE -lineinfo --expt-relaxed-constexpr)
+# The architectures compiled (CMAKE_CUDA_ARCHITECTURES, cmake/cuda_arch.cmake),
+# for gpuAvailable()'s one-line refusal of a GPU this build has no code for
+# (harness/gpu/gpu_render.cpp). INTERFACE: the g++ code over the kernels sees
+# it, the kernels' nvcc lines do not; joined with commas, as ';' would split it.
+set(OCTBENCH_CUDA_ARCHS_BUILT "${CMAKE_CUDA_ARCHITECTURES}")
+if(OCTBENCH_CUDA_ARCHS_BUILT STREQUAL "native" AND DEFINED CMAKE_CUDA_ARCHITECTURES_NATIVE)
+  set(OCTBENCH_CUDA_ARCHS_BUILT "${CMAKE_CUDA_ARCHITECTURES_NATIVE}")
+endif()
+list(JOIN OCTBENCH_CUDA_ARCHS_BUILT "," OCTBENCH_CUDA_ARCHS_BUILT)
+target_compile_definitions(octbench_kernels INTERFACE OCTBENCH_CUDA_ARCHS="${OCTBENCH_CUDA_ARCHS_BUILT}")
 
 option(OCTBENCH_CUDA_PTXAS_VERBOSE "Print ptxas register/spill reports while building" OFF)
 set(OCTBENCH_CUDA_SPLIT_COMPILE "" CACHE STRING
