@@ -2,6 +2,7 @@
 """What a warp of 32 rays pays for a traversal's loop structure: a SIMT model.
 
     analysis/warp_model.py STEPS.txt [--tile 8x4] [--costs leaf=60,node=200,...] [--timeline TILES.csv]
+                           [--coop B,B,...]
 
 STEPS.txt is what `octbench steps` writes: per pixel its sequence of steps,
 m / M a leaf test that excludes / admits the isovalue, n an inner node's
@@ -35,6 +36,20 @@ but 0-125 per pair found a root. The model ignores
 memory latency, occupancy and scheduling; what it is good for is the ratio
 of two loop structures, and which warps are slowest and why.
 
+  coop    cooperative slow rays (core/coop.h, --coop BUDGETS): the nested
+          model of each lane's steps up to its (B+1)-th leaf entry (M): the
+          alone phase; then the warp's k deferred rays, each by a group of G
+          lanes (32 for one ray, 16 for two, ..., 1 from 17 on): the group
+          repeats the ray's traversal steps in lockstep (one lane's cost),
+          skips the cells of its first B leaves, and walks the rest G leaves
+          at a time side by side (the longest walk of the batch, its kinds per
+          cell index), until the batch that holds the hit. The groups of a
+          warp are lanes of one nested model; share=40 per batch (ballot and
+          shuffles), ray=900 again for the phase. The steps file stops at the
+          hit, but the kernel fills the hit's batch first: the leaves it would
+          meet past the hit are modelled as the batch's own leaves again (its
+          traversal steps and cells, no search).
+
 Printed per model: the slowest warp (its tile and how many iterations held
 each kind), the 99th percentile, the mean, the sum over warps, and the
 slowest lone ray (its own steps, no other lane); then flat / nested. With
@@ -48,11 +63,11 @@ and the slowest five of each. Standard library only.
 import argparse
 import sys
 
-DEFAULT_COSTS = dict(leaf=60, node=200, enter=120, cell=90, exact=100, search=200, ray=900, idle=100)
+DEFAULT_COSTS = dict(leaf=60, node=200, enter=120, cell=90, exact=100, search=200, ray=900, idle=100, share=40)
 TRAVERSAL = set("mMn")
 SEARCH = "H"  # internal: the hit cell of a hit ray (an N whose root search runs)
 CELLS = set("EN")
-KINDS = ("leaf", "node", "enter", "cell", "exact", "search")
+KINDS = ("leaf", "node", "enter", "cell", "exact", "search", "share")
 
 
 def parse_costs(s):
@@ -158,6 +173,88 @@ def nested(lanes, costs):
     return cost, tally
 
 
+def group_lanes(deferred):
+    """Lanes per deferred ray when `deferred` rays of a warp are (core/coop.h coopGroupLanes)."""
+    g = 32
+    while g > 1 and deferred * g > 32:
+        g //= 2
+    return g
+
+
+def alone_prefix(steps, budget):
+    """A ray's steps in the alone phase, and whether it is deferred: everything up to its (budget+1)-th
+    leaf entry M, which it tests but does not walk."""
+    met = 0
+    for i, s in enumerate(steps):
+        if s == "M":
+            met += 1
+            if met == budget + 1:
+                return steps[:i + 1], True
+    return steps, False
+
+
+def shared_program(steps, budget, size):
+    """A deferred ray's shared phase as [(traversal step, [cells of each lane's leaf] or None)]: the
+    group's lockstep traversal steps, a batch's walks after the step that fills it (or ends the ray)."""
+    groups = split(steps)
+    prog, batch, segs, met = [], [], [], 0
+    seg = []  # the traversal steps since the last M, for padding the hit's batch
+    for s, cells in groups:
+        seg.append(s)
+        prog.append([s, None])
+        if s != "M":
+            continue
+        met += 1
+        if met <= budget:
+            seg = []
+            continue
+        batch.append(cells)
+        segs.append((seg, cells))
+        seg = []
+        if len(batch) == size:
+            prog[-1][1] = batch
+            if SEARCH in "".join(batch):
+                return prog
+            batch, segs = [], []
+    if batch:  # the hit's (or the ray's last) batch, filled as the kernel fills it
+        i = 0
+        while len(batch) < size and SEARCH in "".join(batch):
+            pre, cells = segs[i % len(segs)]
+            for s in pre[:-1]:
+                prog.append([s, None])
+            batch.append(cells.replace(SEARCH, "N"))
+            prog.append(["M", None])
+            i += 1
+        prog[-1][1] = batch
+    return prog
+
+
+def coop(lanes, costs, budget):
+    """Cost and per-kind iteration counts of one warp of the cooperative kernel at `budget`."""
+    alone = [alone_prefix(s, budget) for s in lanes]
+    cost, tally = nested([p for p, _ in alone], costs)
+    late = [s for s, (_, d) in zip(lanes, alone) if d]
+    if not late:
+        return cost, tally
+    size = group_lanes(len(late))
+    progs = [shared_program(s, budget, size) for s in late]
+    cost += costs["ray"]
+    for i in range(max(len(p) for p in progs)):
+        steps = [p[i] for p in progs if i < len(p)]
+        for k in kinds(s for s, _ in steps):
+            cost += costs[k]
+            tally[k] += 1
+        walks = [c for _, b in steps if b for c in b if c]
+        if any(b for _, b in steps):
+            cost += costs["share"]
+            tally["share"] += 1
+        for j in range(max((len(c) for c in walks), default=0)):
+            for k in kinds(c[j] for c in walks if j < len(c)):
+                cost += costs[k]
+                tally[k] += 1
+    return cost, tally
+
+
 def warps(rays, w, h, tw, th):
     """(key, lanes' steps) per warp: tw x th tiles keyed by their corner, or with tw = 0 the spread
     schedule's warps (lane l of warp k: raster pixel k + l * n, n = ceil(w * h / 32)) keyed by
@@ -241,6 +338,8 @@ def main(argv=None):
     ap.add_argument("--costs", default="", help="KEY=NUMBER,... overriding " +
                     ",".join("%s=%g" % kv for kv in DEFAULT_COSTS.items()))
     ap.add_argument("--timeline", help="tile-times CSV of the same view to compare the nested model with")
+    ap.add_argument("--coop", default="", help="comma-separated budgets B >= 0: the cooperative kernel's model "
+                    "(core/coop.h) at each, against the nested model")
     a = ap.parse_args(argv)
     try:
         if a.tile == "spread":
@@ -251,6 +350,9 @@ def main(argv=None):
             if tw < 1 or th < 1 or tw * th != 32:
                 raise ValueError("--tile: W*H must be 32, got %s" % a.tile)
         costs = parse_costs(a.costs)
+        budgets = [int(b) for b in filter(None, a.coop.split(","))]
+        if any(b < 0 for b in budgets):
+            raise ValueError("--coop: budgets must be >= 0, got %s" % a.coop)
         rays, w, h = load(a.steps)
         measured = load_timeline(a.timeline, tw, th, w, h) if a.timeline else None
     except (ValueError, OSError) as e:
@@ -269,6 +371,14 @@ def main(argv=None):
     print("flat / nested: slowest warp %.3f, p99 %.3f, sum %.3f" %
           (res["flat"]["max"] / res["nested"]["max"], res["flat"]["p99"] / res["nested"]["p99"],
            res["flat"]["sum"] / res["nested"]["sum"]))
+    for b in budgets:
+        r = summary(rays, w, h, tw, th, lambda lanes, c: coop(lanes, c, b), costs)
+        late = sum(1 for s in rays.values() if alone_prefix(s, b)[1])
+        print("coop %d: slowest warp %.0f at tile (%d, %d) [iterations with %s], p99 %.0f, mean %.0f, sum %.0f; "
+              "%d rays deferred; coop / nested: slowest warp %.3f, p99 %.3f, sum %.3f" %
+              (b, r["max"], r["tile"][0], r["tile"][1], ", ".join("%s %d" % kv for kv in r["tally"].items()),
+               r["p99"], r["mean"], r["sum"], late, r["max"] / res["nested"]["max"],
+               r["p99"] / res["nested"]["p99"], r["sum"] / res["nested"]["sum"]))
     if measured is not None:
         model = {tile: nested(lanes, costs)[0] for tile, lanes in warps(rays, w, h, tw, th)}
         keys = sorted(k for k in model if k in measured)

@@ -19,6 +19,7 @@
 #include "core/render.h"
 #include "core/scene.h"
 #include "gpu/accessors.cuh"
+#include "gpu/coop_lanes.cuh"
 #include "gpu/cuda_check.h"
 #include "gpu/kernels.h"
 #include "gpu/launch_config.h"
@@ -106,14 +107,32 @@ __device__ __forceinline__ void stampEnd(TileTime* rec) {
     rec->endClock = (unsigned long long)clock64();
 }
 
-// One thread per pixel. Tiled (spreadWarps == 0): pixel (x, y) from the
+// The pixel of this thread. Tiled (spreadWarps == 0): pixel (x, y) from the
 // block's position and the run-time block shape. Spread (spreadWarps = n =
 // ceil(width * height / 32), whole warps per block; Schedule::Spread): lane l
 // of the launch's warp k renders raster pixel k + l * n, so a warp's 32 rays
 // lie n pixels apart (at 512x512, 16 rows apart in one column) and the slow
 // rays of a silhouette fall into many warps instead of diverging inside a few
-// (issue 9). Threads past the image only join the counting. With `times`,
-// each warp's span is record block * warpsPerBlock + warp.
+// (issue 9). A thread past the image gets x = width.
+__device__ __forceinline__ void threadPixel(int w, int h, unsigned spreadWarps, int& x, int& y) {
+    const int tid = int(threadIdx.y * blockDim.x + threadIdx.x);
+    x = int(blockIdx.x * blockDim.x + threadIdx.x), y = int(blockIdx.y * blockDim.y + threadIdx.y);
+    if (spreadWarps != 0) {
+        const unsigned blockId = blockIdx.y * gridDim.x + blockIdx.x;
+        const unsigned warp = (blockId * unsigned(blockDim.x * blockDim.y) + unsigned(tid)) >> 5;
+        const unsigned p = spreadPixel(warp, unsigned(tid & 31), spreadWarps);
+        const bool inside = warp < spreadWarps && p < unsigned(w) * unsigned(h);  // <= kMaxSpreadPixels
+        x = inside ? int(p % unsigned(w)) : w;
+        y = inside ? int(p / unsigned(w)) : h;
+    }
+}
+
+__device__ __forceinline__ void storePixel(float4* __restrict__ out, int w, int x, int y, const RGBA& c) {
+    out[std::size_t(y) * std::size_t(w) + std::size_t(x)] = make_float4(c.r, c.g, c.b, c.a);
+}
+
+// One thread per pixel (threadPixel). Threads past the image only join the
+// counting. With `times`, each warp's span is record block * warpsPerBlock + warp.
 template <typename Traversal, typename SceneT, bool Count>
 __device__ __forceinline__ void renderThread(const SceneT& blockScene, float4* __restrict__ out,
                                              unsigned long long* __restrict__ counters, TileTime* times,
@@ -125,19 +144,13 @@ __device__ __forceinline__ void renderThread(const SceneT& blockScene, float4* _
   if (times != nullptr && (tid & 31) == 0) stampStart(times + record, blockId);
   withBlockScene(blockScene, [&](const auto& scene) {
     const int w = scene.camera.width, h = scene.camera.height;
-    int x = int(blockIdx.x * blockDim.x + threadIdx.x), y = int(blockIdx.y * blockDim.y + threadIdx.y);
-    if (spreadWarps != 0) {
-        const unsigned warp = (blockId * unsigned(threads) + unsigned(tid)) >> 5;
-        const unsigned p = spreadPixel(warp, unsigned(tid & 31), spreadWarps);
-        const bool inside = warp < spreadWarps && p < unsigned(w) * unsigned(h);  // <= kMaxSpreadPixels
-        x = inside ? int(p % unsigned(w)) : w;
-        y = inside ? int(p / unsigned(w)) : h;
-    }
+    int x, y;
+    threadPixel(w, h, spreadWarps, x, y);
     [[maybe_unused]] RayCounters n{};
     [[maybe_unused]] bool hit = false;
     if (x < w && y < h) {
         PixelResult<float> r = renderPixel<Traversal, float>(scene, x, y);
-        out[std::size_t(y) * std::size_t(w) + std::size_t(x)] = make_float4(r.color.r, r.color.g, r.color.b, r.color.a);
+        storePixel(out, w, x, y, r.color);
         if constexpr (Count) n = r.counters, hit = r.hit;
     }
     if constexpr (Count) accumulateCounters(n, hit, counters);
@@ -147,6 +160,60 @@ __device__ __forceinline__ void renderThread(const SceneT& blockScene, float4* _
       __syncwarp(lanes == 32 ? 0xffffffffu : (1u << lanes) - 1u);
       if ((tid & 31) == 0) stampEnd(times + record);
   }
+}
+
+// Cooperative slow rays (core/coop.h; LaunchConfig::coopLeaves): the pixels
+// of renderThread, each ray first alone with a budget of `budget` non-empty
+// macro cells; then the warp's deferred rays, each traced by a group of
+// lanes that walk its macro cells side by side (gpu/coop_lanes.cuh). Whole
+// warps per block, so every lane of a warp reaches the ballots (threads past
+// the image defer nothing and join a group). Opaque generic kernels only.
+// Capped at 128 registers: two 256-thread blocks per SM, the occupancy of
+// the plain generic kernels (123-127 registers); uncapped, ptxas gave the
+// cooperative ones 138-140 (reference, fullstack, stackless; u8), one block.
+constexpr int kCoopMaxRegisters = 128;
+
+template <typename Traversal, typename SceneT>
+__global__ void __maxnreg__(kCoopMaxRegisters) renderKernelCoop(const SceneT scene, float4* __restrict__ out, TileTime* times, unsigned spreadWarps,
+                                 unsigned budget) {
+    const int tid = int(threadIdx.y * blockDim.x + threadIdx.x);
+    const int lane = tid & 31;
+    const unsigned blockId = blockIdx.y * gridDim.x + blockIdx.x;
+    const unsigned record = blockId * unsigned(blockDim.x * blockDim.y / 32) + unsigned(tid >> 5);
+    if (times != nullptr && lane == 0) stampStart(times + record, blockId);
+    const int w = scene.camera.width, h = scene.camera.height;
+    int x, y;
+    threadPixel(w, h, spreadWarps, x, y);
+    bool trace = x < w && y < h, deferred = false;
+    bool writes = true;  // alone: every lane its own pixel; shared: rank 0 of each group
+    WarpGroupLanes<float> group{0u, 0, 0};
+    WarpGroupLanes<float>* lanes = nullptr;
+    // One call site for both phases, so the traversal is inlined once.
+#pragma unroll 1
+    for (int phase = 0; phase < 2; ++phase) {
+        if (phase == 1) {
+            const unsigned all = __ballot_sync(0xffffffffu, deferred);
+            if (all == 0u) break;
+            const int k = __popc(all), size = coopGroupLanes(k);
+            const int g = lane / size, src = g < k ? nthSetLane(all, g) : lane;
+            x = __shfl_sync(0xffffffffu, x, src);
+            y = __shfl_sync(0xffffffffu, y, src);
+            trace = g < k;
+            writes = lane % size == 0;
+            group = {size == 32 ? 0xffffffffu : ((1u << size) - 1u) << (g * size), lane % size, size};
+            lanes = &group;
+        }
+        if (trace) {
+            const CoopResult<float> r =
+                traceCoop<Traversal, float>(scene, scene.camera.template ray<float>(x, y), budget, lanes, y * w + x);
+            deferred = r.deferred;
+            if (writes && !deferred) storePixel(out, w, x, y, r.pixel.color);
+        }
+    }
+    if (times != nullptr) {
+        __syncwarp();
+        if (lane == 0) stampEnd(times + record);
+    }
 }
 
 // The uncapped kernels (timed, and counting): no register attribute at all,
@@ -271,12 +338,28 @@ void withAccessors(const DeviceSceneView& s, F&& f) {
     });
 }
 
+// The accessors with cooperative kernels (renderKernelCoop): the default
+// placement, every voxel type.
+template <typename Vol, typename Tree>
+constexpr bool kCoopAccessors = false;
+template <typename V>
+constexpr bool kCoopAccessors<TexVolumeView<V>, TexOctreeView<V>> = true;
+
 template <typename Traversal, typename SceneT, std::size_t... I>
 const void* kernelFor(int maxRegisters, KernelRole role, std::index_sequence<I...>) {
     if (role == KernelRole::Counting) return reinterpret_cast<const void*>(&renderKernel<Traversal, SceneT, true>);
     if (role == KernelRole::Persistent) {
         if (maxRegisters != 0) throw GpuError("the persistent schedule runs uncapped kernels only (--reg-cap 0)");
         return reinterpret_cast<const void*>(&renderKernelPersistent<Traversal, SceneT>);
+    }
+    if (role == KernelRole::Coop) {
+        if (maxRegisters != 0) throw GpuError("cooperative slow rays run uncapped kernels only (--reg-cap 0)");
+        if constexpr (kCooperative<Traversal> && kCoopAccessors<decltype(SceneT::volume), decltype(SceneT::octree)>)
+            return reinterpret_cast<const void*>(&renderKernelCoop<Traversal, SceneT>);
+        else if constexpr (kCooperative<Traversal>)
+            throw GpuError("cooperative kernels are compiled for the default placement (tex3d-tex2d) only");
+        else
+            throw GpuError(std::string(Traversal::kName) + " walks no macro cells: it has no cooperative kernel");
     }
     const void* fn = nullptr;
     ((maxRegisters == kRegisterCaps[I] ? (fn = timedKernel<Traversal, SceneT, kRegisterCaps[I]>()) : nullptr), ...);
@@ -300,8 +383,8 @@ Scene<Vol, Tree, Spec> frameScene(const Vol& volume, const Tree& tree, const Fra
 template <typename Traversal, typename SceneT>
 const void* kernelFor(int maxRegisters, KernelRole role) {
     if constexpr (!SceneT::Spec::kGeneric) {  // a curated spec: its timed kernels only
-        if (role == KernelRole::Counting || maxRegisters != 0)
-            throw GpuError("specialised kernels take no --reg-cap and never count (core/spec.h)");
+        if (role == KernelRole::Counting || role == KernelRole::Coop || maxRegisters != 0)
+            throw GpuError("specialised kernels take no --reg-cap, never count and are not cooperative (core/spec.h)");
         if (role == KernelRole::Persistent)
             return reinterpret_cast<const void*>(&renderKernelPersistentSpec<Traversal, SceneT>);
         return reinterpret_cast<const void*>(&renderKernelCapped<Traversal, SceneT, kSpecMaxRegisters>);
@@ -318,11 +401,13 @@ template <typename V>
 constexpr bool kSpecialisable<TexVolumeView<V>, TexOctreeView<V>> = kSpecVoxel<V>;
 
 // Calls f(Spec{}) with the curated spec `key` names where these accessors
-// have it, else with GenericSpec; the counting kernel is always generic.
+// have it, else with GenericSpec; the counting and cooperative kernels are
+// always generic.
 template <typename Vol, typename Tree, typename F>
 void withSpec(const SpecKey& key, KernelRole role, F&& f) {
     if constexpr (kSpecialisable<Vol, Tree>)
-        if (role != KernelRole::Counting && !(key == specKey<GenericSpec>()) && withCuratedSpec<false>(key, f))
+        if (role != KernelRole::Counting && role != KernelRole::Coop && !(key == specKey<GenericSpec>()) &&
+            withCuratedSpec<false>(key, f))
             return;
     f(GenericSpec{});
 }
@@ -345,8 +430,10 @@ template <typename Traversal>
 void RendererKernels<Traversal>::launch(const DeviceSceneView& s, cudaStream_t stream, const FrameSpec& frame,
                                         dim3 block, int maxRegisters, float4* out, unsigned long long* counters,
                                         unsigned* work, TileTime* times) {
-    const KernelRole role =
-        counters != nullptr ? KernelRole::Counting : (work != nullptr ? KernelRole::Persistent : KernelRole::Timed);
+    const KernelRole role = counters != nullptr ? KernelRole::Counting
+                            : work != nullptr   ? KernelRole::Persistent
+                            : frame.coopBudget >= 0 ? KernelRole::Coop
+                                                    : KernelRole::Timed;
     withAccessors(s, [&](auto vol, auto tree) {
       withSpec<decltype(vol), decltype(tree)>(frame.spec, role, [&](auto sp) {
         auto scene = frameScene<decltype(sp)>(vol, tree, frame);
@@ -376,6 +463,15 @@ void RendererKernels<Traversal>::launch(const DeviceSceneView& s, cudaStream_t s
             if (pixels > kMaxSpreadPixels)
                 throw GpuError("spread lanes take frames of at most 2^31 pixels, not " + std::to_string(pixels));
             spreadWarps = spreadWarpCount(unsigned(pixels));
+        }
+        if (role == KernelRole::Coop) {
+            if (block.x * block.y % 32 != 0) throw GpuError("cooperative slow rays need whole warps per block");
+            if (!decltype(sp)::opaque(frame.render.alpha))
+                throw GpuError("cooperative slow rays are opaque only (a transparent ray composites in ray order)");
+            unsigned budget = unsigned(frame.coopBudget);
+            void* args[] = {&scene, &out, &times, &spreadWarps, &budget};
+            OCT_CUDA_CHECK(cudaLaunchKernel(fn, grid, block, args, 0, stream));
+            return;
         }
         void* args[] = {&scene, &out, &counters, &times, &spreadWarps};
         OCT_CUDA_CHECK(cudaLaunchKernel(fn, grid, block, args, 0, stream));

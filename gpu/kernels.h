@@ -41,12 +41,18 @@ struct FrameSpec {
     // gpu/kernels.cuh renderThread) instead of tiling it; the counting kernel
     // and the persistent schedule ignore it.
     bool spreadLanes = false;
+    // Cooperative slow rays (core/coop.h; LaunchConfig::coopBudget): the
+    // non-empty macro cells a ray walks alone before its warp shares them
+    // out, or -1 for the plain timed kernel. The counting kernel and the
+    // persistent schedule ignore it.
+    int coopBudget = -1;
 };
 
 // Which kernel of a renderer: the timed one (maxRegisters picks one of
-// kRegisterCaps), the counting one (no cap, static blocks), or the timed one
-// on the persistent schedule (no cap; gpu/kernels.cuh).
-enum class KernelRole : uint8_t { Timed, Counting, Persistent };
+// kRegisterCaps), the counting one (no cap, static blocks), the timed one
+// on the persistent schedule (no cap; gpu/kernels.cuh), or the cooperative
+// one (no cap, generic, default placement; core/coop.h).
+enum class KernelRole : uint8_t { Timed, Counting, Persistent, Coop };
 
 // Throws GpuError for a cap not compiled.
 template <typename Traversal>

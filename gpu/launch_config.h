@@ -41,6 +41,11 @@ struct LaunchConfig {
     // The top tree levels pre-cached in shared memory per block (thesis
     // 5.4.1, table 6.5): the specialised opaque exact kernels (core/spec.h).
     bool treeCache = false;
+    // Cooperative slow rays (core/coop.h, issue 26): the non-empty macro
+    // cells a ray walks alone before its warp shares the rest out among
+    // lanes; -1 = off. Blocks and spread schedules, uncapped, whole warps,
+    // opaque, the generic kernel on the default placement.
+    int coopBudget = -1;
     int threads() const { return blockX * blockY; }
 };
 
@@ -56,11 +61,12 @@ inline bool parseSchedule(const std::string& name, Schedule& s) {
 }
 
 // "256thr/16x16/reg0", with "/persistent" or "/spread" appended on those
-// schedules and "/treecache" with the shared-memory tree pre-cache
+// schedules, "/treecache" with the shared-memory tree pre-cache and
+// "/coopN" with cooperative slow rays at budget N
 inline std::string launchLabel(const LaunchConfig& c) {
     return std::to_string(c.threads()) + "thr/" + std::to_string(c.blockX) + "x" + std::to_string(c.blockY) + "/reg" +
            std::to_string(c.maxRegisters) + (c.schedule == Schedule::Blocks ? "" : std::string("/") + scheduleName(c.schedule)) +
-           (c.treeCache ? "/treecache" : "");
+           (c.treeCache ? "/treecache" : "") + (c.coopBudget >= 0 ? "/coop" + std::to_string(c.coopBudget) : "");
 }
 
 }  // namespace oct

@@ -1,5 +1,6 @@
 #include "harness/cpu_render.h"
 
+#include "core/coop.h"
 #include "core/octree_build.h"
 #include "core/scene.h"
 
@@ -67,6 +68,10 @@ public:
     }
 
     Frame renderCpu(RendererKind kind, const FrameSettings& s) const override {
+        if (s.coopBudget >= 0 && isCooperative(kind) && !(s.render.alpha >= 1.0f))
+            throw std::invalid_argument("cooperative slow rays are opaque only (a transparent ray composites in order)");
+        if (s.coopGroupLanes < 0 || s.coopGroupLanes > 32)
+            throw std::invalid_argument("cooperative lanes per ray must be 1..32");
         return s.precision == Precision::Double ? render<double>(kind, s) : render<float>(kind, s);
     }
 
@@ -118,22 +123,36 @@ private:
         std::vector<CounterTotals> totals(threads);
         std::vector<uint64_t> hits(threads, 0);
         auto t0 = std::chrono::steady_clock::now();
+        auto store = [&](int t, int x, int y, const PixelResult<T>& r) {
+            const std::size_t i = std::size_t(y) * s.width + x;
+            float* px = &f.rgba[i * 4];
+            px[0] = r.color.r;
+            px[1] = r.color.g;
+            px[2] = r.color.b;
+            px[3] = r.color.a;
+            hits[t] += r.hit ? 1 : 0;
+            totals[t].add(r.counters);
+            if (s.recordHits && r.hit)
+                for (int a = 0; a < 3; ++a) f.hitPoints[i * 3 + a] = double(r.hitPoint[a]);
+        };
+        std::vector<uint64_t> deferred(threads, 0);
+        bool shared = false;  // the cooperative path ran
         withTraversal(kind, [&](auto traversal) {
             using Tr = decltype(traversal);
-            parallelRows(s, [&](int t, int y) {
-                for (int x = 0; x < s.width; ++x) {
-                    PixelResult<T> r = renderPixel<Tr, T>(scene, x, y);
-                    const std::size_t i = std::size_t(y) * s.width + x;
-                    float* px = &f.rgba[i * 4];
-                    px[0] = r.color.r;
-                    px[1] = r.color.g;
-                    px[2] = r.color.b;
-                    px[3] = r.color.a;
-                    hits[t] += r.hit ? 1 : 0;
-                    totals[t].add(r.counters);
-                    if (s.recordHits && r.hit)
-                        for (int a = 0; a < 3; ++a) f.hitPoints[i * 3 + a] = double(r.hitPoint[a]);
+            if constexpr (kCooperative<Tr>) {
+                if (s.coopBudget >= 0) {
+                    shared = true;
+                    parallelRows(s, [&](int t, int y) {
+                        for (int x0 = 0; x0 < s.width; x0 += 32)
+                            deferred[t] += cooperativeWarp<Tr, T>(scene, s, x0, y, [&](int x, const PixelResult<T>& r) {
+                                store(t, x, y, r);
+                            });
+                    });
+                    return;
                 }
+            }
+            parallelRows(s, [&](int t, int y) {
+                for (int x = 0; x < s.width; ++x) store(t, x, y, renderPixel<Tr, T>(scene, x, y));
             });
         });
         f.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -141,7 +160,43 @@ private:
             f.counters.merge(totals[t]);
             f.hitPixels += hits[t];
         }
+        if (s.coopDeferred && shared) {
+            *s.coopDeferred = 0;
+            for (uint64_t d : deferred) *s.coopDeferred += d;
+        }
         return f;
+    }
+
+    // Cooperative slow rays on the CPU (core/coop.h): the warp of the 32
+    // pixels of row y from x0, every ray first alone, then each deferred one
+    // by a group of emulated lanes sized as the kernel sizes it
+    // (coopGroupLanes of the warp's deferred count) unless the settings fix
+    // it. Calls out(x, result) per pixel; returns the deferred count.
+    template <typename Tr, typename T, typename SceneX, typename Out>
+    static int cooperativeWarp(const SceneX& scene, const FrameSettings& s, int x0, int y, Out&& out) {
+        const uint32_t budget = uint32_t(s.coopBudget);
+        const int x1 = std::min(x0 + 32, s.width);
+        int late[32], k = 0;
+        RayCounters alone[32];
+        for (int x = x0; x < x1; ++x) {
+            const CoopResult<T> a = traceCoop<Tr, T, SceneX, EmulatedLanes<T>>(
+                scene, scene.camera.template ray<T>(x, y), budget, nullptr, y * s.width + x);
+            if (a.deferred)
+                alone[k] = a.pixel.counters, late[k++] = x;
+            else
+                out(x, a.pixel);
+        }
+        const int lanes = s.coopGroupLanes > 0 ? s.coopGroupLanes : coopGroupLanes(k);
+        for (int i = 0; i < k; ++i) {
+            EmulatedLanes<T> group;
+            group.size = lanes;
+            PixelResult<T> r = traceCoop<Tr, T>(scene, scene.camera.template ray<T>(late[i], y), budget, &group,
+                                                y * s.width + late[i])
+                                   .pixel;
+            r.counters = sumCounters(alone[i], r.counters);  // both phases' work
+            out(late[i], r);
+        }
+        return k;
     }
 
     // Per pixel, the macro cell that holds the reference renderer's first

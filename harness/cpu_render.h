@@ -32,6 +32,16 @@ struct FrameSettings {
     // memory, thesis 5.4.1; LaunchConfig::treeCache there): specialised
     // opaque exact kernels only.
     bool treeCache = false;
+    // Cooperative slow rays (core/coop.h; LaunchConfig::coopBudget on the
+    // GPU): the non-empty macro cells a ray walks alone before its warp
+    // shares the rest out; -1 = off. On the CPU a warp is 32 pixels of a row
+    // and its lanes are emulated (EmulatedLanes), or, with coopGroupLanes >
+    // 0, every deferred ray gets that many lanes (tests). Renderers without
+    // a cooperative mode (dda, march, oracle; isCooperative) ignore it.
+    int coopBudget = -1;
+    int coopGroupLanes = 0;
+    // Set by a cooperative render: how many rays were deferred.
+    uint64_t* coopDeferred = nullptr;
 };
 
 // Counter totals over a frame (core/render.h's OCT_RAY_COUNTERS, in that

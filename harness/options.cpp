@@ -130,6 +130,13 @@ void addGpuOptions(CLI::App* c, GpuOptions& g) {
                   "(on the CPU: a copy in host memory, same image)")
         ->check(CLI::IsMember({"none", "shared"}))
         ->capture_default_str();
+    c->add_option("--coop", g.coop,
+                  "cooperative slow rays (core/coop.h, issue 26): a ray walks N non-empty macro cells alone, then "
+                  "its warp's lanes walk the rest of its macro cells side by side; -1 = off. Opaque only; the "
+                  "generic kernel, uncapped, blocks or spread schedule, whole warps per block; dda, march and the "
+                  "oracle render plainly. Same image. On the CPU the lanes are emulated (32-pixel row warps)")
+        ->check(CLI::Range(-1, 1 << 20))
+        ->capture_default_str();
 }
 
 void addKernelOption(CLI::App* c, std::string& k) {
@@ -163,6 +170,10 @@ LaunchConfig parseLaunchOption(const std::string& flag, const GpuOptions& g) {
     l.treeCache = g.treeCache == "shared";
     if (l.schedule == Schedule::Persistent && (l.maxRegisters != 0 || l.threads() % 32 != 0))
         throw CLI::ValidationError("--schedule", "persistent needs --reg-cap 0 and whole warps per block");
+    l.coopBudget = g.coop;
+    if (l.coopBudget >= 0 && (l.schedule == Schedule::Persistent || l.maxRegisters != 0 || l.threads() % 32 != 0))
+        throw CLI::ValidationError("--coop", "cooperative slow rays run uncapped (--reg-cap 0) on the blocks or "
+                                             "spread schedule, in whole warps per block");
     if (l.schedule == Schedule::Spread && l.threads() % 32 != 0)
         throw CLI::ValidationError("--schedule", "spread needs whole warps per block (--block W x H a multiple of 32)");
     return l;

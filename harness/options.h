@@ -54,6 +54,7 @@ struct GpuOptions {
     std::string placement = "tex3d-tex2d";
     std::string schedule = "blocks";
     std::string treeCache = "none";  // none | shared (thesis 5.4.1, table 6.5)
+    int coop = -1;                   // cooperative slow rays' budget (core/coop.h); -1 = off
 };
 void addGpuOptions(CLI::App* c, GpuOptions& g);
 Placement parsePlacementOption(const std::string& flag, const std::string& s);

@@ -96,6 +96,9 @@ nlohmann::json frameJson(const Frame& f, RendererKind kind, const std::string& d
         j["march_skip_empty"] = s.render.marchSkipEmpty;
     }
     j["alpha"] = s.render.alpha;
+    // Cooperative slow rays (core/coop.h): the budget, or -1 when the frame
+    // was rendered plainly (off, or a renderer without a cooperative mode).
+    j["coop_budget"] = isCooperative(kind) ? s.coopBudget : -1;
     j["shading"] = s.render.shading.lit ? "lit" : "flat";
     j["angle"] = s.camera.angleDeg;
     j["elevation"] = s.camera.elevationDeg;

@@ -18,6 +18,8 @@ endforeach()
 octbench_add_test(resample_test resample_test.cpp)
 # Kernel specialisation (issue 10): specialised images equal the generic ones.
 octbench_add_test(spec_test spec_test.cpp)
+# Cooperative slow rays (issue 26): shared images equal the plain ones.
+octbench_add_test(coop_test coop_test.cpp)
 # The launch timeline's summary (issue 9: per-warp spans against the frame).
 octbench_add_test(tile_times_test tile_times_test.cpp)
 
@@ -30,6 +32,12 @@ if(OCTBENCH_HAVE_CUDA)
   octbench_add_test(gpu_render_test gpu_render_test.cpp)
   target_link_libraries(gpu_render_test PRIVATE octbench_gpu octbench_app)
 endif()
+
+# The CUDA architectures chosen at configure time (issue 27,
+# cmake/cuda_arch.cmake) with fake nvidia-smi/nvcc programs; no GPU, nvcc or
+# build needed, so it runs in every build.
+add_test(NAME cuda_arch COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+         -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cuda_arch_test -P ${CMAKE_CURRENT_SOURCE_DIR}/cuda_arch_test.cmake)
 
 # Whole-program checks of the octbench binary.
 add_test(NAME sweep_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_resume_test.sh $<TARGET_FILE:octbench>)

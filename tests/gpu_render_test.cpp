@@ -72,6 +72,21 @@ void expectAgrees(const PreparedVolume& pv, const FrameSettings& s, const std::s
         ASSERT_EQ(a.rgba.size(), b.rgba.size());
         EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0)
             << what << " " << rendererName(k) << " spread";
+        // Cooperative slow rays (core/coop.h): the generic kernel's image, bit for bit, on both schedules
+        // that take them; budget 0 shares every ray that meets a non-empty macro cell.
+        if (isCooperative(k) && s.render.alpha >= 1.0f) {
+            FrameSettings g = s;
+            g.kernel = KernelRequest::Generic;
+            const GpuFrame plain = renderGpu(k, scene, g, blocks, false);
+            for (int budget : {0, 2})
+                for (Schedule sc : {Schedule::Blocks, Schedule::Spread}) {
+                    LaunchConfig coop{16, 8, 0};
+                    coop.schedule = sc;
+                    coop.coopBudget = budget;
+                    const GpuFrame c = renderGpu(k, scene, g, coop, false);
+                    EXPECT_TRUE(c.rgba == plain.rgba) << what << " " << rendererName(k) << " " << launchLabel(coop);
+                }
+        }
     }
 }
 

@@ -53,7 +53,7 @@ class WarpModel(unittest.TestCase):
         # nested: {m, M} then M's cells N, E; then M and its cell E
         nested = C["ray"] + leaf_enter + nonempty + C["cell"] + leaf_enter + C["cell"]
         self.assertEqual(wm.nested(row0, C)[0], nested)
-        self.assertEqual(wm.flat(row0, C)[1], dict(leaf=2, node=0, enter=2, cell=2, exact=1, search=0))
+        self.assertEqual(wm.flat(row0, C)[1], dict(leaf=2, node=0, enter=2, cell=2, exact=1, search=0, share=0))
         self.assertEqual(wm.flat([""] * 32, C)[0], C["idle"])
         dda = C["ray"] + 2 * C["cell"] + nonempty  # a cell loop alone: the same in both models
         self.assertEqual(wm.flat(["EEN"], C)[0], dda)
@@ -116,7 +116,7 @@ class WarpModel(unittest.TestCase):
             # flat: {m, M} | {M, N} | {N, E} | {H}
             flat = C["ray"] + leaf_enter + (leaf_enter + nonempty) + nonempty + (nonempty + C["search"])
             self.assertEqual(wm.flat(lanes, C)[0], flat)
-            self.assertEqual(wm.flat(lanes, C)[1], dict(leaf=2, node=0, enter=2, cell=3, exact=3, search=1))
+            self.assertEqual(wm.flat(lanes, C)[1], dict(leaf=2, node=0, enter=2, cell=3, exact=3, search=1, share=0))
             # nested: {m, M}, then lane 1's cells N, E; lane 0's M, then its cells N, H
             nested = C["ray"] + leaf_enter + nonempty + C["cell"] + leaf_enter + nonempty + (nonempty + C["search"])
             self.assertEqual(wm.nested(lanes, C)[0], nested)
@@ -152,6 +152,39 @@ class WarpModel(unittest.TestCase):
             self.assertIn("3 warps in both", out.getvalue())
         finally:
             os.unlink(f.name)
+
+    def test_coop(self):
+        # One slow ray alone in its warp: three leaves, "E", "N" and the hit "H" (core/coop.h).
+        path = steps_file([{0: "MEMNMN"}], hits={(0, 0)})
+        try:
+            rays, w, h = wm.load(path)
+            ray = rays[(0, 0)]
+            self.assertEqual(ray, "MEMNM" + wm.SEARCH)
+            lanes = [ray] + [""] * 31
+            self.assertEqual([wm.group_lanes(k) for k in (1, 2, 3, 5, 16, 17, 32)], [32, 16, 8, 4, 2, 1, 1])
+            self.assertEqual(wm.alone_prefix(ray, 0), ("M", True))
+            self.assertEqual(wm.alone_prefix(ray, 2), ("MEMNM", True))
+            self.assertEqual(wm.alone_prefix(ray, 3), (ray, False))
+            leaf_enter = C["leaf"] + C["enter"]
+            hit_cell = C["cell"] + C["exact"] + C["search"]
+            # Budget 0: alone, one leaf test; shared (32 lanes), the three leaves' steps and 29 more leaves
+            # past the hit to fill the batch, then one walk of one cell each (E, N, H, ...).
+            self.assertEqual(wm.coop(lanes, C, 0)[0], C["ray"] + leaf_enter + C["ray"] + 32 * leaf_enter +
+                             C["share"] + hit_cell)
+            # Budget 2: alone up to the third leaf's test; shared, two skipped leaves, then the hit's
+            # batch: its leaf and 31 more.
+            alone = wm.nested(["MEMNM"], C)[0]
+            self.assertEqual(wm.coop(lanes, C, 2)[0], alone + C["ray"] + 34 * leaf_enter + C["share"] + hit_cell)
+            self.assertEqual(wm.coop(lanes, C, 3), wm.nested(lanes, C))  # nothing deferred
+            out = io.StringIO()
+            with redirect_stdout(out):
+                self.assertEqual(wm.main([path, "--tile", "32x1", "--coop", "0,3"]), 0)
+            self.assertIn("coop 0: ", out.getvalue())
+            self.assertIn("1 rays deferred", out.getvalue())
+            with redirect_stderr(io.StringIO()), redirect_stdout(io.StringIO()):
+                self.assertEqual(wm.main([path, "--coop", "-1"]), 2)
+        finally:
+            os.unlink(path)
 
     def test_refusals(self):
         for args in ([self.path, "--tile", "8x8"], [self.path, "--costs", "bogus=1"], [self.path, "--costs", "cell="]):

@@ -6,6 +6,7 @@
 // "Adding a variant").
 #pragma once
 
+#include "core/coop.h"
 #include "variants/dda/dda.h"
 #include "variants/fullstack/fullstack.h"
 #include "variants/march/march.h"
@@ -121,6 +122,12 @@ inline bool isExact(RendererKind k) {
 // ray-by-ray verification leaves it out.
 inline bool needsOracleHints(RendererKind k) {
     return withTraversal(k, [](auto t) { return detail::HintsTrait<decltype(t)>::value; });
+}
+
+// Whether the renderer has a cooperative slow-ray mode (core/coop.h): every
+// one that walks macro cells one after another.
+inline bool isCooperative(RendererKind k) {
+    return withTraversal(k, [](auto t) { return kCooperative<decltype(t)>; });
 }
 
 // Bytes of traversal stack per ray for a tree of `depth` levels (the

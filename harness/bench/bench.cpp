@@ -75,7 +75,7 @@ Options parseOptions(int& argc, char** argv) {
     std::string shard = "0/1", renderers = "all", datasets = "all", levels = "2,3,4", blocks = "16x16", regs = "0",
                 placements = "tex3d-tex2d", size = "512x512", schedules = "blocks", march = "0.5:4:0",
                 kernels = "auto", treeCaches = "none", isoTests = "exact", thresholds, compositing = "opaque",
-                shadings = "lit";
+                shadings = "lit", coops = "-1";
     bool noCounters = false;
     addDataOption(&app, o.data);
     app.add_option("--shard", shard, "i/N: keep benchmark k only if k % N == i");
@@ -91,6 +91,11 @@ Options parseOptions(int& argc, char** argv) {
     app.add_option("--schedules", schedules, "comma-separated: blocks (one thread per pixel, the thesis' launch), "
                                              "persistent (warps take 8x4 tiles from a counter), spread (a warp's lanes "
                                              "ceil(pixels/32) raster pixels apart)");
+    app.add_option("--coops", coops,
+                   "comma-separated cooperative slow-ray budgets (core/coop.h, issue 26): N = a ray walks N non-empty "
+                   "macro cells alone, then its warp's lanes share the rest; -1 = off. Budgets >= 0 run the generic "
+                   "kernel, opaque, uncapped, blocks/spread, on the renderers that have the mode (not dda, march, "
+                   "oracle); other combinations are left out");
     app.add_option("--kernels", kernels,
                    "comma-separated: auto (the scene's specialised kernel where the curated set has one, "
                    "core/spec.h), generic (the run-time generic kernel, the baseline)");
@@ -162,6 +167,14 @@ Options parseOptions(int& argc, char** argv) {
             throw CLI::ValidationError("--schedules", "expected blocks|persistent|spread, got '" + sc + "'");
         o.schedules.push_back(parsed);
     }
+    o.coops.clear();
+    for (const std::string& cp : splitList(coops)) {
+        char* end = nullptr;
+        const long n = std::strtol(cp.c_str(), &end, 10);
+        if (cp.empty() || *end || n < -1 || n > (1 << 20))
+            throw CLI::ValidationError("--coops", "expected budgets -1..1048576, got '" + cp + "'");
+        o.coops.push_back(int(n));
+    }
     o.placements.clear();
     if (placements == "all")
         o.placements.assign(std::begin(kAllPlacements), std::end(kAllPlacements));
@@ -207,10 +220,12 @@ Options parseOptions(int& argc, char** argv) {
     parseSize("--size", size, o.width, o.height);
     o.counters = !noCounters;
     if (o.blocks.empty() || o.regs.empty() || o.placements.empty() || o.schedules.empty() || o.kernels.empty() ||
+        o.coops.empty() ||
         o.treeCaches.empty() || o.isoTests.empty() || o.compositing.empty() ||
         o.shadings.empty())
         throw CLI::ValidationError(
-            "--blocks/--regs/--placements/--schedules/--kernels/--tree-caches/--iso-tests/--compositing/--shadings",
+            "--blocks/--regs/--placements/--schedules/--coops/--kernels/--tree-caches/--iso-tests/--compositing/"
+            "--shadings",
             "empty list");
 
     const std::vector<std::string> rest = app.remaining();
@@ -305,6 +320,7 @@ void runCase(benchmark::State& state, const Case& asked, const Options& o, Scene
         ctr["persistent"] = c.launch.schedule == Schedule::Persistent ? 1 : 0;
         ctr["spread"] = c.launch.schedule == Schedule::Spread ? 1 : 0;
         ctr["tree_cache"] = c.launch.treeCache ? 1 : 0;
+        ctr["coop_budget"] = c.launch.coopBudget;
         ctr["tree_cache_nodes"] = c.launch.treeCache ? cachedTopNodeCount(scene.layout()) : 0;
         ctr["specialised"] = choice.specialised ? 1 : 0;
         ctr["width"] = fs.width;
@@ -410,11 +426,21 @@ int main(int argc, char** argv) {
         for (LaunchConfig b : o.blocks)
             for (int reg : o.regs)
                 for (Schedule sc : o.schedules)
+                  for (int coop : o.coops)
                     for (bool treeCache : o.treeCaches)
                         for (KernelRequest kr : o.kernels)
                             for (Case c : knobs(k)) {
                                 if (sc == Schedule::Persistent && reg != 0) continue;  // uncapped only
                                 if (sc == Schedule::Spread && b.threads() % 32 != 0) continue;  // whole warps only
+                                // Cooperative slow rays: the renderers with the mode, opaque, uncapped, in whole
+                                // warps, blocks or spread (core/coop.h).
+                                if (coop >= 0 && (!isCooperative(k) || pick || sc == Schedule::Persistent || reg != 0 ||
+                                                  b.threads() % 32 != 0 || c.compositing.transparent()))
+                                    continue;
+                                if (coop >= 0 && kr == KernelRequest::Auto &&
+                                    std::count(o.kernels.begin(), o.kernels.end(), KernelRequest::Generic))
+                                    continue;  // generic either way: one benchmark
+                                b.coopBudget = coop;
                                 b.maxRegisters = reg;
                                 b.schedule = sc;
                                 b.treeCache = treeCache;

@@ -43,6 +43,7 @@ struct Options {
     std::vector<LaunchConfig> blocks{LaunchConfig{}};
     std::vector<int> regs{0};
     std::vector<Schedule> schedules{Schedule::Blocks};
+    std::vector<int> coops{-1};  // cooperative slow rays' budgets (core/coop.h); -1 = off
     std::vector<KernelRequest> kernels{KernelRequest::Auto};
     std::vector<bool> treeCaches{false};
     std::vector<Placement> placements{Placement{}};
@@ -138,7 +139,7 @@ inline std::string caseLabel(const Case& c, const Options& o) {
            " levels=" + std::to_string(c.levels) + " threads=" + std::to_string(c.launch.threads()) + " block=" +
            std::to_string(c.launch.blockX) + "x" + std::to_string(c.launch.blockY) + " reg=" +
            std::to_string(c.launch.maxRegisters) + " schedule=" + scheduleName(c.launch.schedule) +
-           " tree_cache=" + (c.launch.treeCache ? "shared" : "none") +
+           " tree_cache=" + (c.launch.treeCache ? "shared" : "none") + " coop=" + std::to_string(c.launch.coopBudget) +
            " placement=" + placementLabel(c.placement) + " size=" +
            std::to_string(o.width) + "x" + std::to_string(o.height) + marchSuffix(c, " ", "=") + qualityLabel(c) +
            " kernel_request=" + kernelRequestName(c.kernel);

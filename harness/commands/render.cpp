@@ -58,6 +58,9 @@ FrameSettings settingsFrom(const RenderOptions& o) {
     s.precision = parsePrecision("--precision", o.precision);
     s.kernel = parseKernelRequest("--kernel", o.kernel);
     s.treeCache = o.gpu.treeCache == "shared";
+    s.coopBudget = o.gpu.coop;
+    if (s.coopBudget >= 0 && s.render.alpha < 1.0f)
+        throw CLI::ValidationError("--coop", "cooperative slow rays are opaque only (not with --transparent)");
     return s;
 }
 

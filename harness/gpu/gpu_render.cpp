@@ -57,9 +57,14 @@ gpu::FrameSpec frameAt(const FrameSettings& fs, float angleDeg) {
     return f;
 }
 
-gpu::KernelRole roleOf(const LaunchConfig& l, bool counting) {
+// Renderers without a cooperative mode (dda, march, oracle) ignore the
+// launch's budget: their plain kernel.
+int coopBudgetOf(RendererKind k, const LaunchConfig& l) { return isCooperative(k) ? l.coopBudget : -1; }
+
+gpu::KernelRole roleOf(RendererKind k, const LaunchConfig& l, bool counting) {
     if (counting) return gpu::KernelRole::Counting;
-    return l.schedule == Schedule::Persistent ? gpu::KernelRole::Persistent : gpu::KernelRole::Timed;
+    if (l.schedule == Schedule::Persistent) return gpu::KernelRole::Persistent;
+    return coopBudgetOf(k, l) >= 0 ? gpu::KernelRole::Coop : gpu::KernelRole::Timed;
 }
 
 const void* kernelFunction(RendererKind k, const DeviceScene::Impl& s, int maxRegisters, gpu::KernelRole role,
@@ -97,6 +102,8 @@ private:
 void checkLaunch(RendererKind k, const LaunchConfig& l, const KernelInfo& info, int width, int height) {
     if (width < 1 || height < 1 || height > 65535 * l.blockY)
         throw GpuError("image size " + std::to_string(width) + "x" + std::to_string(height) + " not supported");
+    if (coopBudgetOf(k, l) >= 0 && (l.schedule == Schedule::Persistent || l.threads() % 32 != 0))
+        throw GpuError("cooperative slow rays run on the blocks and spread schedules, in whole warps per block");
     if (l.blockX < 1 || l.blockY < 1 || l.threads() > info.maxThreadsPerBlock)
         throw GpuError(std::string(rendererName(k)) + ": block " + std::to_string(l.blockX) + "x" +
                        std::to_string(l.blockY) + " not launchable: the kernel (reg cap " +
@@ -110,6 +117,7 @@ void launchFrame(RendererKind k, const DeviceScene::Impl& s, const gpu::FrameSpe
     unsigned* work = counters == nullptr && l.schedule == Schedule::Persistent ? s.work : nullptr;
     gpu::FrameSpec f = frame;
     f.spreadLanes = l.schedule == Schedule::Spread;
+    f.coopBudget = counters == nullptr ? coopBudgetOf(k, l) : -1;
     withTraversal(k, [&](auto t) {
         gpu::RendererKernels<decltype(t)>::launch(s.view, s.stream, f, block, l.maxRegisters, out, counters, work,
                                                   times);
@@ -125,6 +133,83 @@ void readCounters(const unsigned long long* dev, cudaStream_t stream, CounterTot
     hits = h[gpu::kHitsSlot];
 }
 
+// CMAKE_CUDA_ARCHITECTURES as built, comma-separated (gpu/CMakeLists.txt).
+#ifndef OCTBENCH_CUDA_ARCHS
+#define OCTBENCH_CUDA_ARCHS ""
+#endif
+
+// The architectures this build has code for, as nvcc names them: "90" (cubin
+// and PTX) and "90-real" are sm_90, "90a" sm_90a, "89-virtual" compute_89
+// (PTX only); CMake's "all", "all-major" and "native" are named as given.
+std::string builtArchitectures() {
+    const std::string all = OCTBENCH_CUDA_ARCHS;
+    const std::string real = "-real", virt = "-virtual";
+    std::string out;
+    for (std::size_t start = 0; start < all.size();) {
+        std::size_t end = all.find(',', start);
+        if (end == std::string::npos) end = all.size();
+        std::string a = all.substr(start, end - start);
+        start = end + 1;
+        if (a.empty()) continue;
+        auto strip = [&a](const std::string& suffix) {
+            if (a.size() <= suffix.size() || a.compare(a.size() - suffix.size(), suffix.size(), suffix) != 0)
+                return false;
+            a.resize(a.size() - suffix.size());
+            return true;
+        };
+        std::string name;
+        if (a[0] < '0' || a[0] > '9')
+            name = "CMAKE_CUDA_ARCHITECTURES=" + a;
+        else if (strip(virt))
+            name = "compute_" + a + " (PTX)";
+        else {
+            strip(real);
+            name = "sm_" + a;
+        }
+        out += (out.empty() ? "" : ", ") + name;
+    }
+    return out.empty() ? "unknown architectures" : out;
+}
+
+// Empty where this build has code the current device runs (its own cubin, or
+// PTX the driver compiles for it), else the one line that says why not. The
+// reference renderer's counting kernel stands for all: every kernel is built
+// for the same architectures. Asking for its attributes loads it, so a
+// missing image shows here as cudaErrorNoKernelImageForDevice, not at the
+// first launch.
+std::string kernelImageProblem() {
+    const void* fn = withTraversal(kReferenceRenderer, [](auto t) {
+        return gpu::RendererKernels<decltype(t)>::function(DeviceSceneView{}, 0, gpu::KernelRole::Counting);
+    });
+    cudaFuncAttributes a{};
+    const cudaError_t e = cudaFuncGetAttributes(&a, fn);
+    if (e == cudaSuccess) return {};
+    cudaGetLastError();  // clear a non-sticky error
+    const std::string error = std::string(cudaGetErrorName(e)) + " (" + cudaGetErrorString(e) + ")";
+    int device = 0;
+    cudaDeviceProp p{};
+    if (cudaGetDevice(&device) != cudaSuccess || cudaGetDeviceProperties(&p, device) != cudaSuccess) {
+        cudaGetLastError();
+        return "the kernels (built for CUDA " + builtArchitectures() + ") do not load: " + error;
+    }
+    const int cc = p.major * 10 + p.minor;
+    const std::string built = "built for CUDA " + builtArchitectures() + " only; this GPU is " + p.name +
+                              " (compute capability " + std::to_string(p.major) + "." + std::to_string(p.minor) +
+                              ")";
+    const std::string fix = "reconfigure with -DCMAKE_CUDA_ARCHITECTURES=" + std::to_string(cc) +
+                            " (or leave it unset on this machine to detect it)";
+    if (cc < 70) return built + ": octbench's kernels need compute capability 7.0 or newer";
+    if (e == cudaErrorNoKernelImageForDevice || e == cudaErrorInvalidDeviceFunction) return built + ": " + fix;
+    if (e == cudaErrorUnsupportedPtxVersion) {
+        int driver = 0;
+        cudaDriverGetVersion(&driver);
+        return built + ", whose driver (CUDA " + std::to_string(driver / 1000) + "." +
+               std::to_string(driver % 1000 / 10) + ") cannot compile this nvcc's PTX: " + fix +
+               ", or update the driver";
+    }
+    return built + ": the kernels do not load: " + error;
+}
+
 }  // namespace
 
 bool gpuAvailable(std::string* why) {
@@ -135,6 +220,13 @@ bool gpuAvailable(std::string* why) {
     if (e != cudaSuccess) {
         if (why) *why = std::string("no usable CUDA device: ") + cudaGetErrorName(e) + " (" + cudaGetErrorString(e) + ")";
         cudaGetLastError();  // clear a non-sticky error
+        return false;
+    }
+    // A GPU this build has no code for (issue 27): refused in one line, so
+    // the caller falls back to the CPU as it does without a GPU.
+    const std::string problem = kernelImageProblem();
+    if (!problem.empty()) {
+        if (why) *why = problem;
         return false;
     }
     return true;
@@ -176,6 +268,8 @@ KernelChoice kernelChoice(const DeviceScene& scene, const RenderParams& p, const
         facts.extraReason = "placement " + placementLabel(s.view.placement) + " runs the generic kernel";
     else if (launch.maxRegisters != 0)
         facts.extraReason = "register caps run the generic kernel";
+    else if (launch.coopBudget >= 0)
+        facts.extraReason = "cooperative slow rays run the generic kernel";
     KernelChoice c = chooseKernel(facts, request);
     if (launch.treeCache && !c.specialised)
         throw GpuError("the shared-memory tree pre-cache is compiled into the specialised opaque exact kernels "
@@ -186,7 +280,7 @@ KernelChoice kernelChoice(const DeviceScene& scene, const RenderParams& p, const
 KernelInfo kernelInfo(RendererKind kind, const DeviceScene& scene, const LaunchConfig& launch, bool counting,
                       const SpecKey& spec) {
     const DeviceScene::Impl& s = scene.impl();
-    const void* fn = kernelFunction(kind, s, launch.maxRegisters, roleOf(launch, counting), spec);
+    const void* fn = kernelFunction(kind, s, launch.maxRegisters, roleOf(kind, launch, counting), spec);
     cudaFuncAttributes a{};
     OCT_CUDA_CHECK(cudaFuncGetAttributes(&a, fn));
     KernelInfo k;

@@ -8,6 +8,7 @@ namespace oct {
 
 struct DdaTraversal {
     static constexpr const char* kName = "dda";
+    static constexpr bool kCooperative = false;  // walks cells, not macro cells (core/coop.h)
     OCT_HOSTDEV static constexpr uint32_t stackBytes(int /*depth*/) { return 0; }
 
     template <typename Ctx>

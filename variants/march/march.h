@@ -41,6 +41,7 @@ namespace oct {
 struct MarchTraversal {
     static constexpr const char* kName = "march";
     static constexpr bool kExact = false;
+    static constexpr bool kCooperative = false;  // samples, walks no macro cells (core/coop.h)
     OCT_HOSTDEV static constexpr uint32_t stackBytes(int /*depth*/) { return 0; }
 
     template <typename Ctx>

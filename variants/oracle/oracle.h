@@ -17,6 +17,7 @@ namespace oct {
 struct OracleTraversal {
     static constexpr const char* kName = "oracle";
     static constexpr bool kNeedsOracleHints = true;
+    static constexpr bool kCooperative = false;  // one macro cell a ray: nothing to share (core/coop.h)
     OCT_HOSTDEV static constexpr uint32_t stackBytes(int /*depth*/) { return 0; }
 
     template <typename Ctx>
