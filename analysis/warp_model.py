@@ -41,9 +41,9 @@ of two loop structures, and which warps are slowest and why.
           alone phase; then the warp's k deferred rays, each by a group of G
           lanes (32 for one ray, 16 for two, ..., 1 from 17 on): the group
           repeats the ray's traversal steps in lockstep (one lane's cost),
-          skips the cells of its first B leaves, and walks the rest G leaves
-          at a time side by side (the longest walk of the batch, its kinds per
-          cell index), until the batch that holds the hit. The groups of a
+          skips the cells of its first B leaves, and walks the rest in batches
+          of 2, 4, ... up to G leaves side by side (the longest walk of the
+          batch, its kinds per cell index), until the batch that holds the hit. The groups of a
           warp are lanes of one nested model; share=40 per batch (ballot and
           shuffles), ray=900 again for the phase. The steps file stops at the
           hit, but the kernel fills the hit's batch first: the leaves it would
@@ -193,10 +193,15 @@ def alone_prefix(steps, budget):
     return steps, False
 
 
-def shared_program(steps, budget, size):
+FIRST_BATCH = 2  # core/coop.h kCoopFirstBatch
+
+
+def shared_program(steps, budget, size, first=FIRST_BATCH):
     """A deferred ray's shared phase as [(traversal step, [cells of each lane's leaf] or None)]: the
-    group's lockstep traversal steps, a batch's walks after the step that fills it (or ends the ray)."""
+    group's lockstep traversal steps, a batch's walks after the step that fills it (or ends the ray).
+    Batches hold `first` leaves, then twice as many, ... up to `size` (core/coop.h)."""
     groups = split(steps)
+    limit = min(first, size)
     prog, batch, segs, met = [], [], [], 0
     seg = []  # the traversal steps since the last M, for padding the hit's batch
     for s, cells in groups:
@@ -211,14 +216,15 @@ def shared_program(steps, budget, size):
         batch.append(cells)
         segs.append((seg, cells))
         seg = []
-        if len(batch) == size:
+        if len(batch) == limit:
             prog[-1][1] = batch
             if SEARCH in "".join(batch):
                 return prog
             batch, segs = [], []
+            limit = min(2 * limit, size)
     if batch:  # the hit's (or the ray's last) batch, filled as the kernel fills it
         i = 0
-        while len(batch) < size and SEARCH in "".join(batch):
+        while len(batch) < limit and SEARCH in "".join(batch):
             pre, cells = segs[i % len(segs)]
             for s in pre[:-1]:
                 prog.append([s, None])

@@ -12,9 +12,14 @@
 //           so the group's control flow is uniform; of the non-empty macro
 //           cells it meets, the first `budget` (walked in the alone phase,
 //           without a crossing) are skipped, and the rest are dealt out in
-//           ray order, G at a time: lane r of the group walks the r-th of a
-//           batch, all G at once. The ray's crossing is that of the
-//           lowest-ordered macro cell of the first batch that has one.
+//           ray order in batches of 2, 4, 8, ... up to G macro cells: lane r
+//           of the group walks the r-th of a batch, all at once. The ray's
+//           crossing is that of the lowest-ordered macro cell of the first
+//           batch that has one. The batches grow because the traversal must
+//           find a batch's macro cells before the walks start, and those past
+//           the crossing are wasted: small first batches waste little on a
+//           ray that ends soon, large ones walk a long ray's many macro cells
+//           side by side (the warp model, analysis/warp_model.py --coop).
 //
 // Why the image is the one every renderer makes (core/render.h): an opaque
 // ray's pixel is its first crossing, which lies in the first non-empty
@@ -60,6 +65,11 @@ struct LeafOutcome {
     RGBA color{0, 0, 0, 0};
     Vec3<T> firstHit{0, 0, 0};
 };
+
+// The first batch's macro cells (then twice as many each time, up to the
+// group's lanes).
+constexpr int kCoopFirstBatch = 2;
+OCT_HOSTDEV OCT_INLINE int nextCoopBatch(int batch, int lanes) { return 2 * batch < lanes ? 2 * batch : lanes; }
 
 // Lanes per deferred ray when k rays of a 32-lane warp are deferred: the
 // largest power of two G with k * G <= 32 (1 from k = 17 on: every ray its
@@ -183,15 +193,17 @@ template <typename T>
 struct EmulatedLanes {
     int size = 32;  // lanes in the group, 1..32
     int count = 0;  // macro cells in the batch
+    int batch = 0;  // this batch's macro cells (0: the first, kCoopFirstBatch)
     Int3 m[32];
     Event<T> e[32];
 
     bool pending() const { return count != 0; }
     template <typename Ctx>
     bool add(Ctx& ctx, Int3 mc, const Event<T>& ev) {
+        if (batch == 0) batch = kCoopFirstBatch < size ? kCoopFirstBatch : size;
         m[count] = mc;
         e[count] = ev;
-        return ++count == size ? flush(ctx) : true;
+        return ++count == batch ? flush(ctx) : true;
     }
     // False when a macro cell of the batch has a crossing: the ray is finished.
     template <typename Ctx>
@@ -202,6 +214,7 @@ struct EmulatedLanes {
             if (o.hit && !first.hit) first = o;
         }
         count = 0;
+        batch = nextCoopBatch(batch, size);
         if (!first.hit) return true;
         ctx.adopt(first);
         return false;

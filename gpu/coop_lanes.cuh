@@ -1,6 +1,6 @@
 // The GPU's lanes for cooperative slow rays (core/coop.h): lane r of a
-// group of G keeps the r-th macro cell of each batch, the group walks its G
-// macro cells at once, and a ballot over the group finds the lowest-ordered
+// group of G keeps the r-th macro cell of each batch (2, 4, ... up to G
+// macro cells), the group walks the batch's macro cells at once, and a ballot over the group finds the lowest-ordered
 // one with a crossing, whose colour and hit point a shuffle hands to every
 // lane. The CPU's EmulatedLanes (core/coop.h) is the same decision made one
 // lane after another.
@@ -16,6 +16,7 @@ struct WarpGroupLanes {
     int rank;       // this lane's place in the group, 0..size-1
     int size;       // lanes in the group
     int count = 0;  // macro cells in the batch (the same in every lane of the group)
+    int batch = 0;  // this batch's macro cells (0: the first, kCoopFirstBatch); ranks past it idle
     bool have = false;
     Int3 m{0, 0, 0};
     Event<T> e{};
@@ -23,8 +24,9 @@ struct WarpGroupLanes {
     __device__ bool pending() const { return count != 0; }
     template <typename Ctx>
     __device__ bool add(Ctx&ctx, Int3 mc, const Event<T>& ev) {
+        if (batch == 0) batch = kCoopFirstBatch < size ? kCoopFirstBatch : size;
         if (count == rank) m = mc, e = ev, have = true;
-        return ++count == size ? flush(ctx) : true;
+        return ++count == batch ? flush(ctx) : true;
     }
     template <typename Ctx>
     __device__ bool flush(Ctx& ctx) {
@@ -32,6 +34,7 @@ struct WarpGroupLanes {
         if (have) o = ctx.walkOne(m, e);  // the group's lanes diverge here, one macro cell each
         have = false;
         count = 0;
+        batch = nextCoopBatch(batch, size);
         const unsigned hits = __ballot_sync(mask, o.hit);
         if (hits == 0u) return true;
         const int src = __ffs(int(hits)) - 1;  // the lowest lane: the first macro cell in ray order

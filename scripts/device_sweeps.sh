@@ -9,7 +9,7 @@
 #   SHA=<commit> bash scripts/device_sweeps.sh build test ncu t61 ...
 # with the commit written out here (the host's copy has no usable .git: a
 # $(git rev-parse) evaluated there recorded a stale commit once).
-# Stages: build test tiles quick pair compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad.
+# Stages: build test tiles quick pair compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad coop.
 # t62 needs a build with the caps: CAPS="0;32;40;48;64;96;128" B=/tmp/b3.
 # The build lives in $B (default /tmp/b2, outside the carried tree, so a warm
 # machine keeps it between calls); "build" is a no-op when it is up to date.
@@ -209,5 +209,20 @@ fmad)
     BENCH=$bin/harness/octbench-bench bench fmad-$fm 120 --datasets engine,bonsai,headsq,aneurism --renderers $EXACT \
       --levels 3 --no-counters
   done ;;
+coop)
+  # Issue 26: cooperative slow rays (core/coop.h) against the plain generic kernel in one run (--coops -1 is
+  # the plain one; cooperative kernels are generic): compute-sanitizer on the cooperative kernels; every shared
+  # pair at 512^2, L3, blocks and spread; engine and aneurism at 2048^2 (90 frames); the 1024 resamplings.
+  # Each benchmark also records its launch timeline (longest_share, tile_max_us, sm_busy).
+  CR=${COOP_RENDERERS:-reference,fullstack,stackless}; CB=${COOPS:--1,0,2,8}
+  for tool in memcheck racecheck; do
+    timeout 40 compute-sanitizer --tool $tool --error-exitcode 9 "$O" render "$D/bucky.nrrd" --iso 128 \
+      --renderer all --device gpu --size 64x64 --coop 0 --kernel generic > "$W/sanitize-$tool-coop.log" 2>&1
+    echo "$tool coop rc=$? $(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$W/sanitize-$tool-coop.log" | tail -1)"; done
+  bench coop 200 --levels 3 --renderers $CR --kernels generic --no-counters --schedules blocks,spread --coops $CB
+  bench coop2048 90 --datasets engine,aneurism --levels 3 --renderers $CR --kernels generic --no-counters \
+    --schedules blocks --coops $CB --size 2048x2048 --frames 90
+  bench coopscaled 120 --datasets engine@1024,aneurism@1024 --levels 3 --renderers $CR --kernels generic \
+    --no-counters --schedules blocks,spread --coops $CB ;;
 *) echo "unknown stage $stage"; exit 2 ;;
 esac; done

@@ -167,14 +167,14 @@ class WarpModel(unittest.TestCase):
             self.assertEqual(wm.alone_prefix(ray, 3), (ray, False))
             leaf_enter = C["leaf"] + C["enter"]
             hit_cell = C["cell"] + C["exact"] + C["search"]
-            # Budget 0: alone, one leaf test; shared (32 lanes), the three leaves' steps and 29 more leaves
-            # past the hit to fill the batch, then one walk of one cell each (E, N, H, ...).
-            self.assertEqual(wm.coop(lanes, C, 0)[0], C["ray"] + leaf_enter + C["ray"] + 32 * leaf_enter +
-                             C["share"] + hit_cell)
+            # Budget 0: alone, one leaf test; shared (32 lanes), batches of 2 then 4 leaves: E and N side
+            # by side (one cell each), then H with 3 more leaves past the hit to fill its batch of 4.
+            self.assertEqual(wm.coop(lanes, C, 0)[0], C["ray"] + leaf_enter + C["ray"] + 6 * leaf_enter +
+                             2 * C["share"] + C["cell"] + C["exact"] + hit_cell)
             # Budget 2: alone up to the third leaf's test; shared, two skipped leaves, then the hit's
-            # batch: its leaf and 31 more.
+            # batch of 2: its leaf and 1 more.
             alone = wm.nested(["MEMNM"], C)[0]
-            self.assertEqual(wm.coop(lanes, C, 2)[0], alone + C["ray"] + 34 * leaf_enter + C["share"] + hit_cell)
+            self.assertEqual(wm.coop(lanes, C, 2)[0], alone + C["ray"] + 4 * leaf_enter + C["share"] + hit_cell)
             self.assertEqual(wm.coop(lanes, C, 3), wm.nested(lanes, C))  # nothing deferred
             out = io.StringIO()
             with redirect_stdout(out):
