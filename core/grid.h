@@ -215,18 +215,6 @@ struct GridWalker {
     }
     OCT_HOSTDEV bool advance(const GridRay<T>& g) { return advanceTo(g, nextEvent(g)); }
 
-    // The cell behind event e (= nextEvent(g)) clamped into [lo, hi]: the
-    // one advanceTo(g, e) steps into when the walk stays in its range, else
-    // the current cell itself. What the cell walk reads ahead
-    // (RayContext::walkOn). Plain selects per axis: a loop writing c[a]
-    // under a == e.axis compiled to a store at a run-time offset, in GPU
-    // local memory.
-    OCT_HOSTDEV Int3 ahead(const GridRay<T>& g, const Event<T>& e) const {
-        return {e.axis == 0 ? clampTo(cell.x + g.step.x, lo.x, hi.x) : cell.x,
-                e.axis == 1 ? clampTo(cell.y + g.step.y, lo.y, hi.y) : cell.y,
-                e.axis == 2 ? clampTo(cell.z + g.step.z, lo.z, hi.z) : cell.z};
-    }
-
     // Makes [lo_, hi_] the walk's range and steps into the cell behind event
     // e (= nextEvent(g), which left the old range): the state start(g, e,
     // lo_, hi_, shift) would set, bit for bit, when e is also the event at

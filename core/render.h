@@ -190,8 +190,7 @@ struct RayContext {
     // whichever walk delivers them, so the segment is the cell's own (the
     // maximum/minimum of its planes' t, the data box included) and the pixel
     // depends only on the cells, never on the traversal.
-    // voxels: c's corners as stored (the volume's cornerVoxels(c), read
-    // ahead by the walk).
+    // voxels: c's corners as stored (the volume's cornerVoxels(c)).
     template <typename Voxels>
     OCT_HOSTDEV bool processCell(Int3 c, const Voxels& voxels, const Event<T>& in, const Event<T>& out) {
         ++counters.cellsStepped;
@@ -322,20 +321,14 @@ private:
 
     // Walks w's cells from its current one until the ray is finished (false)
     // or leaves w's range (true); `left` is then the event that left it.
-    // Each cell's corners are read one step ahead: the next cell's fetch is
-    // issued before this cell is tested, so its latency (the dda's top
-    // stall) passes while this cell's empty test and exact test run. The
-    // next cell is the one behind `left` (GridWalker::ahead); when the walk
-    // ends there instead, the read is discarded. The values are the ones
-    // the cell's own read would give, so nothing else changes.
+    // (Reading each cell's corners one step ahead, f8a1011-040bfbe, was
+    // measured at 0.976-0.997 of this loop's FPS per renderer on an H200,
+    // with 5-11 more registers: results/h200/README.md.)
     OCT_HOSTDEV bool walkOn(GridWalker<T, true>& w, Event<T>& left) {
-        auto voxels = scene.volume.cornerVoxels(w.cell);
         for (;;) {
             left = w.nextEvent(grid);
-            const auto next = scene.volume.cornerVoxels(w.ahead(grid, left));
-            if (!processCell(w.cell, voxels, w.current, left)) return false;
+            if (!processCell(w.cell, scene.volume.cornerVoxels(w.cell), w.current, left)) return false;
             if (!w.advanceTo(grid, left)) return true;
-            voxels = next;
         }
     }
 };

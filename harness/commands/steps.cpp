@@ -30,8 +30,7 @@ namespace {
 
 // The steps, recorded as the renderer's own code makes them (the observer
 // hooks of core/render.h): every node test, m / M / n, and every cell
-// processCell tests, E / N. (The cell walk reads corners one step ahead,
-// so the reads themselves are not the steps.)
+// processCell tests, E / N.
 struct StepRecordingObserver : NullObserver {
     std::string* steps = nullptr;
     const OctreeLayout* layout = nullptr;
