@@ -542,8 +542,24 @@ TEST_F(IoTest, ParseRawSidecarFromMemory) {
 TEST(ImageIo, FormatFromPath) {
     EXPECT_EQ(imageFormatFromPath("out/frame.png"), ImageFormat::PNG);
     EXPECT_EQ(imageFormatFromPath("FRAME.EXR"), ImageFormat::EXR);
+    EXPECT_EQ(imageFormatFromPath("run.Pam"), ImageFormat::PAM);
     expectInputError([] { imageFormatFromPath("out/frame.tif"); }, "frame.tif", "unsupported image format");
     expectInputError([] { imageFormatFromPath("frame"); }, "frame", "unsupported image format");
+}
+
+// PAM needs no library: the header, then round(clamp(v, 0, 1) * 255) per channel, NaN as 0.
+TEST_F(IoTest, WritesPam) {
+    const float px[8] = {0.0f, 0.5f, 1.5f, -1.0f, NAN, 1.0f / 255.0f, 0.25f, 1.0f};
+    const std::string path = (dir / "two.pam").string();
+    writeImage(path, 2, 1, px);
+    std::ifstream f(path, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    const std::string header = "P7\nWIDTH 2\nHEIGHT 1\nDEPTH 4\nMAXVAL 255\nTUPLTYPE RGB_ALPHA\nENDHDR\n";
+    ASSERT_EQ(bytes.size(), header.size() + 8);
+    EXPECT_EQ(bytes.substr(0, header.size()), header);
+    const unsigned char want[8] = {0, 128, 255, 0, 0, 1, 64, 255};
+    for (int i = 0; i < 8; ++i) EXPECT_EQ((unsigned char)bytes[header.size() + std::size_t(i)], want[i]) << i;
+    EXPECT_THROW(writeImage((dir / "no-such-dir" / "x.pam").string(), 1, 1, px), std::runtime_error);
 }
 
 TEST_F(IoTest, WriteAndReadBackPngAndExr) {

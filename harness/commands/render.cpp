@@ -94,7 +94,7 @@ void printRow(const PreparedVolume& pv, RendererKind k, const Frame& f, const st
 // compared with the CPU image of the same renderer.
 RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKind>& kinds, const FrameSettings& s,
                           Device device, bool autoDevice, const GpuOptions& gpu, const std::string& out,
-                          const std::string& tileCsv) {
+                          const std::string& tileCsv, const std::string& referenceImage) {
     RenderOutcome r;
     std::unique_ptr<GpuSession> session;
     LaunchConfig launch;
@@ -132,6 +132,7 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
     bool haveRef = false;
     for (RendererKind k : kinds)
         if (k == kReferenceRenderer) ref = renderOne(k, refExtra), haveRef = true;
+
     for (RendererKind k : kinds) {
         nlohmann::json extra = nlohmann::json::object();
         Frame f = k == kReferenceRenderer ? ref : renderOne(k, extra);
@@ -163,6 +164,10 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
         j.update(extra);
         r.stats.push_back(j);
         if (!out.empty()) writeImage(outPathFor(out, rendererName(k), kinds.size() > 1), f.width, f.height, f.rgba.data());
+    }
+    if (haveRef && !referenceImage.empty()) {
+        writeImage(referenceImage, ref.width, ref.height, ref.rgba.data());
+        std::printf("image: %s (the reference renderer's)\n", referenceImage.c_str());
     }
     if (!tileLines.empty()) std::printf("one more timed launch each, every warp's start and end (harness/tile_times.h):\n");
     for (const std::string& line : tileLines) std::printf("  %s\n", line.c_str());
@@ -212,10 +217,9 @@ int renderVolume(const RenderOptions& o) {
         if (kinds.empty()) throw CLI::ValidationError("--renderer", "the oracle renders opaque images only");
         if (kinds.size() != before) std::printf("(oracle left out: opaque images only)\n");
     }
-    if (!o.out.empty()) {
-        imageFormatFromPath(o.out);  // reject an unknown extension before rendering
-        if (!imageOutputAvailable()) throw std::runtime_error("--out: this build has no image output (OpenImageIO off)");
-    }
+    for (const std::string* path : {&o.out, &o.image})
+        if (!path->empty() && imageFormatFromPath(*path) != ImageFormat::PAM && !imageOutputAvailable())
+            throw std::runtime_error(*path + ": this build has no PNG/EXR output (OpenImageIO off); .pam works");
     auto v = std::make_shared<HostVolume>(loadVolumeOrBuiltin(o.volume));
     Device device = s.precision == Precision::Double
                               ? Device::Cpu  // --device auto: the CPU, the only device with a double path
@@ -239,7 +243,7 @@ int renderVolume(const RenderOptions& o) {
                 s.precision == Precision::Double ? ", double precision" : "");
     if (!o.tileTimes.empty() && device != Device::Gpu)
         throw CLI::ValidationError("--tile-times", "records GPU launches only; use --device gpu");
-    RenderOutcome r = renderTable(*pv, kinds, s, device, o.device == "auto", o.gpu, o.out, o.tileTimes);
+    RenderOutcome r = renderTable(*pv, kinds, s, device, o.device == "auto", o.gpu, o.out, o.tileTimes, o.image);
     if (!r.stats.empty()) {  // the scene's kernel: the same for every renderer
         const nlohmann::json& k = r.stats.front();
         std::string out;

@@ -24,6 +24,7 @@ struct RenderOptions {
     float transparent = 0.0f;  // 0 = opaque
     std::string device = "auto";
     std::string out, stats, tileTimes;
+    std::string image;  // run: the reference renderer's image, written before the table
     int threads = 0;
     float stacklessThreshold = RenderParams{}.stacklessThreshold;
     float marchStep = RenderParams{}.marchStep;

@@ -3,6 +3,7 @@
 #include "harness/commands/commands.h"
 #include "harness/commands/render.h"
 #include "harness/scenes.h"
+#include "io/image_io.h"
 
 #include <memory>
 #include <string>
@@ -22,7 +23,11 @@ Command addRunCommand(CLI::App& app) {
         ->check(CLI::Range(kMinMacroLevels, kMaxMacroLevels))
         ->capture_default_str();
     addDeviceOption(c, o->device);
-    c->add_option("--out", o->out, "also write each renderer's image (.png or .exr)");
+    o->image = imageOutputAvailable() ? "octbench-run.png" : "octbench-run.pam";
+    c->add_option("--image", o->image,
+                  "the reference renderer's image (.png, .exr or .pam; .pam without OpenImageIO); '' writes none")
+        ->capture_default_str();
+    c->add_option("--out", o->out, "also write each renderer's image (.png, .exr or .pam)");
     c->add_option("--stats", o->stats, "write per-renderer statistics as JSON");
     c->add_option("--threads", o->threads, "CPU threads (0 = all)")->capture_default_str();
     addGpuOptions(c, o->gpu);
