@@ -38,7 +38,8 @@ def _g(x):
 
 # The axes added after the first results, and their value in results written
 # before them (octbench-bench's label has them as "key=value").
-DEFAULTS = {"schedule": "blocks", "kernel_request": "generic", "kernel": "generic", "tree_cache": "none"}
+DEFAULTS = {"schedule": "blocks", "kernel_request": "generic", "kernel": "generic", "tree_cache": "none",
+            "coop": "-1"}
 
 
 def _from_label(label):
@@ -92,11 +93,12 @@ def _kernel_fields(r):
 
 def _launch_fields(launch):
     """block, reg and schedule of a launch label ("256thr/16x16/reg0", then "/persistent" or "/spread",
-    then "/treecache": gpu/launch_config.h launchLabel); "-" where a CPU record has no launch."""
+    then "/treecache", then "/coopN": gpu/launch_config.h launchLabel); "-" where a CPU record has no launch."""
     parts = (launch or "-").split("/")
     reg = next((p for p in parts[2:] if p.startswith("reg")), "reg0")
     schedule = next((p for p in parts[3:] if p in ("persistent", "spread")), DEFAULTS["schedule"])
-    return {"block": parts[1] if len(parts) > 1 else "-", "reg": reg, "schedule": schedule}
+    coop = next((p[4:] for p in parts[3:] if p.startswith("coop")), DEFAULTS["coop"])  # "/coopN"
+    return {"block": parts[1] if len(parts) > 1 else "-", "reg": reg, "schedule": schedule, "coop": coop}
 
 
 def _render(j):

@@ -89,7 +89,9 @@ def main():
     if args.agreement:
         agreement(args.agreement)
     runs, ctx, all_renderers = load(args.results)
-    runs = [r for r in runs if r["schedule"] == args.schedule]
+    # Cooperative slow rays (octbench-bench --coops) are a launch of their own, compared by
+    # analysis/compare_runs.py --axis coop=-1,N: the tables hold the plain kernels.
+    runs = [r for r in runs if r["schedule"] == args.schedule and r["coop"] == "-1"]
     cached = [r for r in runs if r["tree_cache"] != "none"]
     runs = [r for r in runs if r["tree_cache"] == "none"]
     auto_runs = [r for r in runs if r["renderer"] == "auto"]

@@ -40,6 +40,8 @@ add_test(NAME cuda_arch COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_D
          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cuda_arch_test -P ${CMAKE_CURRENT_SOURCE_DIR}/cuda_arch_test.cmake)
 
 # Whole-program checks of the octbench binary.
+# scripts/study.sh (issue 27): options, dry run, and resuming through a fake octbench-bench.
+add_test(NAME study_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_cli_test.sh)
 add_test(NAME sweep_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_resume_test.sh $<TARGET_FILE:octbench>)
 add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:octbench>
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

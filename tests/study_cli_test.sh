@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# scripts/study.sh without a GPU: --help, a bad option, --dry-run, and a quick study through a fake
+# octbench-bench (OCTBENCH_BENCH) that answers each shard with its share of a stored H200 run; one shard
+# fails the first time: the study says so, and the same command again redoes only that shard, merges
+# the shards and regenerates the tables.
+set -euo pipefail
+R=$(cd "$(dirname "$0")/.." && pwd)
+T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
+fail() { echo "study_cli_test: $*" >&2; exit 1; }
+
+bash "$R/scripts/study.sh" --help | grep -q "^usage: scripts/study.sh" || fail "--help"
+rc=0; bash "$R/scripts/study.sh" --bogus 2> "$T/err" || rc=$?
+[ $rc = 2 ] && grep -q "unknown option '--bogus'" "$T/err" || fail "bad option: rc=$rc"
+bash "$R/scripts/study.sh" --dry-run --quick --out "$T/dry" > "$T/dry.log"
+grep -q "^\[fps 1/2\] about" "$T/dry.log" && grep -q "dry run: nothing measured" "$T/dry.log" || fail "--dry-run"
+[ -z "$(ls "$T/dry/shards")" ] || fail "--dry-run wrote shards"
+
+cat > "$T/fake-bench" <<'PY'
+#!/usr/bin/python3
+import json, os, sys
+args = sys.argv[1:]
+if "--octbench-help" in args:
+    sys.exit(0)
+shard = next(a for i, a in enumerate(args) if i and args[i - 1] == "--shard")
+out = next(a.split("=", 1)[1] for a in args if a.startswith("--benchmark_out="))
+i, n = (int(x) for x in shard.split("/"))
+stage = os.path.basename(out).split("-")[0]
+with open(os.environ["FAKE_CALLS"], "a") as f:
+    f.write("%s %s\n" % (stage, shard))
+flag = os.environ["FAKE_DIR"] + "/failed-once"
+if stage == "fps" and i == 1 and not os.path.exists(flag):
+    open(flag, "w").close()
+    sys.exit(3)
+with open(os.environ["FAKE_TEMPLATE"]) as f:
+    j = json.load(f)
+runs = [b for b in j["benchmarks"] if b.get("run_type", "iteration") == "iteration"]
+j["benchmarks"] = [b for k, b in enumerate(runs) if k % n == i]
+with open(out, "w") as f:
+    json.dump(j, f)
+PY
+chmod +x "$T/fake-bench"
+export OCTBENCH_BENCH=$T/fake-bench FAKE_CALLS=$T/calls FAKE_DIR=$T FAKE_TEMPLATE=$R/results/h200/bench-sched2048.json
+rc=0; bash "$R/scripts/study.sh" --quick --out "$T/study" > "$T/run1.log" 2>&1 || rc=$?
+[ $rc = 1 ] || { cat "$T/run1.log"; fail "first run: rc=$rc, expected 1 (a shard failed)"; }
+grep -q "\[fps 2/2\] failed" "$T/run1.log" || fail "the failed shard is not reported"
+[ -f "$T/study/shards/fps-0-of-2.json.done" ] && [ ! -f "$T/study/shards/fps-1-of-2.json.done" ] || fail "markers"
+first=$(wc -l < "$T/calls")
+# The stored run has neither cooperative nor resampled rows: coop.md and scaling.md fail (exit 4).
+rc=0; bash "$R/scripts/study.sh" --quick --out "$T/study" > "$T/run2.log" 2>&1 || rc=$?
+[ $rc = 4 ] || { cat "$T/run2.log"; fail "second run: rc=$rc, expected 4"; }
+[ "$(grep -c '\[analysis\] failed' "$T/run2.log")" = 2 ] || { cat "$T/run2.log"; fail "analysis failures"; }
+[ "$(sed -n "$((first + 1)),\$p" "$T/calls")" = "fps 1/2" ] || fail "the second run redid finished shards: $(cat "$T/calls")"
+grep -q "\[fps 1/2\] done already" "$T/run2.log" || fail "no 'done already' line"
+for f in bench-fps.json bench-sched.json bench-scaled.json tables.md STUDY.md; do
+  [ -s "$T/study/$f" ] || { cat "$T/run2.log" "$T/study/analysis.log"; fail "no $f"; }
+done
+python3 - "$T/study/bench-fps.json" "$FAKE_TEMPLATE" <<'PY' || fail "the merged fps file lost rows"
+import json, sys
+merged, template = (json.load(open(p)) for p in sys.argv[1:])
+n = sum(1 for b in template["benchmarks"] if b.get("run_type", "iteration") == "iteration")
+sys.exit(0 if len(merged["benchmarks"]) == n else 1)
+PY
+echo "study_cli_test: ok"
