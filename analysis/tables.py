@@ -131,6 +131,13 @@ def main():
         print(f"Left out: {len(cached)} repetitions with the tree pre-cached in shared memory (`tree_cache=shared`; "
               f"analysis/thesis_tables.py's table 6.5 compares them).\n")
     sel = {k: v for k, v in rows.items() if dict(k)["levels"] == args.levels}
+    # Two figures beside each row's FPS (issue 26): the longest warp's share of a frame (is the renderer
+    # bound by its tail or by its work?) and, where the inputs hold 2048x2048 runs, rays per second there
+    # (the throughput regime). The table's own rows are one image size: 512x512 where there are such.
+    sizes = sorted({dict(k)["size"] for k in sel})
+    main_size = "512x512" if "512x512" in sizes else sizes[0] if sizes else ""
+    big = {k: v for k, v in sel.items() if dict(k)["size"] == "2048x2048"} if main_size != "2048x2048" else {}
+    sel = {k: v for k, v in sel.items() if dict(k)["size"] == main_size}
     datasets = sorted({dict(k)["dataset"] + ":" + dict(k)["iso"] for k in sel})
     renderers = [r for r in all_renderers if any(dict(k)["renderer"] == r for k in sel)]
     fps = {}
@@ -146,8 +153,8 @@ def main():
     print(f"Median FPS over the repetitions at {size}, {args.levels}-level macro cells, {block} blocks, "
           f"register cap {reg[3:] if reg != 'reg0' else 'none'}, placement {placement}:\n")
     print("| renderer | regs | local B | stack B | occupancy | " + " | ".join(d.replace(":", " iso ") for d in datasets)
-          + " | speed-up over dda (geomean) |")
-    print("|---" * (6 + len(datasets)) + "|")
+          + " | speed-up over dda (geomean) | longest warp / frame (median) | 2048² G rays/s (geomean) |")
+    print("|---" * (8 + len(datasets)) + "|")
     for r in renderers:
         i = info[r]
         cells = []
@@ -160,8 +167,14 @@ def main():
         sp = statistics.geometric_mean(ratios) if ratios else float("nan")
         def num(key, scale=1.0, unit=""):
             return f"{scale * i[key]:.0f}{unit}" if isinstance(i.get(key), (int, float)) else "-"
+        shares = [x["longest_share"] for k, reps in sel.items() if dict(k)["renderer"] == r for x in reps
+                  if isinstance(x.get("longest_share"), (int, float))]
+        rays = [statistics.median(x["mrays_per_s"] for x in reps) / 1e3 for k, reps in big.items()
+                if dict(k)["renderer"] == r and all(isinstance(x.get("mrays_per_s"), (int, float)) for x in reps)]
+        share = f"{100 * statistics.median(shares):.0f}%" if shares else "-"
+        grays = f"{statistics.geometric_mean(rays):.2f}" if rays else "-"
         print(f"| {r} | {num('registers')} | {num('local_bytes')} | {num('stack_bytes')} | "
-              f"{num('occupancy', 100, '%')} | " + " | ".join(cells) + f" | {sp:.2f}x |")
+              f"{num('occupancy', 100, '%')} | " + " | ".join(cells) + f" | {sp:.2f}x | {share} | {grays} |")
     # Noise: spread of the repetitions.
     spreads = []
     for reps in sel.values():
