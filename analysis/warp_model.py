@@ -33,7 +33,7 @@ because the proof (core/isosurface.h provablyNoRoot) rules out nearly every
 other cell: counted on the CPU at 13a22b8 (reference, 512x512, angle 0, the
 11 shared pairs), 28,567-161,648 exact tests per pair, of which every search
 but 0-125 per pair found a root. The model ignores
-memory latency, occupancy and scheduling; what it is good for is the ratio
+memory latency, occupancy and scheduling (but see --frame); what it is good for is the ratio
 of two loop structures, and which warps are slowest and why.
 
   coop    cooperative slow rays (core/coop.h, --coop BUDGETS): the nested
@@ -58,6 +58,28 @@ persistent schedule's 8x4 tiles, or a blocks launch's warps with --tile
 16x2 for 16x16 blocks), the nested model's warp costs against the measured
 warp durations: Pearson and Spearman correlation over the warps both have,
 and the slowest five of each. Standard library only.
+
+Frame time (--frame STEPS... [--sms 132 --warps-per-sm 16 --issue 4 --latency L --hide K --clock 1.98]):
+each steps file's frame on a model GPU, in the blocks schedule (16x16 blocks of 8 warps of 16x2
+pixels, launch order = raster order of blocks, warp i of a block its rows 2i, 2i+1) and the spread
+schedule (block b holds spread warps 8b..8b+7, as warps() numbers them). A warp is its flat-loop
+cost C (instructions, the costs above) and its dependent fetches F: the iterations in which some
+active lane waits on a fetch issued in that iteration (fetches(): every step before the cell
+read-ahead of f8a1011; since then an iteration of cells that each follow a cell was fetched one
+iteration ahead and waits only for the stall less that iteration's work). A warp on an SM with r
+warps resident needs D(r) = C / rate + F * stall + sum over its read-ahead iterations of
+max(0, stall - previous iteration's cost / rate) cycles, rate = min(1, issue / r), stall = latency *
+max(0, 1 - (r - 1) / hide): it issues at most one instruction a cycle and the SM `issue`,
+shared; a fetch stalls it for `latency` cycles less what the other resident warps hide. It progresses
+1 / D(r) of itself per cycle while r holds (processor sharing, r changes as warps end). Blocks go to
+the SMs in launch order, warps-per-sm / 8 at a time per SM, the next to the SM where a block's last
+warp ended first. Printed per file: frame time (us at --clock GHz), longest warp, sm_busy (as
+harness/tile_times.h), for blocks and spread with read-ahead and blocks without; the spread/blocks
+FPS ratio and the read-ahead's (with / without, blocks). --bench bench-sched.json and --readahead
+compare.md (compare_runs' table, new / base) give the measured ratios and the model's error
+(predicted / measured - 1); --fit LATENCIES:HIDES picks the grid point with the least largest
+|error| over the spread/blocks ratios of the --fit-on dataset and reports in- and out-of-sample
+errors separately.
 """
 
 import argparse
@@ -336,9 +358,248 @@ def correlations(xs, ys):
     return pearson(xs, ys), pearson(ranks(xs), ranks(ys))
 
 
+def fetches(lanes, ahead=True, costs=None):
+    """Dependent fetches of one warp in the flat loop: the iterations in which some active lane's step
+    waits on its own fetch. Without read-ahead every step does; with it (f8a1011) a cell right after a
+    cell was fetched one step ahead, issued before the previous iteration's work: an iteration whose
+    lanes are all such cells waits only for what that work did not cover. Returns the count of full
+    waits, or with `costs` (count, {previous iteration's cost: read-ahead iterations after one})."""
+    lanes = [s for s in lanes if s]
+    n, ahead_after = 0, {}
+    for j in range(max((len(s) for s in lanes), default=0)):
+        active = [s for s in lanes if j < len(s)]
+        if not ahead or any(s[j] in TRAVERSAL or j == 0 or s[j - 1] in TRAVERSAL for s in active):
+            n += 1
+        elif costs is not None:
+            prev = sum(costs[k] for k in kinds(s[j - 1] for s in lanes if j - 1 < len(s)))
+            ahead_after[prev] = ahead_after.get(prev, 0) + 1
+    return n if costs is None else (n, ahead_after)
+
+
+BLOCK = (16, 16)  # the bench's blocks (256 threads): 8 warps of 16x2 pixels
+
+
+def frame_blocks(rays, w, h, schedule, costs, ahead=True):
+    """The launch's blocks in launch order, each a list of its warps' (flat cost, dependent fetches):
+    blocks (16x16 in raster order, warp i its rows 2i, 2i+1) or spread (block b: spread warps 8b..8b+7)."""
+    bw, bh = BLOCK
+    per = bw * bh // 32
+    if schedule == "spread":
+        ws = [lanes for _, lanes in warps(rays, w, h, 0, 0)]
+        groups = [ws[i:i + per] for i in range(0, len(ws), per)]
+    else:
+        groups = []
+        for y0 in range(0, h, bh):
+            for x0 in range(0, w, bw):
+                groups.append([[rays.get((x, y), "") for y in range(y0 + 2 * i, y0 + 2 * i + 2)
+                                for x in range(x0, x0 + bw)] for i in range(per)])
+    return [[(flat(l, costs)[0],) + fetches(l, ahead, costs) for l in g] for g in groups]
+
+
+def simulate(blocks, sms=132, warps_per_sm=16, issue=4.0, latency=400.0, hide=8.0):
+    """Frame of `blocks` (lists of (cost, fetches[, {previous cost: read-ahead iterations}]) per warp) on
+    `sms` SMs holding warps_per_sm warps each (whole blocks); a warp with r warps resident on its SM
+    needs D(r) = cost / rate + fetches * stall + sum over read-ahead iterations of max(0, stall -
+    previous cost / rate) cycles, rate = min(1, issue / r), stall = latency * max(0, 1 - (r - 1) / hide),
+    and progresses 1 / D(r) of itself per cycle. {span, longest warp, sm_busy} in cycles / a share."""
+    import heapq
+    slots = max(1, warps_per_sm // max(1, max(len(b) for b in blocks)))
+
+    def dur(c, f, r, after=None):
+        rate = min(1.0, issue / r)
+        stall = latency * max(0.0, 1.0 - (r - 1) / hide)
+        return c / rate + f * stall + sum(n * max(0.0, stall - p / rate) for p, n in (after or {}).items())
+
+    nxt = 0
+    res = [dict(t=0.0, warps=[], end=0.0) for _ in range(sms)]  # warps: [left, cost, fetches, block, start]
+    left_in = {}
+    longest, heap = 0.0, []
+
+    def dispatch(s, t):
+        nonlocal nxt
+        if nxt >= len(blocks):
+            return
+        b = nxt
+        nxt += 1
+        left_in[b] = len(blocks[b])
+        for wk in blocks[b]:
+            res[s]["warps"].append([1.0, wk[0], wk[1], b, t, wk[2] if len(wk) > 2 else None])
+
+    def schedule(s):
+        ws = res[s]["warps"]
+        if ws:
+            r = len(ws)
+            heapq.heappush(heap, (res[s]["t"] + min(x[0] * dur(x[1], x[2], r, x[5]) for x in ws), s))
+
+    for _ in range(slots):
+        for s in range(sms):
+            dispatch(s, 0.0)
+    for s in range(sms):
+        schedule(s)
+    while heap:
+        t, s = heapq.heappop(heap)
+        st = res[s]
+        ws = st["warps"]
+        r, dt = len(ws), t - st["t"]
+        done = []
+        for x in ws:
+            x[0] -= dt / dur(x[1], x[2], r, x[5])
+            if x[0] <= 1e-9:
+                done.append(x)
+        st["t"] = t
+        for x in done:
+            ws.remove(x)
+            longest = max(longest, t - x[4])
+            left_in[x[3]] -= 1
+            if left_in[x[3]] == 0:
+                dispatch(s, t)
+        st["end"] = t
+        schedule(s)
+    span = max(st["end"] for st in res)
+    return dict(span=span, longest=longest, sm_busy=sum(st["end"] for st in res) / (sms * span) if span else 0.0)
+
+
+def steps_header(path):
+    """(dataset, iso, renderer) from a steps file's first line, or the file name's."""
+    import os
+    with open(path) as f:
+        first = f.readline().split()
+    try:
+        vol = os.path.splitext(os.path.basename(first[first.index("steps:") + 1]))[0]
+        iso = first[first.index("iso") + 1]
+        iso = "%g" % float(iso)
+        return vol, iso, first[first.index("renderer") + 1]
+    except (ValueError, IndexError):
+        return os.path.splitext(os.path.basename(path))[0], "", ""
+
+
+def bench_fps(path):
+    """{(renderer, dataset, iso, schedule): fps} of a bench JSON (labels key=value)."""
+    import json
+    out = {}
+    with open(path) as f:
+        for b in json.load(f).get("benchmarks", []):
+            lab = dict(kv.split("=", 1) for kv in b.get("label", "").split() if "=" in kv)
+            if "fps" in b and "renderer" in lab:
+                out[(lab["renderer"], lab.get("dataset"), "%g" % float(lab.get("iso", "nan")),
+                     lab.get("schedule", "blocks"))] = b["fps"]
+    return out
+
+
+def compare_ratios(path):
+    """{(renderer, dataset, iso): new / base} from a compare_runs markdown table
+    (| renderer | DATASET iso V | base FPS | new FPS | new / base | ...)."""
+    import re
+    out = {}
+    with open(path) as f:
+        for line in f:
+            m = re.match(r"\|\s*([\w-]+)\s*\|\s*(\S+) iso (\S+)\s*\|\s*[\d.]+\s*\|\s*[\d.]+\s*\|\s*([\d.]+)\s*\|", line)
+            if m:
+                out[(m.group(1), m.group(2), "%g" % float(m.group(3)))] = float(m.group(4))
+    return out
+
+
+def frame_runs(works, p):
+    """Per file (key, {name: simulate()}) at parameters p for the precomputed block lists `works`."""
+    out = []
+    for key, wk in works:
+        sims = {name: simulate(b, p["sms"], p["warps_per_sm"], p["issue"], p["latency"], p["hide"])
+                for name, b in wk.items()}
+        out.append((key, sims))
+    return out
+
+
+def frame_errors(runs, measured_sched, measured_ahead):
+    """[(key, which, predicted, measured, error)] of the spread/blocks and read-ahead ratios."""
+    rows = []
+    for key, sims in runs:
+        ren, vol, iso = key
+        sb = sims["blocks"]["span"] / sims["spread"]["span"]
+        ra = sims["blocks-noahead"]["span"] / sims["blocks"]["span"]
+        mb, ms = measured_sched.get((ren, vol, iso, "blocks")), measured_sched.get((ren, vol, iso, "spread"))
+        rows.append((key, "spread/blocks", sb, ms / mb if mb and ms else None))
+        rows.append((key, "read-ahead", ra, measured_ahead.get(key)))
+    return [(k, wh, p, m, p / m - 1 if m else None) for k, wh, p, m in rows]
+
+
+def frame_main(a, costs):
+    p = dict(sms=a.sms, warps_per_sm=a.warps_per_sm, issue=a.issue, latency=a.latency, hide=a.hide)
+    works = []
+    for path in a.steps:
+        rays, w, h = load(path)
+        vol, iso, ren = steps_header(path)
+        works.append(((ren, vol, iso), dict(blocks=frame_blocks(rays, w, h, "blocks", costs, True),
+                                            spread=frame_blocks(rays, w, h, "spread", costs, True),
+                                            **{"blocks-noahead": frame_blocks(rays, w, h, "blocks", costs, False)})))
+    msched = bench_fps(a.bench) if a.bench else {}
+    mahead = compare_ratios(a.readahead) if a.readahead else {}
+    if a.fit:
+        lats, _, hides = a.fit.partition(":")
+        lats = [float(x) for x in lats.split(",") if x]
+        hides = [float(x) for x in hides.split(",") if x]
+        fitset = [(k, wk) for k, wk in works if k[1] == a.fit_on]
+        if not fitset or not lats or not hides:
+            raise ValueError("--fit needs LATENCIES:HIDES and --fit-on naming a dataset of the steps files")
+        best = None
+        for L in lats:
+            for K in hides:
+                q = dict(p, latency=L, hide=K)
+                runs = frame_runs([(k, dict(blocks=wk["blocks"], spread=wk["spread"], **{"blocks-noahead": wk["blocks"]}))
+                                   for k, wk in fitset], q)
+                errs = [abs(e) for _, wh, _, _, e in frame_errors(runs, msched, {}) if wh == "spread/blocks" and e is not None]
+                if not errs:
+                    raise ValueError("--fit: no measured spread/blocks ratio for dataset %s in --bench" % a.fit_on)
+                score = (max(errs), sum(errs))
+                if best is None or score < best[0]:
+                    best = (score, L, K)
+        p["latency"], p["hide"] = best[1], best[2]
+        print("fit on %s spread/blocks (%d renderers): latency %g, hide %g; largest |error| %.3f" %
+              (a.fit_on, len(fitset), best[1], best[2], best[0][0]))
+    print("frame model: %d SMs, %d warps/SM, issue %g/cycle, latency %g cycles, hide %g warps, %g GHz; costs %s" %
+          (p["sms"], p["warps_per_sm"], p["issue"], p["latency"], p["hide"], a.clock,
+           ",".join("%s=%g" % kv for kv in costs.items())))
+    runs = frame_runs(works, p)
+    us = lambda c: c / a.clock / 1000.0
+    print("%-10s %-14s %9s %9s %9s %9s %7s %7s %9s" % ("renderer", "dataset", "blocks us", "spread us", "noahead us",
+                                                      "warp max", "busy b", "busy s", "measured"))
+    for (ren, vol, iso), sims in runs:
+        b, s, n = sims["blocks"], sims["spread"], sims["blocks-noahead"]
+        mb = msched.get((ren, vol, iso, "blocks"))
+        print("%-10s %-14s %9.1f %9.1f %9.1f %9.1f %7.3f %7.3f %9s" % (
+            ren, "%s %s" % (vol, iso), us(b["span"]), us(s["span"]), us(n["span"]), us(b["longest"]),
+            b["sm_busy"], s["sm_busy"], "%.1f" % (1e6 / mb) if mb else "-"))
+    print("ratio          renderer   dataset        predicted  measured  error  within %g%%" % (100 * a.tolerance))
+    errs = frame_errors(runs, msched, mahead)
+    groups = {}
+    for (ren, vol, iso), wh, pr, m, e in errs:
+        tag = "in-sample" if a.fit and vol == a.fit_on and wh == "spread/blocks" else "out-of-sample"
+        print("%-14s %-10s %-14s %9.3f %9s %6s  %s  %s" % (
+            wh, ren, "%s %s" % (vol, iso), pr, "%.3f" % m if m else "-", "%+.3f" % e if e is not None else "-",
+            "-" if e is None else ("yes" if abs(e) <= a.tolerance else "NO"), tag if a.fit else ""))
+        if e is not None:
+            groups.setdefault((wh, tag), []).append(abs(e))
+    for (wh, tag), v in sorted(groups.items()):
+        print("%s %s: %d ratios, mean |error| %.3f, largest %.3f, %d within %g%%" % (
+            wh, tag, len(v), sum(v) / len(v), max(v), sum(1 for e in v if e <= a.tolerance), 100 * a.tolerance))
+    return 0
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("steps", help="steps file from `octbench steps`")
+    ap.add_argument("steps", nargs="+", help="steps file from `octbench steps` (several with --frame)")
+    ap.add_argument("--frame", action="store_true", help="frame-time model of each steps file (blocks, spread, "
+                    "read-ahead): see the docstring")
+    ap.add_argument("--sms", type=int, default=132, help="--frame: SMs (default 132, H200)")
+    ap.add_argument("--warps-per-sm", type=int, default=16, help="--frame: resident warps per SM (default 16)")
+    ap.add_argument("--issue", type=float, default=4.0, help="--frame: instructions an SM issues a cycle (default 4)")
+    ap.add_argument("--latency", type=float, default=400.0, help="--frame: cycles a dependent fetch stalls a warp alone")
+    ap.add_argument("--hide", type=float, default=8.0, help="--frame: other resident warps that hide a fetch fully")
+    ap.add_argument("--clock", type=float, default=1.98, help="--frame: SM clock in GHz (default 1.98, H200)")
+    ap.add_argument("--bench", help="--frame: bench JSON with blocks and spread FPS of the same pairs")
+    ap.add_argument("--readahead", help="--frame: compare_runs markdown (read-ahead new / base) of the same pairs")
+    ap.add_argument("--fit", help="--frame: LATENCY,...:HIDE,... grid fitted on --fit-on's spread/blocks ratios")
+    ap.add_argument("--fit-on", default="engine", help="--frame --fit: the dataset fitted on (default engine)")
+    ap.add_argument("--tolerance", type=float, default=0.15, help="--frame: |error| counted as met (default 0.15)")
     ap.add_argument("--tile", default="8x4", help="pixels per warp, WxH with W*H = 32 (default 8x4), or spread: "
                     "the spread schedule's warps (a warp's lanes ceil(pixels/32) raster pixels apart)")
     ap.add_argument("--costs", default="", help="KEY=NUMBER,... overriding " +
@@ -356,6 +617,13 @@ def main(argv=None):
             if tw < 1 or th < 1 or tw * th != 32:
                 raise ValueError("--tile: W*H must be 32, got %s" % a.tile)
         costs = parse_costs(a.costs)
+        if a.frame:
+            if a.hide <= 0 or a.issue <= 0 or a.sms < 1 or a.warps_per_sm < 1 or a.clock <= 0:
+                raise ValueError("--frame: --hide, --issue, --sms, --warps-per-sm and --clock must be positive")
+            return frame_main(a, costs)
+        if len(a.steps) != 1:
+            raise ValueError("one steps file (several only with --frame)")
+        a.steps = a.steps[0]
         budgets = [int(b) for b in filter(None, a.coop.split(","))]
         if any(b < 0 for b in budgets):
             raise ValueError("--coop: budgets must be >= 0, got %s" % a.coop)

@@ -5,7 +5,8 @@ A 32x3 image, one warp per row (--tile 32x1): row 0 two lanes "mME" and "MNE",
 row 1 no steps at all, row 2 one dda-like lane "EEN" (cells only). The costs
 of both loop models are worked out by hand from the default costs; the root
 search is charged at a hit ray's last N only; the spread schedule's warps;
-malformed files and tiles are refused.
+malformed files and tiles are refused; the frame model's fetches, its
+SM simulation and ratio errors (worked by hand on tiny launches).
 """
 
 import importlib.util
@@ -185,6 +186,86 @@ class WarpModel(unittest.TestCase):
                 self.assertEqual(wm.main([path, "--coop", "-1"]), 2)
         finally:
             os.unlink(path)
+
+    def test_fetches(self):
+        # "MEE" and "MEN": M, then each walk's first cell, wait in full; the third iteration's cells follow
+        # cells, fetched one iteration ahead behind iteration 1's work ({E, E}: one cell kind).
+        self.assertEqual(wm.fetches(["MEE", "MEN"], ahead=False), 3)
+        self.assertEqual(wm.fetches(["MEE", "MEN"], ahead=True), 1 + 1)
+        self.assertEqual(wm.fetches(["MEE", "MEN"], True, C), (2, {C["cell"]: 1}))
+        # "MEE" beside "mMEE": iteration 2 holds lane 1's first cell (a full wait), iteration 3 lane 1's
+        # second cell behind iteration 2 ({E, E}).
+        self.assertEqual(wm.fetches(["MEE", "mMEE"], True, C), (3, {C["cell"]: 1}))
+        self.assertEqual(wm.fetches(["EEN"], True, C), (1, {C["cell"]: 2}))  # dda: one walk
+        self.assertEqual(wm.fetches([""] * 32, True, C), (0, {}))
+
+    def test_simulate_by_hand(self):
+        # One SM, one block of two warps, issue 1, latency 100, hide 2. Both resident (r = 2): rate 1/2,
+        # stall 50; warp 0 (400, 1 fetch) needs 850 cycles, warp 1 (800, none) 1600: warp 0 ends at 850,
+        # warp 1 is 850/1600 done; alone (rate 1, stall 100) its 0.46875 takes 375 more: 1225.
+        r = wm.simulate([[(400, 1), (800, 0)]], sms=1, warps_per_sm=2, issue=1, latency=100, hide=2)
+        self.assertAlmostEqual(r["span"], 1225)
+        self.assertAlmostEqual(r["longest"], 1225)
+        self.assertAlmostEqual(r["sm_busy"], 1.0)
+        # One slot: the second block starts when the first ends. Two SMs, one idle: sm_busy 1/2.
+        r = wm.simulate([[(100, 0)], [(100, 0)]], sms=1, warps_per_sm=1, issue=1, latency=0, hide=1)
+        self.assertEqual((r["span"], r["longest"]), (200, 100))
+        r = wm.simulate([[(100, 0)]], sms=2, warps_per_sm=1, issue=1, latency=0, hide=1)
+        self.assertAlmostEqual(r["sm_busy"], 0.5)
+        # Read-ahead iterations wait the stall less the previous iteration's work: 100 + 2 * (50 - 20).
+        r = wm.simulate([[(100, 0, {20: 2, 80: 1})]], sms=1, warps_per_sm=1, issue=1, latency=50, hide=1)
+        self.assertAlmostEqual(r["span"], 160)
+        # 16 warps resident, hide 15: the stall is hidden fully, each warp issues at 4/16 a cycle.
+        r = wm.simulate([[(100, 5)] * 8, [(100, 5)] * 8], sms=1, warps_per_sm=16, issue=4, latency=1000, hide=15)
+        self.assertAlmostEqual(r["span"], 400)
+
+    def test_frame(self):
+        # A 16x16 image with one hit-free cell "E" at (0, 0) and (0, 2): blocks warp 0 (rows 0-1) and warp 1
+        # (rows 2-3) each one lane; spread (n = 8 warps): pixels 0 and 32 are both warp 0's lanes.
+        lines = ["# octbench steps: /data/toy.nrrd iso 80 renderer dda L 3 size 16x16 angle 0 elevation 0"]
+        lines += ["%d %d 0 %s" % (x, y, "E" if (x, y) in ((0, 0), (0, 2)) else "-") for y in range(16) for x in range(16)]
+        path = self._write("\n".join(lines) + "\n", ".txt")
+        rays, w, h = wm.load(path)
+        one = (C["ray"] + C["cell"], 1, {})
+        idle = (C["idle"], 0, {})
+        self.assertEqual(wm.frame_blocks(rays, w, h, "blocks", C), [[one, one] + [idle] * 6])
+        self.assertEqual(wm.frame_blocks(rays, w, h, "spread", C), [[one] + [idle] * 7])
+        self.assertEqual(wm.steps_header(path), ("toy", "80", "dda"))
+        # Errors: predicted / measured - 1 of both ratios.
+        runs = [(("dda", "toy", "80"), {"blocks": dict(span=200.0), "spread": dict(span=100.0),
+                                        "blocks-noahead": dict(span=300.0)})]
+        ms = {("dda", "toy", "80", "blocks"): 100.0, ("dda", "toy", "80", "spread"): 50.0}
+        errs = wm.frame_errors(runs, ms, {("dda", "toy", "80"): 1.2})
+        self.assertEqual([e[1] for e in errs], ["spread/blocks", "read-ahead"])
+        self.assertAlmostEqual(errs[0][2], 2.0)
+        self.assertAlmostEqual(errs[0][4], 3.0)
+        self.assertAlmostEqual(errs[1][2], 1.5)
+        self.assertAlmostEqual(errs[1][4], 0.25)
+        bench = self._write('{"benchmarks": [{"fps": 100, "label": "renderer=dda dataset=toy iso=80 schedule=blocks"},'
+                            '{"fps": 50, "label": "renderer=dda dataset=toy iso=80 schedule=spread"}]}', ".json")
+        md = self._write("| renderer | dataset | base FPS | new FPS | new / base |\n|---|---|---:|---:|---:|\n"
+                         "| dda | toy iso 80 | 10 | 12 | 1.200 | 1 / 1 |\n", ".md")
+        self.assertEqual(wm.bench_fps(bench)[("dda", "toy", "80", "spread")], 50)
+        self.assertEqual(wm.compare_ratios(md), {("dda", "toy", "80"): 1.2})
+        out = io.StringIO()
+        with redirect_stdout(out):
+            self.assertEqual(wm.main([path, "--frame", "--sms", "1", "--bench", bench, "--readahead", md,
+                                      "--fit", "0,100:1,8", "--fit-on", "toy"]), 0)
+        text = out.getvalue()
+        self.assertIn("fit on toy spread/blocks (1 renderers)", text)
+        self.assertIn("in-sample", text)
+        self.assertIn("read-ahead     dda        toy 80", text)
+        with redirect_stderr(io.StringIO()), redirect_stdout(io.StringIO()):
+            self.assertEqual(wm.main([path, path]), 2)  # several files only with --frame
+            self.assertEqual(wm.main([path, "--frame", "--hide", "0"]), 2)
+            self.assertEqual(wm.main([path, "--frame", "--fit", "1:1", "--fit-on", "nothing"]), 2)
+
+    def _write(self, text, suffix):
+        f = tempfile.NamedTemporaryFile("w", suffix=suffix, delete=False)
+        f.write(text)
+        f.close()
+        self.addCleanup(os.unlink, f.name)
+        return f.name
 
     def test_refusals(self):
         for args in ([self.path, "--tile", "8x8"], [self.path, "--costs", "bogus=1"], [self.path, "--costs", "cell="]):
