@@ -73,7 +73,8 @@ OCT_HOSTDEV OCT_INLINE int nextCoopBatch(int batch, int lanes) { return 2 * batc
 
 // Lanes per deferred ray when k rays of a 32-lane warp are deferred: the
 // largest power of two G with k * G <= 32 (1 from k = 17 on: every ray its
-// own lane again, continuing where it stopped).
+// own lane again, its traversal repeated and its first `budget` non-empty
+// macro cells not walked again).
 OCT_HOSTDEV OCT_INLINE int coopGroupLanes(int deferred) {
     int g = 32;
     while (g > 1 && deferred * g > 32) g >>= 1;

@@ -13,8 +13,8 @@
 // table (CuratedSpecs, withCuratedSpec), not run-time compilation: our
 // kernels include the C++ standard library, which NVRTC does not ship, and
 // every instantiation is compiled, tested on the CPU and measured ahead of
-// time. The set is small on purpose (README, "Kernel specialisation": its
-// compile-time and binary-size cost).
+// time. The set is small on purpose (docs/design.md, "Kernel
+// specialisation": its compile-time and binary-size cost).
 #pragma once
 
 #include "core/isosurface.h"

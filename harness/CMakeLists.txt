@@ -17,7 +17,7 @@ set_source_files_properties(data_dir.cpp PROPERTIES COMPILE_DEFINITIONS OCTBENCH
 if(OCTBENCH_HAVE_CUDA)
   # The GPU backend: device scenes, launches, the FPS protocol; the kernels
   # themselves are octbench_kernels (gpu/CMakeLists.txt).
-  add_library(octbench_gpu STATIC gpu/device_scene.cpp gpu/gpu_render.cpp)
+  add_library(octbench_gpu STATIC gpu/device_scene.cpp gpu/gpu_device.cpp gpu/gpu_render.cpp)
   target_link_libraries(octbench_gpu PUBLIC octbench_harness octbench_kernels)
   target_compile_options(octbench_gpu PRIVATE ${OCTBENCH_WARNINGS})
   add_library(octbench_backend STATIC gpu/backend_cuda.cpp)
@@ -67,7 +67,7 @@ target_compile_options(octbench PRIVATE ${OCTBENCH_WARNINGS})
 if(OCTBENCH_HAVE_CUDA)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)
-    add_executable(octbench-bench bench/bench.cpp)
+    add_executable(octbench-bench bench/bench.cpp bench/bench_options.cpp)
     target_link_libraries(octbench-bench PRIVATE octbench_app benchmark::benchmark)
     target_compile_options(octbench-bench PRIVATE ${OCTBENCH_WARNINGS})
   else()

@@ -133,7 +133,8 @@ void addGpuOptions(CLI::App* c, GpuOptions& g) {
     c->add_option("--coop", g.coop,
                   "cooperative slow rays (core/coop.h, issue 26): a ray walks N non-empty macro cells alone, then "
                   "its warp's lanes walk the rest of its macro cells side by side; -1 = off. Opaque only; the "
-                  "generic kernel, uncapped, blocks or spread schedule, whole warps per block; dda, march and the "
+                  "generic kernel (its own 128-register cap; --reg-cap 0), blocks or spread schedule, whole warps "
+                  "per block; dda, march and the "
                   "oracle render plainly. Same image. On the CPU the lanes are emulated (32-pixel row warps)")
         ->check(CLI::Range(-1, 1 << 20))
         ->capture_default_str();

@@ -145,4 +145,9 @@ inline std::string caseLabel(const Case& c, const Options& o) {
            " kernel_request=" + kernelRequestName(c.kernel);
 }
 
+// Parses our flags and leaves the rest (in order) in argv for
+// benchmark::Initialize. Throws CLI::ParseError or std::invalid_argument
+// (harness/bench/bench_options.cpp).
+Options parseOptions(int& argc, char** argv);
+
 }  // namespace oct::bench
