@@ -63,9 +63,16 @@ if [ -n "$have" ] && [ "$(git rev-parse -q --verify "$have^{commit}" || true)" =
 else
   bash scripts/device_prebuild.sh new "$R" "$SHA"
 fi
-CARRY=(.device/data .device/prebuilt-new.tar.xz .device/base .device/cli11)
-tracked=$( { git ls-files -z | du -cb --files0-from=- 2>/dev/null || true; } | tail -1 | cut -f1)
-carried=$(du -cb "${CARRY[@]}" | tail -1 | cut -f1)
-echo "carry: [$(printf '"%s", ' "${CARRY[@]}" | sed 's/, $//')]: $(( (tracked + carried) >> 20 )) MiB with the tracked tree (limit 64)"
-echo "run:   PREBUILT=.device/prebuilt-new.tar.xz SHA=$SHA BASE_SHA=$BASE_SHA bash scripts/device_sweeps.sh pair scaled"
-echo "       (pair is about 450 s, scaled up to 150 more, so a 600 s call may lose scaled: each stage packs what it finished)"
+# Two calls this makes ready. pair (a change against BASE_SHA) carries the parent's tree too; coop (issue 26's
+# cooperative slow rays against the plain generic kernel, one binary) does not. results/ (most of the tracked
+# tree) is not needed on the host: move it out of the work tree for the call and back after.
+tracked=$( { git ls-files -z -- . ':!results' | du -cb --files0-from=- 2>/dev/null || true; } | tail -1 | cut -f1)
+for call in pair coop; do
+  if [ $call = pair ]; then CARRY=(.device/data .device/prebuilt-new.tar.xz .device/base .device/cli11)
+    STAGES="pair scaled"; ENV="SHA=$SHA BASE_SHA=$BASE_SHA"
+  else CARRY=(.device/data .device/prebuilt-new.tar.xz .device/cli11); STAGES="build test coop"; ENV="SHA=$SHA"; fi
+  carried=$(du -cb "${CARRY[@]}" | tail -1 | cut -f1)
+  echo "$call: carry [$(printf '"%s", ' "${CARRY[@]}" | sed 's/, $//')]: $(( (tracked + carried) >> 20 )) MiB with the tracked tree but results/ (limit 64)"
+  echo "  mv results /tmp/results-hold; run: PREBUILT=.device/prebuilt-new.tar.xz $ENV bash scripts/device_sweeps.sh $STAGES; mv /tmp/results-hold results"
+done
+echo "(pair is about 450 s, scaled up to 150 more; coop about 6 minutes: each stage packs what it finished)"
