@@ -21,7 +21,7 @@ prints markdown:
      occupancy and the kernel's name, and the geomean ratio per renderer
      (skipped when there are no such pairs);
   6. where the runs have the launch timeline counters (sm_busy, tail_share,
-     longest_share; harness/tile_times.h): per renderer x dataset, their
+     longest_share; harness/record/tile_times.h): per renderer x dataset, their
      medians.
 Tables 1-3 leave the auto rows out. They take one kernel: the generic one
 (--kernels generic, what every earlier result ran) wherever the runs have it,
@@ -308,7 +308,7 @@ def spec_table(runs, renderers):
 
 
 def timeline_table(sel, datasets, renderers):
-    """Table 6: the launch timeline counters (harness/tile_times.h) where the runs have them."""
+    """Table 6: the launch timeline counters (harness/record/tile_times.h) where the runs have them."""
     have = {k: v for k, v in sel.items() if all(isinstance(x.get("sm_busy"), (int, float)) for x in v)}
     if not have:
         return
@@ -318,7 +318,7 @@ def timeline_table(sel, datasets, renderers):
         med = lambda key: statistics.median(x[key] for x in reps)
         cell[(d["renderer"], d["dataset"] + ":" + d["iso"])] = (med("sm_busy"), med("tail_share"),
                                                                  med("longest_share"))
-    print("\nLaunch timeline of one frame at the orbit's first angle (harness/tile_times.h): SMs busy / part of the "
+    print("\nLaunch timeline of one frame at the orbit's first angle (harness/record/tile_times.h): SMs busy / part of the "
           "frame after 90% of the warps had finished / the longest warp over the frame, medians over the "
           "repetitions:\n")
     print("| renderer | " + " | ".join(d.replace(":", " iso ") for d in datasets) + " |")

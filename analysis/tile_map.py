@@ -6,7 +6,7 @@
 TILES.csv is what `octbench render --device gpu --tile-times` writes: one row
 per warp (blocks schedule) or 8x4 tile (persistent schedule) with its SM,
 start and end (ns from the launch's first start) and its pixels x0, y0, x1,
-y1 (harness/tile_times.h). The map paints every record's pixels by its
+y1 (harness/record/tile_times.h). The map paints every record's pixels by its
 duration (default) or by when it ended (`end`: what the frame waits for),
 black = 0, white = the largest; the image is as large as the records cover.
 Printed: the span, the slowest records with their pixels and SM, and how much

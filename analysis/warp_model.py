@@ -74,7 +74,7 @@ shared; a fetch stalls it for `latency` cycles less what the other resident warp
 1 / D(r) of itself per cycle while r holds (processor sharing, r changes as warps end). Blocks go to
 the SMs in launch order, warps-per-sm / 8 at a time per SM, the next to the SM where a block's last
 warp ended first. Printed per file: frame time (us at --clock GHz), longest warp, sm_busy (as
-harness/tile_times.h), for blocks and spread with read-ahead and blocks without; the spread/blocks
+harness/record/tile_times.h), for blocks and spread with read-ahead and blocks without; the spread/blocks
 FPS ratio and the read-ahead's (with / without, blocks). --bench bench-sched.json and --readahead
 compare.md (compare_runs' table, new / base) give the measured ratios and the model's error
 (predicted / measured - 1); --fit LATENCIES:HIDES picks the grid point with the least largest

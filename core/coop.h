@@ -36,7 +36,7 @@
 // The decomposition is written once here; the lanes are a policy. On the
 // CPU, EmulatedLanes walks a batch's macro cells one after another, every
 // one of them as the GPU lanes do, and picks the lowest with a crossing
-// (harness/cpu_render.cpp; tests/coop_test.cpp proves the images
+// (harness/cpu/cpu_render.cpp; tests/coop_test.cpp proves the images
 // bit-identical for every exact renderer, budget and group size). On the
 // GPU, gpu/coop_lanes.cuh gives each lane one macro cell of the batch and
 // settles the winner with a ballot and shuffles.

@@ -86,7 +86,7 @@ __device__ __forceinline__ void withBlockScene(const SceneT& scene, F&& f) {
 }
 
 // The span of one unit of work when the launch records them (times != null,
-// gpu/tile_time.h; harness/tile_times.h summarises): lane 0 stamps the start
+// gpu/tile_time.h; harness/record/tile_times.h summarises): lane 0 stamps the start
 // before the work and the end after the whole warp is done. Nothing is held
 // in registers across the work: the start goes to memory at once.
 __device__ __forceinline__ unsigned long long globalTimerNs() {

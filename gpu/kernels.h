@@ -27,7 +27,7 @@ constexpr int kCounterSlots = kSumSlots + 1;
 // same recipe as on the CPU (core/scene.h), unless explicitCamera is given:
 // then that camera itself (width x height must be its own), e.g. a 1x1
 // camera whose only pixel is one world ray (the stability suite,
-// harness/truth_scene.h rayCamera).
+// harness/check/truth_scene.h rayCamera).
 struct FrameSpec {
     int width = 0, height = 0;
     CameraParams camera;

@@ -20,7 +20,7 @@ namespace oct {
 enum class Schedule : uint8_t { Blocks, Persistent, Spread };
 
 // The spread schedule's mapping (gpu/kernels.cuh renderThread; the tile
-// records, harness/tile_times.cpp): of a frame of `pixels` raster pixels,
+// records, harness/record/tile_times.cpp): of a frame of `pixels` raster pixels,
 // lane l of the launch's warp k renders pixel k + l * n with
 // n = spreadWarpCount(pixels), where k < n and that pixel < pixels; every
 // pixel has exactly one (k, l): k = p % n, l = p / n < 32. 32-bit

@@ -2,7 +2,7 @@
 // asked (gpu/kernels.cuh, `render --tile-times`, the bench's tile counters):
 // a warp of a block on the blocks schedule, an 8x4 tile on the persistent
 // one. Plain data, shared by the kernels and the host summary
-// (harness/tile_times.h); no CUDA.
+// (harness/record/tile_times.h); no CUDA.
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,10 @@
-# The host harness, in layers:
+# The host harness, by concern: cpu/ (the CPU loop), check/ (images and rays
+# against each other and the truth: verify, stability, error metrics),
+# record/ (what leaves as results: provenance and records, the sweep log,
+# launch timelines), auto/ (--renderer auto), gpu/ (the GPU backend),
+# bench/ (octbench-bench), commands/ (one file per subcommand); the shared
+# pieces (options, data directory, datasets, scenes, the backend seam) at
+# the top. In layers:
 #   octbench_harness  CPU rendering of every renderer, scenes, verification,
 #                     the sweep log, the data directory, the launch timeline's
 #                     summary
@@ -6,8 +12,9 @@
 #                     where nvcc was found, else the CPU-only stub
 #   octbench_app      options, results and the subcommands (commands/)
 #   octbench          main.cpp: the wiring; octbench-bench: bench/bench.cpp
-add_library(octbench_harness STATIC cpu_render.cpp error_metrics.cpp scenes.cpp sweep.cpp verify.cpp data_dir.cpp
-            stability.cpp stability_cases_rays.cpp stability_cases_volumes.cpp tile_times.cpp)
+add_library(octbench_harness STATIC cpu/cpu_render.cpp check/error_metrics.cpp scenes.cpp record/sweep.cpp
+            check/verify.cpp data_dir.cpp check/stability.cpp check/stability_cases_rays.cpp
+            check/stability_cases_volumes.cpp record/tile_times.cpp)
 target_link_libraries(octbench_harness PUBLIC octbench_io octbench_core nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_options(octbench_harness PRIVATE ${OCTBENCH_WARNINGS})
 # The fallback of repositoryRoot() (data_dir.h) where the executable is not
@@ -28,7 +35,7 @@ else()
 endif()
 target_compile_options(octbench_backend PRIVATE ${OCTBENCH_WARNINGS})
 
-# Provenance (results.cpp): the commit and dirty flag are read at build time,
+# Provenance (record/results.cpp): the commit and dirty flag are read at build time,
 # not configure time, so a result never names a stale commit. Where the tree
 # has no git metadata (a copy on a GPU host), pass -DOCTBENCH_GIT_SHA=<sha>
 # [-DOCTBENCH_GIT_DIRTY=1] when configuring.
@@ -49,13 +56,13 @@ else()
   set(nvcc_version "none")
 endif()
 
-add_library(octbench_app STATIC options.cpp results.cpp auto_select.cpp
+add_library(octbench_app STATIC options.cpp record/results.cpp auto/auto_select.cpp
             commands/info.cpp commands/render.cpp commands/run.cpp commands/verify.cpp commands/sweep.cpp
             commands/resample.cpp commands/error.cpp commands/stability.cpp commands/steps.cpp)
 add_dependencies(octbench_app octbench_git_info)
 target_link_libraries(octbench_app PUBLIC octbench_backend CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(octbench_app PRIVATE ${OCTBENCH_WARNINGS})
-set_source_files_properties(results.cpp PROPERTIES
+set_source_files_properties(record/results.cpp PROPERTIES
   INCLUDE_DIRECTORIES ${CMAKE_CURRENT_BINARY_DIR}/generated
   COMPILE_DEFINITIONS "OCTBENCH_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";OCTBENCH_CXX_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";OCTBENCH_CUDA_COMPILER_VERSION=\"${nvcc_version}\";OCTBENCH_CUDA_FMAD_FLAG=\"${fmad_flag}\"")
 

@@ -7,8 +7,8 @@
 #include "gpu/error.h"
 #include "gpu/launch_config.h"
 #include "gpu/placement.h"
-#include "harness/cpu_render.h"
-#include "harness/tile_times.h"
+#include "harness/cpu/cpu_render.h"
+#include "harness/record/tile_times.h"
 
 #include <nlohmann/json.hpp>
 
@@ -55,14 +55,14 @@ public:
     virtual Frame render(RendererKind kind, const FrameSettings& s, nlohmann::json& kernel) = 0;
     // One frame through `camera` itself (its width x height pixels) instead
     // of an orbit camera: e.g. a 1x1 camera whose pixel is one world ray
-    // (the stability suite, harness/truth_scene.h); `kernel` as for render.
+    // (the stability suite, harness/check/truth_scene.h); `kernel` as for render.
     virtual Frame render(RendererKind kind, const Camera& camera, const RenderParams& p, nlohmann::json& kernel) = 0;
     // The thesis' FPS protocol (6.1): `frames` frames turning `stepDeg`
     // about y; `kernel` as for render.
     virtual OrbitTiming orbit(RendererKind kind, const FrameSettings& s, int frames, float stepDeg,
                               nlohmann::json& kernel) = 0;
     // One more timed launch of s's frame that records each warp's (blocks)
-    // or tile's (persistent) start and end (harness/tile_times.h); writes
+    // or tile's (persistent) start and end (harness/record/tile_times.h); writes
     // the records as CSV to csvPath unless it is empty.
     virtual TileTimeSummary tileTimes(RendererKind kind, const FrameSettings& s, const std::string& csvPath) = 0;
 };

@@ -5,7 +5,7 @@
 #pragma once
 
 #include "harness/backend.h"
-#include "harness/cpu_render.h"
+#include "harness/cpu/cpu_render.h"
 #include "harness/scenes.h"
 
 #include <CLI/CLI.hpp>

@@ -133,7 +133,7 @@ compare)
   BENCH=$BB/harness/octbench-bench bench cmp-base 200 $CMP
   bench cmp-new 200 $CMP ;;
 tiles)
-  # Issue 9: every renderer's launch timeline (harness/tile_times.h) on engine at 512^2 and 2048^2, every
+  # Issue 9: every renderer's launch timeline (harness/record/tile_times.h) on engine at 512^2 and 2048^2, every
   # schedule (TILE_SCHEDULES): the summaries in the stats, and at 512^2 each warp's (tile's) SM, start and end as CSV.
   for sz in ${TILE_SIZES:-512 2048}; do for sc in ${TILE_SCHEDULES:-blocks persistent spread}; do
     t=engine-$sz-$sc; csv=(); [ $sz = 512 ] && csv=(--tile-times "$W/tiles-$t.csv")

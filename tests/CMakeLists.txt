@@ -47,7 +47,7 @@ add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # Ground truth (issue #12): the brute-force caster against the reference, and
-# the stability registry's stiff and extreme cases (harness/stability.h)
+# the stability registry's stiff and extreme cases (harness/check/stability.h)
 # through every exact renderer; `octbench stability` on the command line.
 octbench_add_test(ground_truth_test ground_truth_test.cpp)
 octbench_add_test(stability_test stability_test.cpp)
@@ -78,7 +78,7 @@ add_test(NAME tile_map COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tile
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # --renderer auto (issue 10): the calibration's rules and choice
-# (harness/auto_select.h), and `render --renderer auto --stats` end to end.
+# (harness/auto/auto_select.h), and `render --renderer auto --stats` end to end.
 octbench_add_test(auto_select_test auto_select_test.cpp)
 target_link_libraries(auto_select_test PRIVATE octbench_app)
 add_test(NAME auto_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/auto_cli_test.sh $<TARGET_FILE:octbench>)

@@ -1,8 +1,8 @@
-// `--renderer auto` (harness/auto_select.h): the candidate set, the frame
+// `--renderer auto` (harness/auto/auto_select.h): the candidate set, the frame
 // size and angle rules, the choice as a function of the measured times
 // (through an injected timer with known times, so a wrong pick fails), and
 // a real CPU calibration on a small built-in volume.
-#include "harness/auto_select.h"
+#include "harness/auto/auto_select.h"
 #include "harness/scenes.h"
 
 #include <gtest/gtest.h>

@@ -2,7 +2,7 @@
 // image, with any budget and any number of lanes per deferred ray, equals
 // the reference's plain image bit for bit, and the rays really were shared
 // (a test that deferred nothing would prove nothing).
-#include "harness/cpu_render.h"
+#include "harness/cpu/cpu_render.h"
 #include "harness/scenes.h"
 #include "tests/shared_data.h"
 

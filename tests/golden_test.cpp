@@ -6,14 +6,14 @@
 // Every other image test is relative (all renderers equal `reference`); this
 // one catches a change shared by all six.
 //
-// Criterion (harness/image_diff.h): a pixel differs when hit/miss differs or
+// Criterion (harness/check/image_diff.h): a pixel differs when hit/miss differs or
 // a channel differs by more than 1/255 (the file's quantisation is 1.5e-5); at most 0.1% of the pixels may differ, on hit/miss or colour
 // together. Regenerate only on purpose, from a commit whose
 // images are known good:
 //   OCTBENCH_UPDATE_GOLDEN=1 ./build/tests/golden_test
-#include "harness/cpu_render.h"
+#include "harness/cpu/cpu_render.h"
 #include "harness/data_dir.h"
-#include "harness/image_diff.h"
+#include "harness/check/image_diff.h"
 #include "harness/scenes.h"
 
 #include <gtest/gtest.h>

@@ -5,10 +5,10 @@
 #include "harness/datasets.h"
 #include "gpu/register_caps.h"
 #include "harness/gpu/gpu_render.h"
-#include "harness/image_diff.h"
-#include "harness/results.h"
+#include "harness/check/image_diff.h"
+#include "harness/record/results.h"
 #include "harness/scenes.h"
-#include "harness/tile_times.h"
+#include "harness/record/tile_times.h"
 
 #include <gtest/gtest.h>
 
@@ -158,7 +158,7 @@ TEST(GpuRender, FpsProtocolCountsEveryFrame) {
     EXPECT_EQ(r.hitPixels, hits);
 }
 
-// The launch timeline (harness/tile_times.h): every warp (blocks, partial
+// The launch timeline (harness/record/tile_times.h): every warp (blocks, partial
 // edge blocks included) or 8x4 tile (persistent) is stamped once, on a real
 // SM, inside one launch; the summary accepts it.
 TEST(GpuRender, TileTimesStampEveryWarpOnce) {

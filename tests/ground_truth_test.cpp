@@ -11,8 +11,8 @@
 // its hit/miss or moves its hit by more than the stated tolerance
 // (eps = 1e-4 cell for float rays, whose positions carry ~6e-5 cell of
 // rounding at the default eye distance; 1e-9 cell for double).
-#include "harness/cpu_render.h"
-#include "harness/error_metrics.h"
+#include "harness/cpu/cpu_render.h"
+#include "harness/check/error_metrics.h"
 #include "tests/truth_scene.h"
 
 #include <gtest/gtest.h>
@@ -521,7 +521,7 @@ TEST(GroundTruth, SegmentSliverClassSharedVolumes) {
 }
 
 // ---------------------------------------------------------------------------
-// `octbench error`'s truth check (harness/error_metrics.h, checkTruth): the
+// `octbench error`'s truth check (harness/check/error_metrics.h, checkTruth): the
 // caster must place voxels with the renderers' float spacing. On headsq (3.2)
 // and cranium (0.957031), spacings a float cannot hold, a Release build once
 // handed it the double spacing instead (a GCC 12.2 SLP-vectorizer folding of

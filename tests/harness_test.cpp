@@ -3,7 +3,7 @@
 // and the shared option parsers.
 #include "harness/data_dir.h"
 #include "harness/options.h"
-#include "harness/results.h"
+#include "harness/record/results.h"
 
 #include <gtest/gtest.h>
 

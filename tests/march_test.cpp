@@ -7,8 +7,8 @@
 //     sign cannot change;
 //   - the double reference agrees with the independent brute-force caster;
 //   - the metrics on synthetic frames with known differences.
-#include "harness/cpu_render.h"
-#include "harness/error_metrics.h"
+#include "harness/cpu/cpu_render.h"
+#include "harness/check/error_metrics.h"
 #include "harness/scenes.h"
 #include "truth/ground_truth.h"
 

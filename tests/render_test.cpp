@@ -1,5 +1,5 @@
 // Every renderer gives the same image as the reference, bit for bit.
-#include "harness/cpu_render.h"
+#include "harness/cpu/cpu_render.h"
 #include "harness/scenes.h"
 #include "tests/shared_data.h"
 

@@ -4,7 +4,7 @@
 #include "core/octree_build.h"
 #include "core/scene.h"
 #include "core/spec.h"
-#include "harness/cpu_render.h"
+#include "harness/cpu/cpu_render.h"
 #include "harness/scenes.h"
 
 #include <gtest/gtest.h>

@@ -1,10 +1,10 @@
 // Stiff and extreme cases (issue #12): every case of the stability registry
-// (harness/stability.h, the suite `octbench stability` runs) on the CPU
+// (harness/check/stability.h, the suite `octbench stability` runs) on the CPU
 // through every exact renderer, in float and in double; one test per case,
 // named after it. The checks and tolerances are the registry's. Known
 // failures run as DISABLED_ tests (--gtest_also_run_disabled_tests).
-#include "harness/cpu_render.h"
-#include "harness/stability.h"
+#include "harness/cpu/cpu_render.h"
+#include "harness/check/stability.h"
 #include "tests/truth_scene.h"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
-// The launch timeline's summary (harness/tile_times.h) on hand-made records
+// The launch timeline's summary (harness/record/tile_times.h) on hand-made records
 // whose span, quantiles, SM coverage and tail are known.
-#include "harness/tile_times.h"
+#include "harness/record/tile_times.h"
 
 #include <gtest/gtest.h>
 

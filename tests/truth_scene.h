@@ -1,4 +1,4 @@
-// The tests' side of harness/truth_scene.h (the recording accessor, the test
+// The tests' side of harness/check/truth_scene.h (the recording accessor, the test
 // volume, the ray camera, the caster's set-up, shared with `octbench
 // stability`): the shared data directory, the Marschner-Lobb voxels and a
 // loaded volume of any voxel type as a TestVolume.
@@ -6,7 +6,7 @@
 
 #include "harness/data_dir.h"
 #include "harness/scenes.h"
-#include "harness/truth_scene.h"
+#include "harness/check/truth_scene.h"
 #include "io/volume_io.h"
 
 #include <cstring>

@@ -2,7 +2,7 @@
 // each enters exactly the non-empty macro cells the reference enters, in the
 // same order, and gives the same colour; no ray reaches the iteration cap.
 #include "harness/scenes.h"
-#include "harness/verify.h"
+#include "harness/check/verify.h"
 #include "tests/shared_data.h"
 
 #include <gtest/gtest.h>

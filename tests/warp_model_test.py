@@ -137,7 +137,7 @@ class WarpModel(unittest.TestCase):
         self.assertEqual([i for i, s in enumerate(ws[(1, 0)]) if s], [0, 21])
         self.assertEqual((ws[(0, 0)][0], ws[(1, 0)][0], ws[(1, 0)][21]), ("mME", "MNE", "EEN"))
         self.assertEqual(wm.nested(ws[(2, 0)], C)[0], C["idle"])
-        # The boxes as harness/tile_times.cpp writes them: warp k's lanes have x = (k + 3 l) % 32
+        # The boxes as harness/record/tile_times.cpp writes them: warp k's lanes have x = (k + 3 l) % 32
         # over all three rows, so every box is (0, 0)-(32, 3); record 3 (past n) is empty.
         rows = ["record,sm,block,start_ns,end_ns,cycles,x0,y0,x1,y1", "0,0,0,0,1000,0,0,0,32,3",
                 "1,0,0,0,3000,0,0,0,32,3", "2,0,0,0,500,0,0,0,32,3", "3,0,0,0,9,0,32,3,32,3"]

@@ -1,4 +1,4 @@
-// octbench-bench's `auto` (issue 10): the calibration of harness/auto_select.h
+// octbench-bench's `auto` (issue 10): the calibration of harness/auto/auto_select.h
 // once per dataset x launch x placement, untimed, before the first timed
 // iteration of that auto benchmark. Every exact renderer but the oracle at
 // every --levels L renders --auto-frames frames on the GPU at --size (the
@@ -11,7 +11,7 @@
 // and auto_calibration_s.
 #pragma once
 
-#include "harness/auto_select.h"
+#include "harness/auto/auto_select.h"
 #include "harness/bench/scene_cache.h"
 #include "harness/datasets.h"
 

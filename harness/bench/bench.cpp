@@ -12,7 +12,7 @@
 // counters, so the timed kernel carries no counting code. After them one
 // more launch at the first angle records every warp's (persistent: tile's)
 // start and end: the counters tile_*_us, sm_busy, tail_share and
-// longest_share (harness/tile_times.h).
+// longest_share (harness/record/tile_times.h).
 //
 // Our flags (CLI11, harness/options.h; everything else goes to Google
 // Benchmark; --octbench-help lists ours):
@@ -41,8 +41,8 @@
 #include "harness/datasets.h"
 #include "harness/gpu/gpu_render.h"
 #include "harness/options.h"
-#include "harness/results.h"
-#include "harness/tile_times.h"
+#include "harness/record/results.h"
+#include "harness/record/tile_times.h"
 #include "io/resample.h"
 #include "io/volume_io.h"
 
@@ -171,7 +171,7 @@ void runCase(benchmark::State& state, const Case& asked, const Options& o, Scene
     }
 }
 
-// The provenance block of every octbench output (harness/results.h), then
+// The provenance block of every octbench output (harness/record/results.h), then
 // this run's own settings.
 void addContext(const Options& o) {
     for (const auto& [key, value] : provenanceFields()) benchmark::AddCustomContext(key, value);
@@ -183,7 +183,7 @@ void addContext(const Options& o) {
         benchmark::AddCustomContext("octbench_auto", std::to_string(o.autoFrames) +
                                                          " calibration frames per candidate on the GPU at --size, "
                                                          "exact renderers but the oracle x --levels, lowest mean "
-                                                         "frame time (harness/auto_select.h)");
+                                                         "frame time (harness/auto/auto_select.h)");
     benchmark::AddCustomContext("octbench_shard", std::to_string(o.shard) + "/" + std::to_string(o.shards));
     benchmark::AddCustomContext("octbench_protocol", std::to_string(o.frames) + " frames x 1 deg about y, " +
                                                          std::to_string(o.warmup) + " warm-up, " +

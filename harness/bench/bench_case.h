@@ -7,7 +7,7 @@
 #include "core/spec.h"
 #include "gpu/launch_config.h"
 #include "gpu/placement.h"
-#include "harness/auto_select.h"
+#include "harness/auto/auto_select.h"
 #include "harness/datasets.h"
 #include "harness/options.h"
 #include "variants/variants.h"

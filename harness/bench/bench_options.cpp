@@ -30,7 +30,7 @@ Options parseOptions(int& argc, char** argv) {
     app.add_option("--shard", shard, "i/N: keep benchmark k only if k % N == i");
     app.add_option("--renderers", renderers,
                    "comma-separated renderer names, all, and/or auto (calibrate every exact renderer but the oracle "
-                   "x --levels on the GPU, then measure the fastest; harness/auto_select.h)");
+                   "x --levels on the GPU, then measure the fastest; harness/auto/auto_select.h)");
     app.add_option("--datasets", datasets,
                    "comma-separated file stems of harness/datasets.h (NAME, or NAME@N: resampled to longest side N, "
                    "NAME@XxYxZ: to those dims; trilinear, io/resample.h), or all");

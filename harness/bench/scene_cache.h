@@ -3,7 +3,7 @@
 // levels, placement) kept, which is what consecutive benchmarks share.
 #pragma once
 
-#include "harness/cpu_render.h"
+#include "harness/cpu/cpu_render.h"
 #include "harness/data_dir.h"
 #include "harness/gpu/gpu_render.h"
 #include "io/resample.h"
@@ -48,7 +48,7 @@ public:
     }
 
     // Frees the device scene (the prepared volume stays), e.g. before the
-    // auto calibration uploads its own (harness/auto_select.h).
+    // auto calibration uploads its own (harness/auto/auto_select.h).
     void dropDevice() {
         mDevice.reset();
         mDeviceKey.clear();

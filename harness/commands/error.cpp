@@ -3,7 +3,7 @@
 // the reference in double, the linear test, the thesis' stackless threshold,
 // fixed-step marching (h x k x empty-space skipping) and transparent mode's
 // early-termination alpha -- renders the volume on the CPU and compares it
-// with ground truth (harness/error_metrics.h), writing one CSV row per
+// with ground truth (harness/check/error_metrics.h), writing one CSV row per
 // configuration and a JSON with provenance.
 //
 // Ground truth is the double reference (renderPixel<ReferenceTraversal,
@@ -14,9 +14,9 @@
 // truth/ground_truth.h (too slow for every pixel at 512^2), and the largest
 // disagreement is reported: ground truth does not rest on the code it judges.
 #include "harness/commands/commands.h"
-#include "harness/error_metrics.h"
+#include "harness/check/error_metrics.h"
 #include "harness/options.h"
-#include "harness/results.h"
+#include "harness/record/results.h"
 #include "harness/scenes.h"
 
 #include <algorithm>
@@ -329,7 +329,7 @@ int runError(const ErrorOptions& o) {
         "a checked pixel whose hit/miss differs, or whose hit points differ by more than depth_tolerance_cells, is "
         "re-cast by the brute-force caster with the ray origin moved by +-conditioning_eps_cells along each axis; it "
         "is ill-conditioned when that flips the caster's hit/miss or moves its hit by at least the difference minus "
-        "the tolerance (harness/error_metrics.h). Ill-conditioned pixels are counted and reported apart, not dropped";
+        "the tolerance (harness/check/error_metrics.h). Ill-conditioned pixels are counted and reported apart, not dropped";
     j["rows"] = jrows;
     j["provenance"] = provenanceJson();
     writeJson(stem + ".json", j);

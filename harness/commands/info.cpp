@@ -1,7 +1,7 @@
 // octbench info VOLUME: dims, type, value range, spacing, and for every
 // macro-cell size the tree side, depth, node count and bytes (5.2's formula).
 #include "harness/commands/commands.h"
-#include "harness/cpu_render.h"
+#include "harness/cpu/cpu_render.h"
 #include "harness/scenes.h"
 
 #include <cstdio>

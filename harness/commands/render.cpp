@@ -1,12 +1,12 @@
 // octbench render VOLUME --iso V [--renderer NAME|all|auto] ...: renders with one
 // or all renderers and compares each image with the reference's; auto
-// first picks the renderer and macro-cell size (harness/auto_select.h).
+// first picks the renderer and macro-cell size (harness/auto/auto_select.h).
 #include "harness/commands/render.h"
 
-#include "harness/auto_select.h"
+#include "harness/auto/auto_select.h"
 #include "harness/commands/commands.h"
-#include "harness/image_diff.h"
-#include "harness/results.h"
+#include "harness/check/image_diff.h"
+#include "harness/record/results.h"
 #include "harness/scenes.h"
 #include "io/image_io.h"
 
@@ -169,12 +169,12 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
         writeImage(referenceImage, ref.width, ref.height, ref.rgba.data());
         std::printf("image: %s (the reference renderer's)\n", referenceImage.c_str());
     }
-    if (!tileLines.empty()) std::printf("one more timed launch each, every warp's start and end (harness/tile_times.h):\n");
+    if (!tileLines.empty()) std::printf("one more timed launch each, every warp's start and end (harness/record/tile_times.h):\n");
     for (const std::string& line : tileLines) std::printf("  %s\n", line.c_str());
     return r;
 }
 
-// --renderer auto: calibrates on `device` (harness/auto_select.h), falling
+// --renderer auto: calibrates on `device` (harness/auto/auto_select.h), falling
 // back to the CPU when the GPU was only auto-detected and cannot take the
 // scene; prints the table and returns the choice.
 AutoChoice calibrateAuto(const RenderOptions& o, std::shared_ptr<const HostVolume> v, const FrameSettings& s,

@@ -2,7 +2,7 @@
 // loop (harness/commands/render.cpp).
 #pragma once
 
-#include "harness/auto_select.h"
+#include "harness/auto/auto_select.h"
 #include "harness/options.h"
 
 #include <string>

@@ -1,10 +1,10 @@
 // octbench stability: the stiff and extreme cases of issue #12
-// (harness/stability.h) against the brute-force caster, on the CPU or through
+// (harness/check/stability.h) against the brute-force caster, on the CPU or through
 // the GPU kernels; one line per case and a summary; exit 5 when a case fails.
 #include "harness/commands/commands.h"
 #include "harness/options.h"
-#include "harness/results.h"
-#include "harness/stability.h"
+#include "harness/record/results.h"
+#include "harness/check/stability.h"
 
 #include <chrono>
 #include <cstdio>

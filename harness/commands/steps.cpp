@@ -13,7 +13,7 @@
 #include "harness/commands/commands.h"
 #include "core/octree.h"
 #include "core/scene.h"
-#include "harness/cpu_render.h"
+#include "harness/cpu/cpu_render.h"
 #include "harness/options.h"
 #include "harness/scenes.h"
 #include "variants/variants.h"

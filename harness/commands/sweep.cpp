@@ -1,13 +1,13 @@
 // octbench sweep --out LOG.jsonl: the thesis' FPS protocol (6.1) per dataset
 // x renderer x macro-cell size, one JSON line per finished row, resumable
-// (harness/sweep.h).
+// (harness/record/sweep.h).
 #include "harness/commands/commands.h"
 #include "harness/data_dir.h"
 #include "harness/datasets.h"
 #include "harness/options.h"
-#include "harness/results.h"
+#include "harness/record/results.h"
 #include "harness/scenes.h"
-#include "harness/sweep.h"
+#include "harness/record/sweep.h"
 
 #include <csignal>
 #include <cstdio>

@@ -1,10 +1,10 @@
 // octbench verify VOLUME --iso V: ray by ray, every renderer's macro-cell
-// sequence and colour against the reference's (harness/verify.h); exit 4 on
+// sequence and colour against the reference's (harness/check/verify.h); exit 4 on
 // any mismatch or cap hit.
 #include "harness/commands/commands.h"
 #include "harness/options.h"
 #include "harness/scenes.h"
-#include "harness/verify.h"
+#include "harness/check/verify.h"
 
 #include <unistd.h>
 

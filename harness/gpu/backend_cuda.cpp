@@ -2,7 +2,7 @@
 #include "harness/backend.h"
 
 #include "harness/gpu/gpu_render.h"
-#include "harness/results.h"
+#include "harness/record/results.h"
 
 namespace oct {
 

@@ -7,7 +7,7 @@
 #include "gpu/cuda_check.h"
 #include "gpu/kernels.h"
 #include "harness/gpu/device_scene.h"
-#include "harness/tile_times.h"
+#include "harness/record/tile_times.h"
 #include "variants/variants.h"
 
 #include <string>

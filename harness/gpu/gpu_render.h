@@ -1,5 +1,5 @@
 // GPU backend of the harness: the same renderers as the CPU loop
-// (harness/cpu_render.h), run by one thin kernel per renderer
+// (harness/cpu/cpu_render.h), run by one thin kernel per renderer
 // (gpu/kernels.cuh). This header has no CUDA types, so g++ code (the
 // backend, the benchmark) can include it; it exists only when CMake found
 // nvcc (the octbench_gpu target). Commands reach it
@@ -11,7 +11,7 @@
 #include "gpu/placement.h"
 #include "gpu/register_caps.h"
 #include "gpu/tile_time.h"
-#include "harness/cpu_render.h"
+#include "harness/cpu/cpu_render.h"
 
 #include <cstdint>
 #include <memory>
@@ -91,14 +91,14 @@ GpuFrame renderGpu(RendererKind kind, const DeviceScene& scene, const FrameSetti
                    const LaunchConfig& launch = {}, bool counters = true);
 // The same through `camera` itself (its width x height pixels) instead of
 // the orbit camera of s.camera: e.g. a 1x1 camera whose only pixel is one
-// world ray (the stability suite, harness/truth_scene.h rayCamera).
+// world ray (the stability suite, harness/check/truth_scene.h rayCamera).
 GpuFrame renderGpu(RendererKind kind, const DeviceScene& scene, const Camera& camera, const RenderParams& p,
                    const LaunchConfig& launch = {}, bool counters = true,
                    KernelRequest request = KernelRequest::Auto);
 
 // One timed launch of the frame at s.camera (after an untimed warm-up) that
 // records when each warp (blocks, spread) or 8x4 tile (persistent) starts
-// and ends: the input of harness/tile_times.h. The same kernel as the FPS
+// and ends: the input of harness/record/tile_times.h. The same kernel as the FPS
 // test; the two stamps per warp are its only extra work.
 struct TileTimeline {
     std::vector<TileTime> records;
@@ -125,7 +125,7 @@ struct FpsResult {
     std::vector<float> frameMs;  // per frame, in orbit order
     double totalMs = 0;          // sum of frameMs
     double wallMs = 0;           // first event to last: includes launch gaps
-    // Statistics of frameMs: fpsStats (harness/results.h), the one definition.
+    // Statistics of frameMs: fpsStats (harness/record/results.h), the one definition.
     bool haveCounters = false;
     CounterTotals counters;      // over all frames of the counting pass
     uint64_t hitPixels = 0;      // over all frames of the counting pass

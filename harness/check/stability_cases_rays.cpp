@@ -2,7 +2,7 @@
 // signed-zero and nearly parallel directions, rays through lattice points,
 // grazing the box, origins inside and on it, tangents and a vanishing cubic
 // coefficient. Each ray is a 1x1 image through truth::rayCamera.
-#include "harness/stability_cases.h"
+#include "harness/check/stability_cases.h"
 
 namespace oct::stability::detail {
 

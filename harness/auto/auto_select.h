@@ -25,7 +25,7 @@
 #pragma once
 
 #include "harness/backend.h"
-#include "harness/cpu_render.h"
+#include "harness/cpu/cpu_render.h"
 
 #include <nlohmann/json.hpp>
 

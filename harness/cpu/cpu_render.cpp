@@ -1,4 +1,4 @@
-#include "harness/cpu_render.h"
+#include "harness/cpu/cpu_render.h"
 
 #include "core/coop.h"
 #include "core/octree_build.h"

@@ -1,6 +1,6 @@
 // Image error against ground truth (issue #12, "Error against run time"):
 // the metrics `octbench error` reports per configuration, as pure functions
-// of two frames rendered with recordHits (harness/cpu_render.h), so that
+// of two frames rendered with recordHits (harness/cpu/cpu_render.h), so that
 // tests can pin them down on synthetic images.
 //
 // Over all pixels: the share whose hit/miss differs. Over the pixels that
@@ -14,7 +14,7 @@
 // pixel does not also pay for it in colour.
 #pragma once
 
-#include "harness/cpu_render.h"
+#include "harness/cpu/cpu_render.h"
 #include "io/volume_io.h"
 
 #include <cstdint>

@@ -1,10 +1,10 @@
-// The stability suite's checks (harness/stability.h): every pixel of every
+// The stability suite's checks (harness/check/stability.h): every pixel of every
 // job of a case through every exact renderer on the CPU, in float and in
 // double, against the brute-force caster; and, given a DeviceRenderer, the
 // same renderers' GPU images against their CPU twins and the caster.
-#include "harness/stability.h"
+#include "harness/check/stability.h"
 
-#include "harness/stability_cases.h"
+#include "harness/check/stability_cases.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -112,7 +112,7 @@ struct PixelTruth {
 };
 
 // One pixel through every exact renderer in precision T: checks 1-4 of
-// harness/stability.h. Fills `outcomes` (registry order) and `pt`.
+// harness/check/stability.h. Fills `outcomes` (registry order) and `pt`.
 template <typename T, typename V>
 void checkPrecision(CaseResult& r, const TestVolume<V>& vol, const gt::BruteForceCaster& bf, const Job& job,
                     int x, int y, bool countTruthHits, std::vector<Outcome>& outcomes, PixelTruth& pt) {

@@ -6,7 +6,7 @@
 // take them from here; analysis/ reads them.
 #pragma once
 
-#include "harness/cpu_render.h"
+#include "harness/cpu/cpu_render.h"
 
 #include <nlohmann/json.hpp>
 

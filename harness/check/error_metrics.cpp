@@ -1,4 +1,4 @@
-#include "harness/error_metrics.h"
+#include "harness/check/error_metrics.h"
 
 #include "core/camera.h"
 #include "core/voxel_type.h"

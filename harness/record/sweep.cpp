@@ -1,4 +1,4 @@
-#include "harness/sweep.h"
+#include "harness/record/sweep.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>

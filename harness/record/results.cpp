@@ -1,4 +1,4 @@
-#include "harness/results.h"
+#include "harness/record/results.h"
 
 #include "harness/backend.h"
 #include "octbench_git.h"  // generated at build time (cmake/git_info.cmake)

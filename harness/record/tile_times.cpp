@@ -1,4 +1,4 @@
-#include "harness/tile_times.h"
+#include "harness/record/tile_times.h"
 
 #include <algorithm>
 #include <cmath>

@@ -2,7 +2,7 @@
 // and extreme cases"): near, far, wide and narrow cameras; slabs, prime dims,
 // anisotropic spacing, the deepest tree; isovalues at the data's extremes,
 // plateaus, checkerboards; 16-bit limits, huge, denormal, NaN and Inf floats.
-#include "harness/stability_cases.h"
+#include "harness/check/stability_cases.h"
 
 #include <limits>
 

@@ -5,7 +5,7 @@
 // eye (STYLE.md, golden images). Host only; no CUDA.
 #pragma once
 
-#include "harness/cpu_render.h"
+#include "harness/cpu/cpu_render.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-// What the ground-truth tests and the stability suite (harness/stability.h,
+// What the ground-truth tests and the stability suite (harness/check/stability.h,
 // `octbench stability`) judge renderers with: a volume with its octree built
 // from core/ directly (no PreparedVolume), a volume accessor that records
 // where the renderer shaded its first crossing (the hit point, which

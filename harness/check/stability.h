@@ -23,7 +23,7 @@
 // renderer's hit/miss and colour against its CPU twin (reported per case).
 #pragma once
 
-#include "harness/truth_scene.h"
+#include "harness/check/truth_scene.h"
 #include "io/volume_io.h"
 
 #include <cstdint>

@@ -1,7 +1,7 @@
-// `--renderer auto`: the calibration (harness/auto_select.h).
-#include "harness/auto_select.h"
+// `--renderer auto`: the calibration (harness/auto/auto_select.h).
+#include "harness/auto/auto_select.h"
 
-#include "harness/results.h"
+#include "harness/record/results.h"
 
 #include <algorithm>
 #include <chrono>

@@ -5,7 +5,7 @@
 // faces and far away, grazing the box).
 #pragma once
 
-#include "harness/cpu_render.h"
+#include "harness/cpu/cpu_render.h"
 
 #include <functional>
 #include <string>

@@ -1,9 +1,9 @@
 // What the stability cases (stability_cases_rays.cpp, stability_cases_volumes.cpp)
 // share: building their small volumes and placing rays in cell coordinates.
-// Internal to the suite; the registry is harness/stability.h.
+// Internal to the suite; the registry is harness/check/stability.h.
 #pragma once
 
-#include "harness/stability.h"
+#include "harness/check/stability.h"
 
 #include <algorithm>
 #include <cmath>

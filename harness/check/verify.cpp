@@ -1,4 +1,4 @@
-#include "harness/verify.h"
+#include "harness/check/verify.h"
 
 #include <atomic>
 #include <chrono>
