@@ -162,7 +162,7 @@ __device__ __forceinline__ void renderThread(const SceneT& blockScene, float4* _
   }
 }
 
-// Cooperative slow rays (core/coop.h; LaunchConfig::coopLeaves): the pixels
+// Cooperative slow rays (core/coop.h; LaunchConfig::coopBudget): the pixels
 // of renderThread, each ray first alone with a budget of `budget` non-empty
 // macro cells; then the warp's deferred rays, each traced by a group of
 // lanes that walk its macro cells side by side (gpu/coop_lanes.cuh). Whole

@@ -4,6 +4,7 @@
 // (a test that deferred nothing would prove nothing).
 #include "harness/cpu/cpu_render.h"
 #include "harness/scenes.h"
+#include "tests/random_volume.h"
 #include "tests/shared_data.h"
 
 #include <gtest/gtest.h>
@@ -55,18 +56,6 @@ uint64_t expectCoopIdentical(const PreparedVolume& pv, FrameSettings s, int budg
     return deferred;
 }
 
-std::shared_ptr<HostVolume> noisyVolume(Int3 dims, uint32_t seed) {
-    auto v = std::make_shared<HostVolume>();
-    v->dims[0] = dims.x, v->dims[1] = dims.y, v->dims[2] = dims.z;
-    v->type = VoxelType::U8;
-    v->spacing[0] = 1.0, v->spacing[1] = 0.7, v->spacing[2] = 1.9;
-    v->source = "noisy";
-    v->data.resize(v->byteSize());
-    std::mt19937 rng(seed);
-    for (auto& b : v->data) b = uint8_t(rng() % 256);
-    return v;
-}
-
 }  // namespace
 
 TEST(Coop, GroupLanesFillTheWarp) {
@@ -105,7 +94,7 @@ TEST(Coop, LargeBudgetDefersNothing) {
 // Noise: most macro cells are non-empty and most cells hold the isovalue.
 TEST(Coop, NoisyVolumesWithTheLinearTest) {
     for (uint32_t seed : {1u, 2u}) {
-        auto pv = PreparedVolume::create(noisyVolume({23, 17, 30}, seed), 2);
+        auto pv = PreparedVolume::create(randomVolume({23, 17, 30}, seed, false), 2);
         for (IsoTest test : {IsoTest::Exact, IsoTest::Linear}) {
             FrameSettings s = frame(200.0f + 20.0f * float(seed), 40.0f * float(seed), 48);
             s.render.isoTest = test;

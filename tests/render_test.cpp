@@ -1,6 +1,7 @@
 // Every renderer gives the same image as the reference, bit for bit.
 #include "harness/cpu/cpu_render.h"
 #include "harness/scenes.h"
+#include "tests/random_volume.h"
 #include "tests/shared_data.h"
 
 #include <gtest/gtest.h>
@@ -36,25 +37,6 @@ uint64_t expectAllIdentical(const PreparedVolume& pv, const FrameSettings& s, co
         EXPECT_EQ(f.counters.capHits(), 0u) << what << " " << rendererName(k);
     }
     return ref.hitPixels;
-}
-
-std::shared_ptr<HostVolume> randomVolume(Int3 dims, uint32_t seed, bool smooth) {
-    auto v = std::make_shared<HostVolume>();
-    v->dims[0] = dims.x, v->dims[1] = dims.y, v->dims[2] = dims.z;
-    v->type = VoxelType::U8;
-    v->spacing[0] = 1.0, v->spacing[1] = 0.7, v->spacing[2] = 1.9;
-    v->source = "random";
-    v->data.resize(v->byteSize());
-    std::mt19937 rng(seed);
-    for (int z = 0; z < dims.z; ++z)
-        for (int y = 0; y < dims.y; ++y)
-            for (int x = 0; x < dims.x; ++x) {
-                float r = std::sqrt(float((x - dims.x / 2) * (x - dims.x / 2) + (y - dims.y / 3) * (y - dims.y / 3) +
-                                          (z - dims.z / 2) * (z - dims.z / 2)));
-                int val = smooth ? int(255 - 12 * r) + int(rng() % 40) : int(rng() % 256);
-                v->data[(std::size_t(z) * dims.y + y) * dims.x + x] = uint8_t(std::clamp(val, 0, 255));
-            }
-    return v;
 }
 
 }  // namespace
