@@ -25,7 +25,7 @@ import sys
 from collections import defaultdict
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from octbench_results import load  # noqa: E402
+from octbench_results import label_pairs, load  # noqa: E402
 
 AXES = ("renderer", "dataset", "iso", "levels", "block", "reg", "placement", "size", "schedule", "kernel_request",
         "tree_cache", "coop")
@@ -36,7 +36,7 @@ KNOBS = ("iso_test", "stackless_threshold", "alpha", "ert_alpha", "shading", "ma
 
 def key_of(row, axis=None):
     """The benchmark's axes and knobs; `axis` (compared across) left out as "*"."""
-    kv = dict(i.split("=", 1) for i in row["raw"].get("label", "").split() if "=" in i)
+    kv = label_pairs(row["raw"].get("label"))
     return tuple("*" if a == axis else row[a] for a in AXES) + tuple(kv.get(k, "") for k in KNOBS)
 
 

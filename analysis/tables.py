@@ -5,7 +5,7 @@
 
 Reads octbench-bench Google Benchmark JSON (or analysis/merge_results.py
 output) and `octbench sweep` JSON lines through octbench_results.py (the axes
-come from each run's label, or from the name's positions in older files),
+come from each run's label, or from the name's tokens in older files),
 takes every repetition of each benchmark (a sweep row counts as one), and
 prints markdown:
   1. per renderer: registers, local bytes, stack bytes, occupancy, median FPS
@@ -38,7 +38,7 @@ import sys
 from collections import defaultdict
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from octbench_results import load as load_results  # noqa: E402
+from octbench_results import label_pairs, load as load_results  # noqa: E402
 
 # Thesis Table 6.1 (GTX 280, stackless, exact test, 512x512): FPS per macro-cell levels.
 THESIS_TABLE_6_1 = {
@@ -55,7 +55,7 @@ PAIR_AXES = tuple(a for a in AXES if a != "kernel_request")
 
 def march_key(r):
     """The march renderer's settings (label march_step=... ); () for the others."""
-    kv = dict(i.split("=", 1) for i in r["raw"].get("label", "").split() if "=" in i)
+    kv = label_pairs(r["raw"].get("label"))
     return tuple(sorted((k, v) for k, v in kv.items() if k.startswith("march_")))
 
 
@@ -223,7 +223,7 @@ def auto_table(auto_runs, rows, show_kernel=False):
         groups[tuple(r[a] for a in ("dataset", "iso", "block", "reg", "placement", "size", "schedule",
                                     "kernel_request"))].append(r)
     for (ds, iso, block, reg, placement, size, sched, kreq), reps in sorted(groups.items()):
-        kv = dict(i.split("=", 1) for i in reps[0]["raw"].get("label", "").split() if "=" in i)
+        kv = label_pairs(reps[0]["raw"].get("label"))
         cands = {(t.split(":")[0], int(t.split(":")[1])) for t in kv.get("auto_ms", "").split(",") if t.count(":") == 2}
         auto_fps = statistics.median(r["fps"] for r in reps)
         best = None

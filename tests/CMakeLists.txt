@@ -64,6 +64,9 @@ add_test(NAME thesis_tables COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME spec_tables COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/spec_tables_test.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# The one reader of bench JSON (analysis/octbench_results.py): axes and records of representative files.
+add_test(NAME octbench_results COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/octbench_results_test.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME error_plot COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/error_plot_test.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME ncu_summary COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/ncu_summary_test.py

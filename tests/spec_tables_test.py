@@ -11,7 +11,8 @@ suffix, the label ending in `kernel_request=auto|generic kernel=NAME` with
 top-level keys, three repetitions and Google Benchmark's aggregates.
 1. Parsing: new rows give kernel_request, kernel, specialised and
    tree_cache; rows of earlier results (no such fields) read as generic /
-   generic / none, in both parsers.
+   generic / none, in both of octbench_results.py's views (load's rows,
+   bench_axes' axes of the thesis records).
 2. tables.py: auto/generic pairs give the specialised-vs-generic table with
    the right ratio, attributes and geomean; table 1 stays on the generic
    kernel; no pairs, no table; tree-cache rows are left out of table 1.
@@ -32,8 +33,10 @@ from contextlib import redirect_stderr, redirect_stdout
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "analysis"))
+import occupancy as occ  # noqa: E402
 import octbench_results as obr  # noqa: E402
-import thesis_tables as tt  # noqa: E402
+from thesis.build import build_tables, check, generate  # noqa: E402
+from thesis.data import Data  # noqa: E402
 
 CONTEXT = {"date": "2026-12-14T10:00:00+00:00", "gpu": "Test GPU", "gpu_cc": "9.0", "gpu_sm_count": "132",
            "cuda_driver": "13.0", "octbench_git_sha": "0123456789abcdef", "octbench_git_dirty": "0",
@@ -141,7 +144,7 @@ class Parsing(Temp):
         self.assertEqual({(r["kernel_request"], r["kernel"], r["specialised"], r["tree_cache"], r["schedule"])
                           for r in rows}, {("generic", "generic", False, "none", "blocks")})
         e = bench("dda", "engine", 100.0, old_format=True)[0]
-        a = tt.parse_axes(e)
+        a = obr.bench_axes(e)
         self.assertEqual((a["kernel_request"], a["kernel"], a["precache"], a.get("precache_depth")),
                          ("generic", "generic", "off", None))
 
@@ -162,22 +165,22 @@ class Parsing(Temp):
 
     def test_thesis_axes_of_new_rows(self):
         g, a = pair("dda", "engine@1024", 100.0, 150.0)[0], pair("dda", "engine@1024", 100.0, 150.0)[-1]
-        ag, aa = tt.parse_axes(g), tt.parse_axes(a)
+        ag, aa = obr.bench_axes(g), obr.bench_axes(a)
         self.assertEqual((ag["renderer"], ag["dataset"], ag["kernel_request"], ag["kernel"], ag["precache"]),
                          ("dda", "engine@1024", "generic", "generic", "off"))
         self.assertEqual((aa["kernel_request"], aa["kernel"]), ("auto", SPEC_D7))
-        on = tt.parse_axes(cache_pair("stackless", "engine", 1.0, 2.0)[-1])
+        on = obr.bench_axes(cache_pair("stackless", "engine", 1.0, 2.0)[-1])
         self.assertEqual((on["precache"], on["precache_depth"], on["kernel"]), ("on", 3, SPEC_D7_TOP))
         # From the label alone, and from the counter alone.
         e = dict(cache_pair("stackless", "engine", 1.0, 2.0)[-1], name="fps/case1")
         del e["tree_cache"]
-        self.assertEqual((tt.parse_axes(e)["precache"], tt.parse_axes(e)["precache_depth"]), ("on", 3))
+        self.assertEqual((obr.bench_axes(e)["precache"], obr.bench_axes(e)["precache_depth"]), ("on", 3))
         e = dict(cache_pair("stackless", "engine", 1.0, 2.0)[-1], name="fps/case1", label="renderer=x dataset=y")
-        self.assertEqual((tt.parse_axes(e)["precache"], tt.parse_axes(e)["precache_depth"]), ("on", 3))
+        self.assertEqual((obr.bench_axes(e)["precache"], obr.bench_axes(e)["precache_depth"]), ("on", 3))
         e["tree_cache"] = 0.0
-        self.assertEqual(tt.parse_axes(e)["precache"], "off")
+        self.assertEqual(obr.bench_axes(e)["precache"], "off")
         # From the name alone: the /generic and /treecache tokens, not a renderer or dataset.
-        n = tt.parse_axes({"name": "fps/dda/engine/L3/iso80/256thr/16x16/reg0/treecache/tex3d-tex2d/512x512/generic"})
+        n = obr.bench_axes({"name": "fps/dda/engine/L3/iso80/256thr/16x16/reg0/treecache/tex3d-tex2d/512x512/generic"})
         self.assertEqual((n["renderer"], n["dataset"], n["kernel_request"], n["precache"], n["size"]),
                          ("dda", "engine", "generic", "on", "512x512"))
 
@@ -241,8 +244,8 @@ class Tables(Temp):
 class Thesis(Temp):
     def build(self, benchmarks):
         write(self.dir, benchmarks)
-        data = tt.Data(*tt.load_results(self.dir))
-        tables = tt.build_tables(data, tt.occ.load_thesis_values())
+        data = Data(*obr.load_records(self.dir))
+        tables = build_tables(data, occ.load_thesis_values())
         return {t.stem: t for t in tables}
 
     def test_tree_cache_pairs_fill_6_5(self):
@@ -311,8 +314,8 @@ class Thesis(Temp):
         write(self.dir, b)
         out = os.path.join(self.dir, "thesis")
         with redirect_stdout(io.StringIO()), redirect_stderr(io.StringIO()):
-            tt.generate(self.dir, out)
-            self.assertEqual(tt.check(self.dir, out), 0)
+            generate(self.dir, out)
+            self.assertEqual(check(self.dir, out), 0)
         with open(os.path.join(out, "README.md")) as f:
             self.assertIn("| Table 6.5: performance gain for tree pre-cached in shared memory | "
                           "`table_6_5_precache.md`, `table_6_5_precache.csv` | measured |", f.read())

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Tests of analysis/thesis_tables.py on small synthetic bench JSON (standard library;
+"""Tests of analysis/thesis_tables.py (the package analysis/thesis/ over the records of
+analysis/octbench_results.py) on small synthetic bench JSON (standard library;
 the plot tests need matplotlib and skip without it).
 
     /usr/bin/python3 tests/thesis_tables_test.py -v
@@ -31,7 +32,13 @@ from contextlib import redirect_stderr, redirect_stdout
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "analysis"))
-import thesis_tables as tt  # noqa: E402
+import occupancy as occ  # noqa: E402
+import octbench_results as obr  # noqa: E402
+from thesis.build import build_tables, check, generate  # noqa: E402
+from thesis.claims import CLAIM_RULES, NOT_MEASURABLE  # noqa: E402
+from thesis.config import CHANGED, CONFIRMED, NA, NOT_YET, REFUTED  # noqa: E402
+from thesis.data import Data, renderer_order  # noqa: E402
+from thesis.plots import PLOTS  # noqa: E402
 
 try:
     import matplotlib  # noqa: F401
@@ -92,7 +99,7 @@ class Axes(unittest.TestCase):
     def axes(self, n, **entry):
         e = {"name": n}
         e.update(entry)
-        return tt.parse_axes(e)
+        return obr.bench_axes(e)
 
     def test_standard_name(self):
         a = self.axes(name())
@@ -143,9 +150,9 @@ class Axes(unittest.TestCase):
                          ("reference", 2, 0, 256, "engine"))
 
     def test_renderer_order_from_the_data(self):
-        self.assertEqual(tt.renderer_order(["stackless", "oracle", "reference", "march", "dda", "fullstack"]),
+        self.assertEqual(renderer_order(["stackless", "oracle", "reference", "march", "dda", "fullstack"]),
                          ["dda", "reference", "fullstack", "march", "stackless", "oracle"])
-        self.assertEqual(tt.renderer_order(["b", "a"]), ["a", "b"])
+        self.assertEqual(renderer_order(["b", "a"]), ["a", "b"])
 
 
 class Values(unittest.TestCase):
@@ -157,7 +164,7 @@ class Values(unittest.TestCase):
 
     def load(self, benchmarks, **kw):
         write_bench(self.dir, benchmarks, **kw)
-        recs, files = tt.load_results(self.dir)
+        recs, files = obr.load_records(self.dir)
         return {(r["renderer"], r["dataset"]): r for r in recs}, files
 
     def test_median_aggregate_is_used(self):
@@ -192,7 +199,7 @@ class Values(unittest.TestCase):
     def test_later_file_wins_for_the_same_benchmark(self):
         write_bench(self.dir, [run(name(), 10.0)], "a.json", dict(CONTEXT, date="2026-01-01"))
         write_bench(self.dir, [run(name(), 20.0)], "b.json", dict(CONTEXT, date="2025-01-01"))
-        recs, _ = tt.load_results(self.dir)
+        recs, _ = obr.load_records(self.dir)
         self.assertEqual([r.get("fps") for r in recs], [10.0])
 
 
@@ -219,9 +226,9 @@ class Verdicts(unittest.TestCase):
         d = tempfile.mkdtemp(prefix="tt_claims.")
         try:
             write_bench(d, benchmarks)
-            data = tt.Data(*tt.load_results(d))
-            values = tt.occ.load_thesis_values()
-            tables = tt.build_tables(data, values)
+            data = Data(*obr.load_records(d))
+            values = occ.load_thesis_values()
+            tables = build_tables(data, values)
             rows = {r[0]: r for r in tables[-1].csv_rows}
             return rows, {t.stem: t for t in tables}
         finally:
@@ -232,53 +239,53 @@ class Verdicts(unittest.TestCase):
 
     def test_voxels_within_ten_points(self):
         # L2 = 30 % of L4's cells: 70 % fewer -> confirmed; 61 % -> confirmed; 55 % -> refuted.
-        self.assertEqual(self.verdict(full_set(voxels=(30.0, 50.0, 100.0)), "voxels_4_vs_2_levels"), tt.CONFIRMED)
-        self.assertEqual(self.verdict(full_set(voxels=(39.0, 50.0, 100.0)), "voxels_4_vs_2_levels"), tt.CONFIRMED)
-        self.assertEqual(self.verdict(full_set(voxels=(45.0, 50.0, 100.0)), "voxels_4_vs_2_levels"), tt.REFUTED)
+        self.assertEqual(self.verdict(full_set(voxels=(30.0, 50.0, 100.0)), "voxels_4_vs_2_levels"), CONFIRMED)
+        self.assertEqual(self.verdict(full_set(voxels=(39.0, 50.0, 100.0)), "voxels_4_vs_2_levels"), CONFIRMED)
+        self.assertEqual(self.verdict(full_set(voxels=(45.0, 50.0, 100.0)), "voxels_4_vs_2_levels"), REFUTED)
 
     def test_level_order(self):
         self.assertEqual(self.verdict(full_set(stackless_fps=(100.0, 90.0, 80.0), gain=0.45), "macro_level_order"),
-                         tt.CONFIRMED)
+                         CONFIRMED)
         self.assertEqual(self.verdict(full_set(stackless_fps=(80.0, 90.0, 100.0), gain=0.45), "macro_level_order"),
-                         tt.CHANGED)
+                         CHANGED)
         rows, _ = self.claims(full_set(stackless_fps=(80.0, 90.0, 100.0), gain=0.45))
         self.assertIn("engine: L4 > L3 > L2", rows["macro_level_order"][5])
         self.assertNotIn("tooth", rows["macro_level_order"][5])  # only the stand-in when one is measured
 
     def test_macro_cells_rise_as_levels_fall(self):
-        self.assertEqual(self.verdict(full_set(), "macro_cell_count"), tt.CONFIRMED)
+        self.assertEqual(self.verdict(full_set(), "macro_cell_count"), CONFIRMED)
 
     def test_single_child(self):
-        self.assertEqual(self.verdict(full_set(), "single_child_share"), tt.CONFIRMED)  # 15 %
+        self.assertEqual(self.verdict(full_set(), "single_child_share"), CONFIRMED)  # 15 %
         b = full_set()
         for e in b:
             e["single_child_nodes_per_ray"] = 2.5  # 25 % on average
-        self.assertEqual(self.verdict(b, "single_child_share"), tt.REFUTED)
+        self.assertEqual(self.verdict(b, "single_child_share"), REFUTED)
 
     def test_gain(self):
-        self.assertEqual(self.verdict(full_set(gain=3.3), "accelerated_gain"), tt.CONFIRMED)
-        self.assertEqual(self.verdict(full_set(gain=3.0), "accelerated_gain"), tt.CHANGED)
+        self.assertEqual(self.verdict(full_set(gain=3.3), "accelerated_gain"), CONFIRMED)
+        self.assertEqual(self.verdict(full_set(gain=3.0), "accelerated_gain"), CHANGED)
 
     def test_index_penalty(self):
         b = full_set(placements=True)  # 2D: reference 150, stackless 100; linear: 100
-        self.assertEqual(self.verdict(b, "index_2d_vs_linear"), tt.CONFIRMED)
+        self.assertEqual(self.verdict(b, "index_2d_vs_linear"), CONFIRMED)
         for e in b:
             if "tex3d-linear" in e["name"]:
                 e["fps"] = 200.0
-        self.assertEqual(self.verdict(b, "index_2d_vs_linear"), tt.CHANGED)
+        self.assertEqual(self.verdict(b, "index_2d_vs_linear"), CHANGED)
 
     def test_not_measured_and_analytic(self):
         rows, _ = self.claims([run(name(), 1.0)])
-        self.assertEqual(rows["voxels_4_vs_2_levels"][6], tt.NOT_YET)
-        self.assertEqual(rows["register_cap_spills"][6], tt.NOT_YET)
-        self.assertEqual(rows["occupancy_stack_variants"][6], tt.CONFIRMED)
-        self.assertEqual(rows["stack_bytes_depth10"][6], tt.CONFIRMED)
-        self.assertEqual(rows["main_branches"][6], tt.NA)
-        values = tt.occ.load_thesis_values()
+        self.assertEqual(rows["voxels_4_vs_2_levels"][6], NOT_YET)
+        self.assertEqual(rows["register_cap_spills"][6], NOT_YET)
+        self.assertEqual(rows["occupancy_stack_variants"][6], CONFIRMED)
+        self.assertEqual(rows["stack_bytes_depth10"][6], CONFIRMED)
+        self.assertEqual(rows["main_branches"][6], NA)
+        values = occ.load_thesis_values()
         self.assertEqual(sorted(rows), sorted(c["id"] for c in values["claims"]))
         # Every claim has a rule or a reason it is not measurable.
         for c in values["claims"]:
-            self.assertTrue(c["id"] in tt.CLAIM_RULES or c["id"] in tt.NOT_MEASURABLE, c["id"])
+            self.assertTrue(c["id"] in CLAIM_RULES or c["id"] in NOT_MEASURABLE, c["id"])
 
     def test_register_caps(self):
         b = full_set()
@@ -286,7 +293,7 @@ class Verdicts(unittest.TestCase):
             for rend in ("dda", "stackless"):
                 b += reps(name(rend, "engine", reg=cap), [fps] * 3, local_bytes=local)
         rows, tables = self.claims(b)
-        self.assertEqual(rows["register_cap_spills"][6], tt.CONFIRMED)
+        self.assertEqual(rows["register_cap_spills"][6], CONFIRMED)
         md = tables["table_6_2_register_caps"].markdown()
         self.assertIn("| engine | dda | 50.0 | 80.0 | 200 |", md)
         self.assertIn("cap 32 | cap 64 | cap none", md)
@@ -303,7 +310,7 @@ class Files(unittest.TestCase):
         res = os.path.join(self.dir, sub)
         write_bench(res, benchmarks)
         out = os.path.join(res, "thesis")
-        written, _ = quiet(tt.generate, res, out, plots=plots)
+        written, _ = quiet(generate, res, out, plots=plots)
         return res, out, written
 
     def test_missing_data_keeps_the_file_set(self):
@@ -324,11 +331,11 @@ class Files(unittest.TestCase):
     def test_deterministic_and_check(self):
         res, out, written = self.gen(full_set(placements=True), "det", plots=HAVE_MPL)
         again = os.path.join(self.dir, "again")
-        quiet(tt.generate, res, again, plots=HAVE_MPL)
+        quiet(generate, res, again, plots=HAVE_MPL)
         for f in written:
             with open(os.path.join(out, f), "rb") as a, open(os.path.join(again, f), "rb") as b:
                 self.assertEqual(a.read(), b.read(), f)
-        self.assertEqual(quiet(tt.check, res, out), 0)
+        self.assertEqual(quiet(check, res, out), 0)
         with open(os.path.join(out, "claims.csv"), "a") as f:
             f.write("x\n")
         os.remove(os.path.join(out, "table_6_6_speedup.md"))
@@ -336,7 +343,7 @@ class Files(unittest.TestCase):
             f.write("x")
         err = io.StringIO()
         with redirect_stdout(io.StringIO()), redirect_stderr(err):
-            self.assertEqual(tt.check(res, out), 1)
+            self.assertEqual(check(res, out), 1)
         self.assertIn("differs: claims.csv", err.getvalue())
         self.assertIn("missing: table_6_6_speedup.md", err.getvalue())
         self.assertIn("extra: stray.md", err.getvalue())
@@ -344,14 +351,14 @@ class Files(unittest.TestCase):
     @unittest.skipUnless(HAVE_MPL, "matplotlib missing (apt-get install python3-matplotlib)")
     def test_plots_are_byte_identical_svg(self):
         res, out, written = self.gen(full_set(), "plots", plots=True)
-        for p in tt.PLOTS:
+        for p in PLOTS:
             self.assertIn(p, written)
             with open(os.path.join(out, p)) as f:
                 text = f.read()
             self.assertNotIn("<dc:date>", text)
         again = os.path.join(self.dir, "plots2")
-        quiet(tt.generate, res, again, plots=True)
-        for p in tt.PLOTS:
+        quiet(generate, res, again, plots=True)
+        for p in PLOTS:
             with open(os.path.join(out, p), "rb") as a, open(os.path.join(again, p), "rb") as b:
                 self.assertEqual(a.read(), b.read(), p)
 
