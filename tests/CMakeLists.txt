@@ -31,6 +31,9 @@ target_link_libraries(harness_test PRIVATE octbench_app)
 if(OCTBENCH_HAVE_CUDA)
   octbench_add_test(gpu_render_test gpu_render_test.cpp)
   target_link_libraries(gpu_render_test PRIVATE octbench_gpu octbench_app)
+  # Whether the kernels contract a*b+c into FMA (gpu/CMakeLists.txt): the cooperative images are
+  # then held to the agreement criterion instead of bit identity.
+  target_compile_definitions(gpu_render_test PRIVATE OCTBENCH_CUDA_FMAD=$<BOOL:${OCTBENCH_CUDA_FMAD}>)
 endif()
 
 # The CUDA architectures chosen at configure time (issue 27,

@@ -72,8 +72,12 @@ void expectAgrees(const PreparedVolume& pv, const FrameSettings& s, const std::s
         ASSERT_EQ(a.rgba.size(), b.rgba.size());
         EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0)
             << what << " " << rendererName(k) << " spread";
-        // Cooperative slow rays (core/coop.h): the generic kernel's image, bit for bit, on both schedules
-        // that take them; budget 0 shares every ray that meets a non-empty macro cell.
+        // Cooperative slow rays (core/coop.h): the generic kernel's image on both schedules that take
+        // them; budget 0 shares every ray that meets a non-empty macro cell. Bit for bit where the kernels
+        // are built without FMA contraction (-DOCTBENCH_CUDA_FMAD=OFF); with it, each kernel contracts
+        // a*b+c its own way and the cooperative kernel is another kernel, so its image agrees with the
+        // plain one by the criterion every pair of GPU kernels is held to (H100, 2f4c147: bit for bit
+        // without FMA on Marschner-Lobb and the 11 shared pairs; with FMA, different bits, 0 mismatches).
         if (isCooperative(k) && s.render.alpha >= 1.0f) {
             FrameSettings g = s;
             g.kernel = KernelRequest::Generic;
@@ -84,7 +88,14 @@ void expectAgrees(const PreparedVolume& pv, const FrameSettings& s, const std::s
                     coop.schedule = sc;
                     coop.coopBudget = budget;
                     const GpuFrame c = renderGpu(k, scene, g, coop, false);
+#if OCTBENCH_CUDA_FMAD
+                    const ImageDiff d = compareImages(plain, c);
+                    EXPECT_TRUE(d.passes()) << what << " " << rendererName(k) << " " << launchLabel(coop) << ": hit "
+                                            << "agreement " << d.hitAgreement() << ", " << d.colourMismatches
+                                            << " colour mismatches";
+#else
                     EXPECT_TRUE(c.rgba == plain.rgba) << what << " " << rendererName(k) << " " << launchLabel(coop);
+#endif
                 }
         }
     }
