@@ -4,10 +4,10 @@
 #pragma once
 
 #include "core/octree.h"
+#include "core/parallel.h"
 #include "core/volume.h"
 
 #include <algorithm>
-#include <thread>
 #include <vector>
 
 namespace oct {
@@ -26,16 +26,10 @@ public:
     const std::vector<MinMax<V>>& nodes() const { return mNodes; }
 
 private:
+    // f(i) for every i in [0, n) on every hardware thread (core/parallel.h).
     template <typename F>
     static void parallelFor(int n, F f) {
-        int threads = int(std::max(1u, std::thread::hardware_concurrency()));
-        threads = std::min(threads, std::max(1, n));
-        std::vector<std::thread> pool;
-        for (int t = 0; t < threads; ++t)
-            pool.emplace_back([=] {
-                for (int i = t; i < n; i += threads) f(i);
-            });
-        for (auto& th : pool) th.join();
+        parallelChunks(threadCount(0), n, 1, [&](int, int64_t i, int64_t) { f(int(i)); });
     }
 
     void buildLeaves(const VolumeView<V>& vol) {

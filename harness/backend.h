@@ -10,8 +10,6 @@
 #include "harness/cpu/cpu_render.h"
 #include "harness/record/tile_times.h"
 
-#include <nlohmann/json.hpp>
-
 #include <memory>
 #include <string>
 #include <utility>
@@ -32,35 +30,69 @@ std::string gpuRefusal(const std::string& why);
 // gpu = "none: <reason>".
 std::vector<std::pair<std::string, std::string>> gpuProvenance();
 
+// What ran on the GPU: the timed kernel (core/spec.h) and what the
+// compiler made of it, on which GPU, placement and launch. Written by
+// results.h (kernelFactsJson, kernelFactsValues) under one key set.
+struct KernelFacts {
+    KernelChoice choice;
+    std::string gpu, placement, launch;
+    int registers = 0;
+    uint64_t localBytes = 0;         // per thread: spills and stack frame
+    uint64_t staticSharedBytes = 0;  // per block
+    double occupancy = 0;            // theoretical: active warps / max warps per SM
+    int activeWarpsPerSm = 0;
+};
+
+// The scene as it lies on the device.
+struct SceneFacts {
+    int treeDepth = 0;
+    uint64_t volumeBytes = 0, treeBytes = 0;  // as allocated
+    int treeCacheNodes = 0;  // the nodes a tree-cache launch copies (core/octree.h cachedTopNodeCount)
+};
+
+// The thesis' FPS protocol (6.1): `frames` frames turning stepDeg about y
+// from the camera's angle, each timed by its own CUDA events, after
+// `warmupFrames` untimed ones; with `counting`, a second pass over the same
+// angles with the counting kernel fills the counters.
+struct OrbitSettings {
+    int frames = 360;
+    float stepDeg = 1.0f;
+    int warmupFrames = 10;
+    bool counting = true;
+};
+
 // Frame times of an orbit and the counters of its counting pass.
 struct OrbitTiming {
     std::vector<double> frameMs;
+    double wallMs = 0;  // first event to last: launch gaps included
     double raysPerFrame = 0;
     bool haveCounters = false;
     CounterTotals counters;  // over all frames
     uint64_t hitPixels = 0;  // over all frames
-    KernelChoice kernel;     // the timed kernel (core/spec.h)
+    KernelFacts kernel;      // the timed kernel
 };
 
-// One prepared volume on the device, rendered with one placement and launch
-// configuration. Throws GpuError when the scene cannot be uploaded.
+// One prepared volume on the device, rendered with one placement and a
+// launch configuration (set at open, changed by setLaunch). Throws GpuError
+// when the scene cannot be uploaded. Every command reaches the GPU here:
+// render, run, sweep, stability, auto and octbench-bench.
 class GpuSession {
 public:
     virtual ~GpuSession() = default;
     static std::unique_ptr<GpuSession> open(const PreparedVolume& pv, Placement placement, const LaunchConfig& launch);
 
     virtual std::string deviceLabel() const = 0;  // the GPU's name
-    // One frame with counters; `kernel` gets gpu, placement, launch,
-    // registers, local_bytes, static_shared_bytes and occupancy.
-    virtual Frame render(RendererKind kind, const FrameSettings& s, nlohmann::json& kernel) = 0;
+    virtual SceneFacts scene() const = 0;
+    // The launch of the calls after it (octbench-bench: one scene, many launches).
+    virtual void setLaunch(const LaunchConfig& launch) = 0;
+    // One frame with counters; `kernel`, when given, gets what ran.
+    virtual Frame render(RendererKind kind, const FrameSettings& s, KernelFacts* kernel = nullptr) = 0;
     // One frame through `camera` itself (its width x height pixels) instead
     // of an orbit camera: e.g. a 1x1 camera whose pixel is one world ray
     // (the stability suite, harness/check/truth_scene.h); `kernel` as for render.
-    virtual Frame render(RendererKind kind, const Camera& camera, const RenderParams& p, nlohmann::json& kernel) = 0;
-    // The thesis' FPS protocol (6.1): `frames` frames turning `stepDeg`
-    // about y; `kernel` as for render.
-    virtual OrbitTiming orbit(RendererKind kind, const FrameSettings& s, int frames, float stepDeg,
-                              nlohmann::json& kernel) = 0;
+    virtual Frame render(RendererKind kind, const Camera& camera, const RenderParams& p,
+                         KernelFacts* kernel = nullptr) = 0;
+    virtual OrbitTiming orbit(RendererKind kind, const FrameSettings& s, const OrbitSettings& orbit) = 0;
     // One more timed launch of s's frame that records each warp's (blocks)
     // or tile's (persistent) start and end (harness/record/tile_times.h); writes
     // the records as CSV to csvPath unless it is empty.

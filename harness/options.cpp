@@ -180,6 +180,21 @@ LaunchConfig parseLaunchOption(const std::string& flag, const GpuOptions& g) {
     return l;
 }
 
+void addRendererParamOptions(CLI::App* c, RenderParams& knobs) {
+    for (RendererKind k : kAllRenderers)
+        for (const RendererParam& p : rendererParams(k)) {
+            const std::string help = std::string(rendererName(k)) + ": " + p.help;
+            if (p.type == RendererParam::Type::Flag) {
+                c->add_flag(p.option(), knobs.*p.flag, help);
+            } else if (p.type == RendererParam::Type::Integer) {
+                c->add_option(p.option(), knobs.*p.integer, help)->check(CLI::Range(int(p.min), int(p.max)))
+                    ->capture_default_str();
+            } else {
+                c->add_option(p.option(), knobs.*p.real, help)->check(CLI::Range(p.min, p.max))->capture_default_str();
+            }
+        }
+}
+
 void addDataOption(CLI::App* c, std::string& dir) {
     c->add_option("--data", dir,
                   "directory of the shared datasets (default: $OCTBENCH_DATA, else ../shared/data beside the "

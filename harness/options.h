@@ -66,6 +66,12 @@ void addKernelOption(CLI::App* c, std::string& k);
 KernelRequest parseKernelRequest(const std::string& flag, const std::string& s);
 const char* kernelRequestName(KernelRequest r);
 
+// Every renderer's declared knobs (variants/params.h) as options writing
+// into `knobs`: --march-step, --stackless-threshold, ... with each
+// renderer's name before its help; applyRendererParams (variants.h) then
+// copies them into the RenderParams a render uses.
+void addRendererParamOptions(CLI::App* c, RenderParams& knobs);
+
 // --data DIR (default: harness/data_dir.h's resolution).
 void addDataOption(CLI::App* c, std::string& dir);
 

@@ -6,14 +6,11 @@
 #include "io/resample.h"
 
 #include "core/octree.h"
+#include "core/parallel.h"
 
 #include <algorithm>
-#include <atomic>
 #include <charconv>
-#include <exception>
 #include <filesystem>
-#include <mutex>
-#include <thread>
 #include <vector>
 
 namespace oct {
@@ -59,67 +56,52 @@ void resampleTyped(const HostVolume& in, HostVolume& out, int threads) {
     const V* src = reinterpret_cast<const V*>(in.data.data());
     V* dst = reinterpret_cast<V*>(out.data.data());
 
-    std::atomic<int64_t> nextSlice{0};
-    std::exception_ptr error;
-    std::mutex errorMutex;
-    auto worker = [&] {
-        try {
-            // Two z-blended input rows (tags: input row index, -1 empty) and
-            // the y-blended row; 3 * nx doubles per worker.
-            std::vector<double> rows(std::size_t(3 * nx));
-            double* const slot[2] = {rows.data(), rows.data() + nx};
-            double* const yrow = rows.data() + 2 * nx;
-            for (int64_t z; (z = nextSlice.fetch_add(1)) < mz;) {
-                const std::size_t zs = std::size_t(z);
-                const V* s0 = src + std::size_t(az.i0[zs]) * std::size_t(ny * nx);
-                const V* s1 = src + std::size_t(az.i1[zs]) * std::size_t(ny * nx);
-                const double fz = az.f[zs];
-                int64_t tag[2] = {-1, -1};
-                // The z-blended input row y, evicting the slot not holding `keep`.
-                auto zrow = [&](int64_t y, int64_t keep) -> const double* {
-                    for (int s = 0; s < 2; ++s)
-                        if (tag[s] == y) return slot[s];
-                    const int s = tag[0] == keep ? 1 : 0;
-                    const V* a = s0 + std::size_t(y * nx);
-                    const V* b = s1 + std::size_t(y * nx);
-                    double* r = slot[s];
-                    if (fz == 0.0)
-                        for (int64_t x = 0; x < nx; ++x) r[x] = double(a[x]);
-                    else
-                        for (int64_t x = 0; x < nx; ++x) r[x] = lerp<V>(double(a[x]), double(b[x]), fz);
-                    tag[s] = y;
-                    return r;
-                };
-                V* outSlice = dst + zs * std::size_t(my * mx);
-                for (int64_t y = 0; y < my; ++y) {
-                    const std::size_t ys = std::size_t(y);
-                    const double fy = ay.f[ys];
-                    const double* r0 = zrow(ay.i0[ys], ay.i1[ys]);
-                    const double* row = r0;
-                    if (fy != 0.0) {
-                        const double* r1 = zrow(ay.i1[ys], ay.i0[ys]);
-                        for (int64_t x = 0; x < nx; ++x) yrow[x] = lerp<V>(r0[x], r1[x], fy);
-                        row = yrow;
-                    }
-                    V* o = outSlice + ys * std::size_t(mx);
-                    for (int64_t x = 0; x < mx; ++x) {
-                        const std::size_t xs = std::size_t(x);
-                        o[x] = toVoxel<V>(lerp<V>(row[ax.i0[xs]], row[ax.i1[xs]], ax.f[xs]));
-                    }
-                }
+    // Per thread: two z-blended input rows (tags: input row index, -1
+    // empty) and the y-blended row, 3 * nx doubles.
+    std::vector<std::vector<double>> scratch(std::size_t(std::max(threads, 1)));
+    parallelChunks(threads, mz, 1, [&](int t, int64_t z, int64_t) {
+        std::vector<double>& rows = scratch[std::size_t(t)];
+        rows.resize(std::size_t(3 * nx));
+        double* const slot[2] = {rows.data(), rows.data() + nx};
+        double* const yrow = rows.data() + 2 * nx;
+        const std::size_t zs = std::size_t(z);
+        const V* s0 = src + std::size_t(az.i0[zs]) * std::size_t(ny * nx);
+        const V* s1 = src + std::size_t(az.i1[zs]) * std::size_t(ny * nx);
+        const double fz = az.f[zs];
+        int64_t tag[2] = {-1, -1};
+        // The z-blended input row y, evicting the slot not holding `keep`.
+        auto zrow = [&](int64_t y, int64_t keep) -> const double* {
+            for (int s = 0; s < 2; ++s)
+                if (tag[s] == y) return slot[s];
+            const int s = tag[0] == keep ? 1 : 0;
+            const V* a = s0 + std::size_t(y * nx);
+            const V* b = s1 + std::size_t(y * nx);
+            double* r = slot[s];
+            if (fz == 0.0)
+                for (int64_t x = 0; x < nx; ++x) r[x] = double(a[x]);
+            else
+                for (int64_t x = 0; x < nx; ++x) r[x] = lerp<V>(double(a[x]), double(b[x]), fz);
+            tag[s] = y;
+            return r;
+        };
+        V* outSlice = dst + zs * std::size_t(my * mx);
+        for (int64_t y = 0; y < my; ++y) {
+            const std::size_t ys = std::size_t(y);
+            const double fy = ay.f[ys];
+            const double* r0 = zrow(ay.i0[ys], ay.i1[ys]);
+            const double* row = r0;
+            if (fy != 0.0) {
+                const double* r1 = zrow(ay.i1[ys], ay.i0[ys]);
+                for (int64_t x = 0; x < nx; ++x) yrow[x] = lerp<V>(r0[x], r1[x], fy);
+                row = yrow;
             }
-        } catch (...) {
-            std::lock_guard<std::mutex> lock(errorMutex);
-            if (!error) error = std::current_exception();
-            nextSlice = mz;  // the others stop after their slice
+            V* o = outSlice + ys * std::size_t(mx);
+            for (int64_t x = 0; x < mx; ++x) {
+                const std::size_t xs = std::size_t(x);
+                o[x] = toVoxel<V>(lerp<V>(row[ax.i0[xs]], row[ax.i1[xs]], ax.f[xs]));
+            }
         }
-    };
-    threads = int(std::min<int64_t>(threads, mz));
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-    worker();
-    for (std::thread& t : pool) t.join();
-    if (error) std::rethrow_exception(error);
+    });
 }
 
 }  // namespace
@@ -149,7 +131,7 @@ HostVolume resampleTrilinear(const HostVolume& in, const Dims3& dims, int thread
     } catch (const std::bad_alloc&) {
         fail(name, "resample to " + dimsText(dims) + ": cannot allocate " + std::to_string(outBytes) + " bytes");
     }
-    if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
+    threads = threadCount(threads);
     switch (in.type) {
         case VoxelType::U8: resampleTyped<uint8_t>(in, out, threads); break;
         case VoxelType::I16: resampleTyped<int16_t>(in, out, threads); break;

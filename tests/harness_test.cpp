@@ -1,6 +1,8 @@
 // The harness' single definitions: the registry generated from the type
 // list, the one median, the per-ray schema, the data-directory precedence
-// and the shared option parsers.
+// and the shared option parsers; the renderers' declared knobs (variants/
+// params.h) and the bench names and labels built from them.
+#include "harness/bench/bench_case.h"
 #include "harness/data_dir.h"
 #include "harness/options.h"
 #include "harness/record/results.h"
@@ -11,6 +13,7 @@
 #include <filesystem>
 #include <set>
 #include <string>
+#include <vector>
 
 using namespace oct;
 
@@ -35,6 +38,85 @@ TEST(Registry, NamesRoundTripAndKindsAreTheListPositions) {
     EXPECT_FALSE(isExact(kRendererOf<StacklessThesisTraversal>));
     EXPECT_TRUE(needsOracleHints(kRendererOf<OracleTraversal>));
     EXPECT_FALSE(needsOracleHints(kReferenceRenderer));
+}
+
+TEST(Registry, DeclaredKnobsAreTheRenderersOwn) {
+    RendererKind march{}, thesis{};
+    ASSERT_TRUE(findRenderer("march", march));
+    ASSERT_TRUE(findRenderer("stackless-thesis", thesis));
+    std::vector<std::string> keys;
+    for (const RendererParam* p : allRendererParams()) keys.push_back(p->key);
+    // Registry order: error's CSV columns and every results key follow it.
+    EXPECT_EQ(keys, (std::vector<std::string>{"stackless_threshold", "march_step", "march_refine", "march_skip_empty"}));
+    EXPECT_EQ(rendererParams(march).count, 3u);
+    EXPECT_EQ(rendererParams(thesis).count, 1u);
+    EXPECT_TRUE(rendererParams(kReferenceRenderer).empty());
+    EXPECT_TRUE(samplesField(march));
+    EXPECT_FALSE(samplesField(kReferenceRenderer));
+    EXPECT_EQ(rendererParams(march).begin()->option(), "--march-step");
+
+    RenderParams knobs;
+    knobs.marchStep = 0.25f;
+    knobs.marchRefine = 2;
+    knobs.marchSkipEmpty = true;
+    knobs.stacklessThreshold = 0.01f;
+    knobs.iso = 7;  // not a declared knob: not copied
+    RenderParams to;
+    applyRendererParams(to, knobs);
+    EXPECT_EQ(to.marchStep, 0.25f);
+    EXPECT_EQ(to.marchRefine, 2);
+    EXPECT_TRUE(to.marchSkipEmpty);
+    EXPECT_EQ(to.stacklessThreshold, 0.01f);
+    EXPECT_EQ(to.iso, 0.0f);
+
+    const RendererParam& refine = rendererParams(march).begin()[1];
+    EXPECT_TRUE(refine.accepts(64));
+    EXPECT_FALSE(refine.accepts(2.5));
+    EXPECT_FALSE(refine.accepts(65));
+    EXPECT_EQ(refine.text(to), "2");
+    EXPECT_FALSE(refine.isDefault(to));
+    EXPECT_TRUE(refine.isDefault(RenderParams{}));
+}
+
+// The names earlier results and compare_runs key on, built from the declared
+// knobs: what the hand-written code of 2f4c147 wrote. The labels hold the
+// same key=value pairs (march's knobs now after iso_test).
+TEST(BenchCase, NamesAndLabelsFromTheDeclaredKnobs) {
+    bench::Options o;
+    o.width = o.height = 256;
+    auto make = [](const char* renderer) {
+        bench::Case c{};
+        EXPECT_TRUE(findRenderer(renderer, c.kind));
+        c.name = "aneurism";
+        c.dataset = {"aneurism.nrrd", 80.0f};
+        c.levels = 3;
+        return c;
+    };
+    bench::Case m = make("march");
+    m.knobs.marchStep = 0.0625f;
+    m.knobs.marchRefine = 0;
+    EXPECT_EQ(bench::caseName(m, o), "fps/march/aneurism/L3/iso80/256thr/16x16/reg0/tex3d-tex2d/256x256/"
+                                     "march_step0.0625-march_refine0-march_skip_empty0");
+    EXPECT_EQ(bench::caseLabel(m, o), "renderer=march dataset=aneurism iso=80 levels=3 threads=256 block=16x16 reg=0 "
+                                      "schedule=blocks tree_cache=none coop=-1 placement=tex3d-tex2d size=256x256 "
+                                      "iso_test=exact march_step=0.0625 march_refine=0 march_skip_empty=0 alpha=1 "
+                                      "shading=lit kernel_request=auto");
+    bench::Case t = make("stackless-thesis");
+    EXPECT_EQ(bench::caseName(t, o), "fps/stackless-thesis/aneurism/L3/iso80/256thr/16x16/reg0/tex3d-tex2d/256x256");
+    t.knobs.stacklessThreshold = 0.01f;
+    t.isoTest = IsoTest::Linear;
+    t.compositing.alpha = 0.3f;
+    t.compositing.ertAlpha = 0.9f;
+    t.lit = false;
+    EXPECT_EQ(bench::caseName(t, o),
+              "fps/stackless-thesis/aneurism/L3/iso80/256thr/16x16/reg0/tex3d-tex2d/256x256/linear/thr0.01/a0.3-ert0.9/flat");
+    EXPECT_NE(bench::caseLabel(t, o).find(" iso_test=linear stackless_threshold=0.01 alpha=0.3 ert_alpha=0.9 "
+                                          "shading=flat kernel_request=auto"),
+              std::string::npos)
+        << bench::caseLabel(t, o);
+    bench::Case r = make("reference");
+    r.kernel = KernelRequest::Generic;
+    EXPECT_EQ(bench::caseName(r, o), "fps/reference/aneurism/L3/iso80/256thr/16x16/reg0/tex3d-tex2d/256x256/generic");
 }
 
 TEST(Options, RendererListsAndAll) {

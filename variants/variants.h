@@ -14,6 +14,7 @@
 #include "variants/reference/reference.h"
 #include "variants/skipstore/skipstore.h"
 #include "variants/oracle/oracle.h"
+#include "variants/params.h"
 #include "variants/stackless/stackless.h"
 #include "variants/stackless_thesis/stackless_thesis.h"
 
@@ -21,7 +22,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <iterator>
 #include <type_traits>
+#include <vector>
 
 namespace oct {
 
@@ -105,6 +108,31 @@ template <typename T, typename = void>
 struct HintsTrait : std::false_type {};
 template <typename T>
 struct HintsTrait<T, std::void_t<decltype(T::kNeedsOracleHints)>> : std::bool_constant<T::kNeedsOracleHints> {};
+template <typename T, typename = void>
+struct SamplesTrait : std::false_type {};
+template <typename T>
+struct SamplesTrait<T, std::void_t<decltype(T::kSamples)>> : std::bool_constant<T::kSamples> {};
+}  // namespace detail
+
+// The knobs a renderer declares (its traversal's kParams; variants/params.h),
+// in declaration order; empty for most.
+struct RendererParams {
+    const RendererParam* first = nullptr;
+    std::size_t count = 0;
+    const RendererParam* begin() const { return first; }
+    const RendererParam* end() const { return first + count; }
+    bool empty() const { return count == 0; }
+};
+
+namespace detail {
+template <typename T, typename = void>
+struct ParamsTrait {
+    static RendererParams get() { return {}; }
+};
+template <typename T>
+struct ParamsTrait<T, std::void_t<decltype(T::kParams)>> {
+    static RendererParams get() { return {T::kParams, std::size(T::kParams)}; }
+};
 }  // namespace detail
 
 // Exact renderers give the reference's image bit for bit; the equivalence
@@ -122,6 +150,32 @@ inline bool isExact(RendererKind k) {
 // ray-by-ray verification leaves it out.
 inline bool needsOracleHints(RendererKind k) {
     return withTraversal(k, [](auto t) { return detail::HintsTrait<decltype(t)>::value; });
+}
+
+inline RendererParams rendererParams(RendererKind k) {
+    return withTraversal(k, [](auto t) { return detail::ParamsTrait<decltype(t)>::get(); });
+}
+
+// Every renderer's knobs, in registry order: the columns of results that
+// hold any renderer's rows (`octbench error`'s CSV).
+inline std::vector<const RendererParam*> allRendererParams() {
+    std::vector<const RendererParam*> all;
+    for (RendererKind k : kAllRenderers)
+        for (const RendererParam& p : rendererParams(k)) all.push_back(&p);
+    return all;
+}
+
+// Copies every renderer's declared knobs from `knobs` into `to` (nothing
+// else of `knobs` is read).
+inline void applyRendererParams(RenderParams& to, const RenderParams& knobs) {
+    for (const RendererParam* p : allRendererParams()) p->set(to, p->get(knobs));
+}
+
+// A renderer that samples the field at fixed steps (`march`, kSamples)
+// instead of testing cells: it has no iso test (RenderParams::isoTest) and
+// no cell steps to record.
+inline bool samplesField(RendererKind k) {
+    return withTraversal(k, [](auto t) { return detail::SamplesTrait<decltype(t)>::value; });
 }
 
 // Whether the renderer has a cooperative slow-ray mode (core/coop.h): every

@@ -88,10 +88,10 @@ CandidateTimer deviceTimer(const AutoSettings& a) {
         }
         FrameSettings f = s;
         f.camera.angleDeg = angles.empty() ? s.camera.angleDeg : angles[0];
-        nlohmann::json kernel;
-        const int n = int(angles.size());
-        OrbitTiming t = state->session->orbit(kind, f, n, n > 0 ? 360.0f / float(n) : 0.0f, kernel);
-        return t.frameMs;
+        OrbitSettings orbit;
+        orbit.frames = int(angles.size());
+        orbit.stepDeg = orbit.frames > 0 ? 360.0f / float(orbit.frames) : 0.0f;
+        return state->session->orbit(kind, f, orbit).frameMs;
     };
 }
 

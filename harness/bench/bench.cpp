@@ -21,8 +21,10 @@
 //   --renderers a,b|all|auto   --datasets stem,stem@1024,stem@XxYxZ,...|all   --levels 2,3,4
 //   --blocks 16x16,32x8   --regs 0,128,64,32        --placements tex3d-tex2d,global-linear|all
 //   --schedules blocks,persistent,spread   --kernels auto,generic (core/spec.h)   --tree-caches none,shared
-//   --march 0.5:4:0,0.25:4:1   the march renderer's (h, k, skip-empty) settings, one benchmark each
-//   --iso-tests exact,linear   --stackless-thresholds 0.001,0.1 (stackless-thesis)
+//   --settings R:KEY=V[:KEY=V],...   settings of renderer R's declared knobs (variants/params.h), one
+//                         benchmark each; shorthands: --march 0.5:4:0,0.25:4:1 (march's h, k, skip-empty),
+//                         --stackless-thresholds 0.001,0.1 (stackless-thesis)
+//   --iso-tests exact,linear
 //   --compositing opaque,0.3:0.95   issue 12's quality knobs (alpha:ert-alpha = transparent)
 //   --shadings lit,flat   flat: the surface colour, no gradient (core/shading.h)
 //   --size 512x512        --frames 360   --warmup 10   --iterations 1   --no-counters
@@ -39,7 +41,7 @@
 #include "harness/bench/scene_cache.h"
 #include "harness/data_dir.h"
 #include "harness/datasets.h"
-#include "harness/gpu/gpu_render.h"
+#include "harness/backend.h"
 #include "harness/options.h"
 #include "harness/record/results.h"
 #include "harness/record/tile_times.h"
@@ -75,69 +77,54 @@ void runCase(benchmark::State& state, const Case& asked, const Options& o, Scene
             c.kind = pick->kind;
             c.levels = pick->levels;
         }
-        const DeviceScene& scene = cache.get(o.data, c.name, c.dataset.file, c.levels, c.placement);
+        GpuSession& session = cache.get(o.data, c.name, c.dataset.file, c.levels, c.placement, c.launch);
         FrameSettings fs;
         fs.width = o.width;
         fs.height = o.height;
         fs.render.iso = c.dataset.iso;
-        fs.render.marchStep = c.march.step;
-        fs.render.marchRefine = c.march.refine;
-        fs.render.marchSkipEmpty = c.march.skipEmpty;
+        applyRendererParams(fs.render, c.knobs);
         fs.render.isoTest = c.isoTest;
-        fs.render.stacklessThreshold = c.threshold;
         fs.render.alpha = c.compositing.alpha;
         fs.render.ertAlpha = c.compositing.ertAlpha;
         fs.render.shading.lit = c.lit;
         fs.kernel = c.kernel;
-        const KernelChoice choice = kernelChoice(scene, fs.render, c.launch, c.kernel);
-        const KernelInfo k = kernelInfo(c.kind, scene, c.launch, false, choice.key);
-        FpsSettings fps;
-        fps.frames = o.frames;
-        fps.warmupFrames = o.warmup;
-        fps.countingPass = o.counters;
+        OrbitSettings orbit;
+        orbit.frames = o.frames;
+        orbit.warmupFrames = o.warmup;
+        orbit.counting = o.counters;
         // The untimed first orbit: warm-up, and the counters.
-        const FpsResult counted = measureFps(c.kind, scene, fs, c.launch, fps);
-        fps.countingPass = false;
+        const OrbitTiming counted = session.orbit(c.kind, fs, orbit);
+        orbit.counting = false;
         double wallMs = 0;
-        int frames = 0;
         std::vector<double> all;
         for (auto _ : state) {
-            FpsResult r = measureFps(c.kind, scene, fs, c.launch, fps);
-            state.SetIterationTime(r.totalMs * 1e-3);
+            const OrbitTiming r = session.orbit(c.kind, fs, orbit);
+            double ms = 0;
+            for (double f : r.frameMs) ms += f;
+            state.SetIterationTime(ms * 1e-3);
             wallMs += r.wallMs;
-            frames += r.frames;
             all.insert(all.end(), r.frameMs.begin(), r.frameMs.end());
         }
         if (all.empty()) return;
         // One more launch at the orbit's first angle, every warp's (tile's)
         // span recorded: how much of a frame the SMs are busy, and its tail.
-        const TileTimeline timeline = recordTileTimes(c.kind, scene, fs, c.launch);
-        const TileTimeSummary tiles = summariseTileTimes(timeline.records, timeline.smCount, timeline.perBlock);
+        const TileTimeSummary tiles = session.tileTimes(c.kind, fs, "");
         const double rays = double(fs.width) * double(fs.height);
         const FpsStats st = fpsStats(all, rays);
+        const KernelFacts& k = counted.kernel;
+        const SceneFacts scene = session.scene();
+        // One key set (harness/record/results.h); "fps" is fps_avg under the
+        // name analysis/ and every earlier result read.
         auto& ctr = state.counters;
+        auto put = [&ctr](const ResultValues& v) {
+            for (const auto& [key, value] : v) ctr[key] = value;
+        };
+        put(fpsValues(st));
         ctr["fps"] = st.avgFps;
-        ctr["fps_min"] = st.minFps;
-        ctr["fps_max"] = st.maxFps;
-        ctr["frame_ms_median"] = st.medianMs;
-        ctr["fps_wall"] = double(frames) * 1e3 / wallMs;  // launch gaps included
-        ctr["mrays_per_s"] = st.mraysPerSec;
-        ctr["tile_span_us"] = tiles.spanUs;
-        ctr["tile_p50_us"] = tiles.perRecord.p50Us;
-        ctr["tile_p99_us"] = tiles.perRecord.p99Us;
-        ctr["tile_max_us"] = tiles.perRecord.maxUs;
-        ctr["sm_busy"] = tiles.smBusy;
-        ctr["tail_share"] = tiles.tailShare;
-        ctr["longest_share"] = tiles.longestShare;
-        ctr["registers"] = k.registers;
-        ctr["local_bytes"] = double(k.localBytes);
-        ctr["static_smem_bytes"] = double(k.staticSharedBytes);
-        ctr["occupancy"] = k.occupancy;
-        ctr["active_warps_per_sm"] = k.activeWarpsPerSm;
-        ctr["stack_bytes"] = stackBytes(c.kind, scene.layout().depth);  // variants/variants.h
-        ctr["tree_depth"] = scene.layout().depth;
-        ctr["volume_bytes"] = double(scene.volumeBytes());
-        ctr["tree_bytes"] = double(scene.treeBytes());
+        ctr["fps_wall"] = double(all.size()) * 1e3 / wallMs;  // launch gaps included
+        put(tileValues(tiles));
+        put(kernelValues(k));
+        put(sceneValues(c.kind, scene));
         // The axes as numbers too (the label has them all as text).
         ctr["macro_levels"] = c.levels;
         ctr["iso"] = c.dataset.iso;
@@ -148,17 +135,17 @@ void runCase(benchmark::State& state, const Case& asked, const Options& o, Scene
         ctr["spread"] = c.launch.schedule == Schedule::Spread ? 1 : 0;
         ctr["tree_cache"] = c.launch.treeCache ? 1 : 0;
         ctr["coop_budget"] = c.launch.coopBudget;
-        ctr["tree_cache_nodes"] = c.launch.treeCache ? cachedTopNodeCount(scene.layout()) : 0;
-        ctr["specialised"] = choice.specialised ? 1 : 0;
+        ctr["tree_cache_nodes"] = c.launch.treeCache ? scene.treeCacheNodes : 0;
+        ctr["specialised"] = k.choice.specialised ? 1 : 0;
         ctr["width"] = fs.width;
         ctr["height"] = fs.height;
         if (counted.haveCounters) {
-            const double orbitRays = rays * double(counted.frames);
+            const double orbitRays = rays * double(counted.frameMs.size());
             for (const auto& [key, value] : perRayValues(counted.counters, orbitRays))
                 ctr[key == "deepest_stack" || key == "cap_hits" ? key : key + "_per_ray"] = value;
             ctr["hit_fraction"] = double(counted.hitPixels) / orbitRays;
         }
-        const std::string label = caseLabel(c, o) + " kernel=" + choice.name;
+        const std::string label = caseLabel(c, o) + " kernel=" + k.choice.name;
         if (pick) {
             addAutoCounters(ctr, *pick);
             state.SetLabel("renderer=auto chosen_" + label + " auto_frames=" + std::to_string(pick->frames) +
@@ -229,24 +216,22 @@ int main(int argc, char** argv) {
     for (const std::string& name : o.datasets)
         for (const DatasetIso& d : sharedDatasets())
             if (fileStem(d.file) == name.substr(0, name.find('@'))) sets.push_back({name, d});
-    // The renderer's knob settings: the product of the axes it reads (march
-    // its own settings, every other renderer the iso tests, stackless-thesis
-    // the thresholds; all of them compositing and shading).
+    // The renderer's knob settings: the product of the axes it reads (the
+    // iso tests, but for the samplers; its declared knobs' settings; all of
+    // them compositing and shading).
     auto knobs = [&](RendererKind k) {
         std::vector<Case> out;
-        for (std::size_t mi = 0; mi < (isMarch(k) ? o.march.size() : 1); ++mi)
-            for (std::size_t ti = 0; ti < (isMarch(k) ? 1 : o.isoTests.size()); ++ti)
-                for (std::size_t hi = 0; hi < (isThesisStackless(k) ? o.thresholds.size() : 1); ++hi)
-                    for (const CompositingSetting& cm : o.compositing)
-                        for (bool lit : o.shadings) {
-                            Case c{};
-                            if (isMarch(k)) c.march = o.march[mi];
-                            if (!isMarch(k)) c.isoTest = o.isoTests[ti];
-                            if (isThesisStackless(k)) c.threshold = o.thresholds[hi];
-                            c.compositing = cm;
-                            c.lit = lit;
-                            out.push_back(c);
-                        }
+        for (std::size_t ti = 0; ti < (samplesField(k) ? 1 : o.isoTests.size()); ++ti)
+            for (const RenderParams& kn : o.knobSettings[std::size_t(k)])
+                for (const CompositingSetting& cm : o.compositing)
+                    for (bool lit : o.shadings) {
+                        Case c{};
+                        if (!samplesField(k)) c.isoTest = o.isoTests[ti];
+                        c.knobs = kn;
+                        c.compositing = cm;
+                        c.lit = lit;
+                        out.push_back(c);
+                    }
         return out;
     };
     auto add = [&](const std::string& name, const DatasetIso& d, RendererKind k, int levels, Placement p, bool pick) {

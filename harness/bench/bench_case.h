@@ -12,18 +12,12 @@
 #include "harness/options.h"
 #include "variants/variants.h"
 
+#include <array>
 #include <cstdio>
 #include <string>
 #include <vector>
 
 namespace oct::bench {
-
-// One setting of the march renderer's knobs (RenderParams::march*).
-struct MarchSetting {
-    float step = RenderParams{}.marchStep;
-    int refine = RenderParams{}.marchRefine;
-    bool skipEmpty = RenderParams{}.marchSkipEmpty;
-};
 
 // One compositing setting (RenderParams::alpha, ertAlpha): alpha 1 is the
 // opaque first hit; below 1 each crossing adds alpha and the ray stops once
@@ -47,11 +41,17 @@ struct Options {
     std::vector<KernelRequest> kernels{KernelRequest::Auto};
     std::vector<bool> treeCaches{false};
     std::vector<Placement> placements{Placement{}};
-    std::vector<MarchSetting> march{MarchSetting{}};
-    // Issue 12's image-quality axes: the iso test (every renderer but march),
-    // the thesis' stackless threshold (stackless-thesis only), compositing.
+    // Per renderer, the settings of its declared knobs (variants/params.h;
+    // only those fields of each RenderParams are read), one benchmark each:
+    // --settings, --march, --stackless-thresholds. Default: one, RenderParams'.
+    std::array<std::vector<RenderParams>, kRendererCount> knobSettings = [] {
+        std::array<std::vector<RenderParams>, kRendererCount> a;
+        for (auto& v : a) v.assign(1, RenderParams{});
+        return a;
+    }();
+    // Issue 12's image-quality axes: the iso test (every renderer but the
+    // samplers, samplesField), compositing, shading.
     std::vector<IsoTest> isoTests{IsoTest::Exact};
-    std::vector<float> thresholds{RenderParams{}.stacklessThreshold};
     std::vector<CompositingSetting> compositing{CompositingSetting{}};
     std::vector<bool> shadings{true};  // ShadingParams::lit
     int width = 512, height = 512;
@@ -68,55 +68,46 @@ struct Case {
     int levels;
     LaunchConfig launch;
     Placement placement;
-    MarchSetting march;  // read by the march renderer only
+    RenderParams knobs;  // the renderer's declared knobs are read from here (variants/params.h)
     bool autoPick = false;  // `auto`: kind and levels come from the calibration
     KernelRequest kernel = KernelRequest::Auto;
-    IsoTest isoTest = IsoTest::Exact;  // march: always Exact (it has no iso test)
-    float threshold = RenderParams{}.stacklessThreshold;  // read by stackless-thesis only
+    IsoTest isoTest = IsoTest::Exact;  // samplers (march): always Exact (they have no iso test)
     CompositingSetting compositing;
     bool lit = true;  // ShadingParams::lit
 };
 
 
-inline bool isMarch(RendererKind k) { return std::string(rendererName(k)) == "march"; }
-inline bool isThesisStackless(RendererKind k) { return std::string(rendererName(k)) == "stackless-thesis"; }
-
-inline std::string marchSuffix(const Case& c, const char* sep, const char* eq) {
-    if (!isMarch(c.kind)) return "";
-    char b[96];
-    std::snprintf(b, sizeof b, "%smarch_step%s%g%smarch_refine%s%d%smarch_skip_empty%s%d", sep, eq, double(c.march.step),
-                  sep, eq, c.march.refine, sep, eq, c.march.skipEmpty ? 1 : 0);
-    return b;
-}
-
 // The quality knobs that differ from the defaults, for the name
-// ("/linear/thr0.01/a0.3-ert0.9/flat"), and all of them for the label
-// (" iso_test=exact alpha=1 shading=lit", plus stackless_threshold and ert_alpha where
-// they apply), the keys analysis/error_plot.py matches against octbench
-// error's CSV columns.
+// ("/linear/thr0.01/a0.3-ert0.9/flat"; a renderer's knobs as one token group
+// of tag+value, those it names always and those off their default: march's
+// "/march_step0.5-march_refine4-march_skip_empty0"), and all of them for the
+// label (" iso_test=exact stackless_threshold=0.001 alpha=1 shading=lit",
+// ert_alpha where it applies), the keys analysis/error_plot.py matches
+// against octbench error's CSV columns.
 inline std::string qualityName(const Case& c) {
-    char b[96] = "";
-    int n = 0;
-    if (c.isoTest == IsoTest::Linear) n += std::snprintf(b + n, sizeof b - std::size_t(n), "/linear");
-    if (isThesisStackless(c.kind) && c.threshold != RenderParams{}.stacklessThreshold)
-        n += std::snprintf(b + n, sizeof b - std::size_t(n), "/thr%g", double(c.threshold));
-    if (c.compositing.transparent())
-        n += std::snprintf(b + n, sizeof b - std::size_t(n), "/a%g-ert%g", double(c.compositing.alpha),
-                           double(c.compositing.ertAlpha));
-    if (!c.lit) std::snprintf(b + n, sizeof b - std::size_t(n), "/flat");
-    return b;
+    std::string n = c.isoTest == IsoTest::Linear ? "/linear" : "", knobs;
+    for (const RendererParam& p : rendererParams(c.kind))
+        if (p.alwaysNamed || !p.isDefault(c.knobs)) knobs += (knobs.empty() ? "/" : "-") + (p.tag + p.text(c.knobs));
+    n += knobs;
+    char b[64];
+    if (c.compositing.transparent()) {
+        std::snprintf(b, sizeof b, "/a%g-ert%g", double(c.compositing.alpha), double(c.compositing.ertAlpha));
+        n += b;
+    }
+    return c.lit ? n : n + "/flat";
 }
 
 inline std::string qualityLabel(const Case& c) {
-    char b[128];
-    int n = std::snprintf(b, sizeof b, " iso_test=%s", c.isoTest == IsoTest::Linear ? "linear" : "exact");
-    if (isThesisStackless(c.kind))
-        n += std::snprintf(b + n, sizeof b - std::size_t(n), " stackless_threshold=%g", double(c.threshold));
-    n += std::snprintf(b + n, sizeof b - std::size_t(n), " alpha=%g", double(c.compositing.alpha));
-    if (c.compositing.transparent())
-        n += std::snprintf(b + n, sizeof b - std::size_t(n), " ert_alpha=%g", double(c.compositing.ertAlpha));
-    std::snprintf(b + n, sizeof b - std::size_t(n), " shading=%s", c.lit ? "lit" : "flat");
-    return b;
+    std::string l = std::string(" iso_test=") + (c.isoTest == IsoTest::Linear ? "linear" : "exact");
+    for (const RendererParam& p : rendererParams(c.kind)) l += std::string(" ") + p.key + "=" + p.text(c.knobs);
+    char b[64];
+    std::snprintf(b, sizeof b, " alpha=%g", double(c.compositing.alpha));
+    l += b;
+    if (c.compositing.transparent()) {
+        std::snprintf(b, sizeof b, " ert_alpha=%g", double(c.compositing.ertAlpha));
+        l += b;
+    }
+    return l + " shading=" + (c.lit ? "lit" : "flat");
 }
 
 inline std::string caseName(const Case& c, const Options& o) {
@@ -125,8 +116,7 @@ inline std::string caseName(const Case& c, const Options& o) {
     return std::string("fps/") + (c.autoPick ? "auto" : rendererName(c.kind)) + "/" + c.name + "/L" +
            (c.autoPick ? "auto" : std::to_string(c.levels)) +
            "/iso" + iso + "/" + launchLabel(c.launch) + "/" + placementLabel(c.placement) + "/" +
-           std::to_string(o.width) + "x" + std::to_string(o.height) +
-           (isMarch(c.kind) ? "/" + marchSuffix(c, "-", "").substr(1) : "") + qualityName(c) +
+           std::to_string(o.width) + "x" + std::to_string(o.height) + qualityName(c) +
            (c.kernel == KernelRequest::Generic ? "/generic" : "");
 }
 
@@ -141,7 +131,7 @@ inline std::string caseLabel(const Case& c, const Options& o) {
            std::to_string(c.launch.maxRegisters) + " schedule=" + scheduleName(c.launch.schedule) +
            " tree_cache=" + (c.launch.treeCache ? "shared" : "none") + " coop=" + std::to_string(c.launch.coopBudget) +
            " placement=" + placementLabel(c.placement) + " size=" +
-           std::to_string(o.width) + "x" + std::to_string(o.height) + marchSuffix(c, " ", "=") + qualityLabel(c) +
+           std::to_string(o.width) + "x" + std::to_string(o.height) + qualityLabel(c) +
            " kernel_request=" + kernelRequestName(c.kernel);
 }
 

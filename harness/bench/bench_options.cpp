@@ -8,13 +8,82 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iterator>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace oct::bench {
+
+namespace {
+
+// The items of a comma-separated list flag, each parsed by item(); throws
+// "empty list" for none.
+template <typename F>
+auto parseEach(const char* flag, const std::string& s, F item) {
+    std::vector<decltype(item(std::string()))> out;
+    for (const std::string& x : splitList(s)) out.push_back(item(x));
+    if (out.empty()) throw CLI::ValidationError(flag, "empty list");
+    return out;
+}
+
+// A number that fills the whole of s; false otherwise.
+bool wholeNumber(const std::string& s, double& v) {
+    char* end = nullptr;
+    v = std::strtod(s.c_str(), &end);
+    return !s.empty() && *end == 0 && std::isfinite(v);
+}
+
+// "a:b:c" -> {a, b, c}; empty parts kept.
+std::vector<std::string> splitColons(const std::string& s) {
+    std::vector<std::string> parts;
+    for (std::size_t a = 0, b; a <= s.size(); a = b + 1) {
+        b = std::min(s.find(':', a), s.size());
+        parts.push_back(s.substr(a, b - a));
+    }
+    return parts;
+}
+
+// One setting of renderer k's declared knobs from KEY=V items (the rest at
+// RenderParams' defaults).
+RenderParams parseKnobs(const char* flag, RendererKind k, const std::vector<std::string>& items) {
+    RenderParams p;
+    for (const std::string& item : items) {
+        const std::size_t eq = item.find('=');
+        const std::string key = item.substr(0, eq);
+        const RendererParam* param = nullptr;
+        for (const RendererParam& q : rendererParams(k))
+            if (key == q.key) param = &q;
+        std::string keys;
+        for (const RendererParam& q : rendererParams(k)) keys += (keys.empty() ? "" : ", ") + std::string(q.key);
+        if (!param)
+            throw CLI::ValidationError(flag, std::string(rendererName(k)) + " has no knob '" + key + "' (it has: " +
+                                                 (keys.empty() ? "none" : keys) + ")");
+        double v = 0;
+        if (eq == std::string::npos || !wholeNumber(item.substr(eq + 1), v) || !param->accepts(v))
+            throw CLI::ValidationError(flag, "expected " + key + "=V with V in [" + std::to_string(param->min) + ", " +
+                                                 std::to_string(param->max) + "]" +
+                                                 (param->type == RendererParam::Type::Real ? "" : ", whole") +
+                                                 ", got '" + item + "'");
+        param->set(p, v);
+    }
+    return p;
+}
+
+// "R:KEY=V:KEY=V" -> (R, its knob setting).
+std::pair<RendererKind, RenderParams> parseSetting(const std::string& s) {
+    const std::vector<std::string> parts = splitColons(s);
+    RendererKind k{};
+    if (!findRenderer(parts[0].c_str(), k))
+        throw CLI::ValidationError("--settings", "expected RENDERER:KEY=V[:KEY=V...], no renderer '" + parts[0] + "'");
+    return {k, parseKnobs("--settings", k, {parts.begin() + 1, parts.end()})};
+}
+
+}  // namespace
 
 Options parseOptions(int& argc, char** argv) {
     Options o;
@@ -24,7 +93,7 @@ Options parseOptions(int& argc, char** argv) {
     std::string shard = "0/1", renderers = "all", datasets = "all", levels = "2,3,4", blocks = "16x16", regs = "0",
                 placements = "tex3d-tex2d", size = "512x512", schedules = "blocks", march = "0.5:4:0",
                 kernels = "auto", treeCaches = "none", isoTests = "exact", thresholds, compositing = "opaque",
-                shadings = "lit", coops = "-1";
+                shadings = "lit", coops = "-1", settings;
     bool noCounters = false;
     addDataOption(&app, o.data);
     app.add_option("--shard", shard, "i/N: keep benchmark k only if k % N == i");
@@ -52,6 +121,10 @@ Options parseOptions(int& argc, char** argv) {
                    "comma-separated: none, shared (the top 3 tree levels in shared memory per block, thesis 5.4.1; "
                    "specialised opaque exact kernels)");
     app.add_option("--placements", placements, "comma-separated VOLUME-TREE placements, or all");
+    app.add_option("--settings", settings,
+                   "comma-separated RENDERER:KEY=V[:KEY=V...] settings of a renderer's declared knobs "
+                   "(variants/params.h; e.g. march:march_step=0.25:march_refine=2), one benchmark each; the "
+                   "renderers named here take these instead of --march's or --stackless-thresholds'");
     app.add_option("--march", march, "comma-separated H:K:S settings of the march renderer (step h in cells, "
                                      "k bisection steps, skip-empty 0|1), one benchmark each");
     app.add_option("--iso-tests", isoTests, "comma-separated: exact, linear (every renderer but march)");
@@ -87,74 +160,64 @@ Options parseOptions(int& argc, char** argv) {
     o.datasets.clear();
     if (datasets != "all") o.datasets = splitList(datasets);
     o.levels = parseMacroLevels("--levels", levels);
-    o.blocks.clear();
-    for (const std::string& b : splitList(blocks)) {
+    o.blocks = parseEach("--blocks", blocks, [](const std::string& b) {
         LaunchConfig c;
         if (!parseBlockShape(b, c)) throw CLI::ValidationError("--blocks", "expected WxH with W*H <= 1024, got '" + b + "'");
-        o.blocks.push_back(c);
-    }
-    o.regs.clear();
-    for (const std::string& r : splitList(regs)) {
-        char* end = nullptr;
-        const long cap = std::strtol(r.c_str(), &end, 10);
-        if (*end || !registerCapCompiled(int(cap)))
+        return c;
+    });
+    o.regs = parseEach("--regs", regs, [](const std::string& r) {
+        double cap = 0;
+        if (!wholeNumber(r, cap) || cap != double(int(cap)) || !registerCapCompiled(int(cap)))
             throw CLI::ValidationError("--regs", "cap " + r + " is not compiled (see OCTBENCH_REGISTER_CAPS)");
-        o.regs.push_back(int(cap));
-    }
-    o.kernels.clear();
-    for (const std::string& k : splitList(kernels)) o.kernels.push_back(parseKernelRequest("--kernels", k));
-    o.treeCaches.clear();
-    for (const std::string& t : splitList(treeCaches)) {
+        return int(cap);
+    });
+    o.kernels = parseEach("--kernels", kernels, [](const std::string& k) { return parseKernelRequest("--kernels", k); });
+    o.treeCaches = parseEach("--tree-caches", treeCaches, [](const std::string& t) {
         if (t != "none" && t != "shared")
             throw CLI::ValidationError("--tree-caches", "expected none|shared, got '" + t + "'");
-        o.treeCaches.push_back(t == "shared");
-    }
-    o.schedules.clear();
-    for (const std::string& sc : splitList(schedules)) {
+        return t == "shared";
+    });
+    o.schedules = parseEach("--schedules", schedules, [](const std::string& sc) {
         Schedule parsed{};
         if (!parseSchedule(sc, parsed))
             throw CLI::ValidationError("--schedules", "expected blocks|persistent|spread, got '" + sc + "'");
-        o.schedules.push_back(parsed);
-    }
-    o.coops.clear();
-    for (const std::string& cp : splitList(coops)) {
-        char* end = nullptr;
-        const long n = std::strtol(cp.c_str(), &end, 10);
-        if (cp.empty() || *end || n < -1 || n > (1 << 20))
+        return parsed;
+    });
+    o.coops = parseEach("--coops", coops, [](const std::string& cp) {
+        double n = 0;
+        if (!wholeNumber(cp, n) || n != double(int64_t(n)) || n < -1 || n > (1 << 20))
             throw CLI::ValidationError("--coops", "expected budgets -1..1048576, got '" + cp + "'");
-        o.coops.push_back(int(n));
-    }
-    o.placements.clear();
+        return int(n);
+    });
     if (placements == "all")
         o.placements.assign(std::begin(kAllPlacements), std::end(kAllPlacements));
     else
-        for (const std::string& p : splitList(placements)) o.placements.push_back(parsePlacementOption("--placements", p));
-    o.march.clear();
-    for (const std::string& m : splitList(march)) {
-        MarchSetting ms;
-        int skip = 0, used = 0;
-        if (std::sscanf(m.c_str(), "%f:%d:%d%n", &ms.step, &ms.refine, &skip, &used) != 3 || used != int(m.size()) ||
-            !(ms.step > 0) || ms.refine < 0 || (skip != 0 && skip != 1))
-            throw CLI::ValidationError("--march", "expected H:K:S (h > 0, k >= 0, s 0 or 1), got '" + m + "'");
-        ms.skipEmpty = skip == 1;
-        o.march.push_back(ms);
-    }
-    if (o.march.empty()) throw CLI::ValidationError("--march", "empty list");
-    o.isoTests.clear();
-    for (const std::string& t : splitList(isoTests)) o.isoTests.push_back(parseIsoTest("--iso-tests", t));
-    if (!thresholds.empty()) {
-        o.thresholds.clear();
-        for (const std::string& t : splitList(thresholds)) {
-            float v = 0;
-            int used = 0;
-            if (std::sscanf(t.c_str(), "%f%n", &v, &used) != 1 || used != int(t.size()) || !(v >= 0) || !(v < 1e30f))
-                throw CLI::ValidationError("--stackless-thresholds", "expected a finite number >= 0, got '" + t + "'");
-            o.thresholds.push_back(v);
+        o.placements = parseEach("--placements", placements,
+                                 [](const std::string& p) { return parsePlacementOption("--placements", p); });
+    // The declared knobs' settings per renderer: the shorthands first, then --settings.
+    RendererKind marchKind{}, thesisKind{};
+    findRenderer("march", marchKind);
+    findRenderer("stackless-thesis", thesisKind);
+    o.knobSettings[std::size_t(marchKind)] = parseEach("--march", march, [&](const std::string& m) {
+        const std::vector<std::string> hks = splitColons(m);
+        if (hks.size() != 3) throw CLI::ValidationError("--march", "expected H:K:S, got '" + m + "'");
+        return parseKnobs("--march", marchKind,
+                          {"march_step=" + hks[0], "march_refine=" + hks[1], "march_skip_empty=" + hks[2]});
+    });
+    if (!thresholds.empty())
+        o.knobSettings[std::size_t(thesisKind)] = parseEach("--stackless-thresholds", thresholds, [&](const std::string& t) {
+            return parseKnobs("--stackless-thresholds", thesisKind, {"stackless_threshold=" + t});
+        });
+    if (!settings.empty()) {
+        std::array<bool, kRendererCount> named{};
+        for (const auto& [k, p] : parseEach("--settings", settings, parseSetting)) {
+            if (!named[std::size_t(k)]) o.knobSettings[std::size_t(k)].clear();
+            named[std::size_t(k)] = true;
+            o.knobSettings[std::size_t(k)].push_back(p);
         }
-        if (o.thresholds.empty()) throw CLI::ValidationError("--stackless-thresholds", "empty list");
     }
-    o.compositing.clear();
-    for (const std::string& m : splitList(compositing)) {
+    o.isoTests = parseEach("--iso-tests", isoTests, [](const std::string& t) { return parseIsoTest("--iso-tests", t); });
+    o.compositing = parseEach("--compositing", compositing, [](const std::string& m) {
         CompositingSetting cm;
         int used = 0;
         if (m != "opaque" &&
@@ -162,20 +225,11 @@ Options parseOptions(int& argc, char** argv) {
              !(cm.alpha > 0 && cm.alpha < 1) || !(cm.ertAlpha > 0 && cm.ertAlpha <= 1)))
             throw CLI::ValidationError("--compositing",
                                        "expected opaque or A:E (0 < A < 1, 0 < E <= 1), got '" + m + "'");
-        o.compositing.push_back(cm);
-    }
-    o.shadings.clear();
-    for (const std::string& sh : splitList(shadings)) o.shadings.push_back(parseShading("--shadings", sh));
+        return cm;
+    });
+    o.shadings = parseEach("--shadings", shadings, [](const std::string& sh) { return parseShading("--shadings", sh); });
     parseSize("--size", size, o.width, o.height);
     o.counters = !noCounters;
-    if (o.blocks.empty() || o.regs.empty() || o.placements.empty() || o.schedules.empty() || o.kernels.empty() ||
-        o.coops.empty() ||
-        o.treeCaches.empty() || o.isoTests.empty() || o.compositing.empty() ||
-        o.shadings.empty())
-        throw CLI::ValidationError(
-            "--blocks/--regs/--placements/--schedules/--coops/--kernels/--tree-caches/--iso-tests/--compositing/"
-            "--shadings",
-            "empty list");
 
     const std::vector<std::string> rest = app.remaining();
     argc = 1;

@@ -1,11 +1,12 @@
 // The bench's device scenes: volumes (and their resampled name@N copies)
-// loaded once, the prepared volume and device scene of the last (dataset,
-// levels, placement) kept, which is what consecutive benchmarks share.
+// loaded once, the prepared volume and GPU session (harness/backend.h) of
+// the last (dataset, levels, placement) kept, which is what consecutive
+// benchmarks share.
 #pragma once
 
 #include "harness/cpu/cpu_render.h"
 #include "harness/data_dir.h"
-#include "harness/gpu/gpu_render.h"
+#include "harness/backend.h"
 #include "io/resample.h"
 #include "io/volume_io.h"
 
@@ -23,18 +24,22 @@ inline std::string fileStem(const std::string& file) {
 }
 
 // Volumes stay loaded (the shared data is small); the prepared volume and
-// the device scene are kept for the last (dataset, levels, placement) only,
+// the session are kept for the last (dataset, levels, placement) only,
 // which is what consecutive benchmarks share, so device memory holds one
 // scene at a time.
 class SceneCache {
 public:
     // `name` is a file stem of harness/datasets.h, or stem@N / stem@XxYxZ:
-    // that volume resampled (io/resample.h) on first use and kept.
-    const DeviceScene& get(const std::string& dir, const std::string& name, const std::string& file, int levels,
-                           Placement p) {
+    // that volume resampled (io/resample.h) on first use and kept. The
+    // session renders with `launch` from here on.
+    GpuSession& get(const std::string& dir, const std::string& name, const std::string& file, int levels,
+                    Placement p, const LaunchConfig& launch) {
         const std::string prepKey = name + "/L" + std::to_string(levels);
         const std::string devKey = prepKey + "/" + placementLabel(p);
-        if (mDeviceKey == devKey) return *mDevice;
+        if (mDeviceKey == devKey) {
+            mDevice->setLaunch(launch);
+            return *mDevice;
+        }
         mDevice.reset();
         mDeviceKey.clear();
         if (mPreparedKey != prepKey) {
@@ -42,7 +47,7 @@ public:
             mPrepared = PreparedVolume::create(volume(dir, name, file), levels);
             mPreparedKey = prepKey;
         }
-        mDevice = std::make_unique<DeviceScene>(*mPrepared, p);
+        mDevice = GpuSession::open(*mPrepared, p, launch);
         mDeviceKey = devKey;
         return *mDevice;
     }
@@ -78,7 +83,7 @@ private:
     std::map<std::string, std::shared_ptr<const HostVolume>> mVolumes;
     std::string mPreparedKey, mDeviceKey;
     std::unique_ptr<PreparedVolume> mPrepared;
-    std::unique_ptr<DeviceScene> mDevice;
+    std::unique_ptr<GpuSession> mDevice;
 };
 
 }  // namespace oct

@@ -2,6 +2,7 @@
 
 #include "core/camera.h"
 #include "core/voxel_type.h"
+#include "harness/record/median.h"
 #include "truth/ground_truth.h"
 
 #include <algorithm>
@@ -46,15 +47,7 @@ void ErrorMetrics::add(const Frame& f, const Frame& truth) {
     }
 }
 
-double ErrorMetrics::depthMedian() const {
-    if (depthErrors.empty()) return 0.0;
-    std::vector<double> v = depthErrors;
-    const std::size_t n = v.size(), m = n / 2;
-    std::nth_element(v.begin(), v.begin() + m, v.end());
-    if (n % 2) return v[m];
-    const double hi = v[m];
-    return 0.5 * (*std::max_element(v.begin(), v.begin() + m) + hi);
-}
+double ErrorMetrics::depthMedian() const { return median(depthErrors); }
 
 double ErrorMetrics::colourRmse() const { return bothHit ? std::sqrt(colourSquares / (3.0 * double(bothHit))) : 0.0; }
 

@@ -1,5 +1,7 @@
 #include "harness/check/verify.h"
 
+#include "core/parallel.h"
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -7,7 +9,6 @@
 #include <mutex>
 #include <stdexcept>
 #include <random>
-#include <thread>
 
 namespace oct {
 
@@ -154,63 +155,62 @@ VerifyReport verifyRays(const PreparedVolume& pv, const VerifyOptions& o) {
     for (RendererKind k : kinds)
         if (needsOracleHints(k))
             throw std::invalid_argument(std::string(rendererName(k)) + " needs per-pixel hints: it cannot trace a lone ray");
-    int threads = o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    const int threads = threadCount(o.threads);  // io/parallel.h
     VerifyReport report;
     report.rays = o.rays;
     for (RendererKind k : kinds) report.variants.push_back({k});
-    std::mutex mutex;
-    std::atomic<uint64_t> next{0}, done{0};
-    constexpr uint64_t kChunk = 1024;
-    auto work = [&] {
-        VerifyReport local;
-        local.variants = report.variants;
+    // Per thread: its share of the report, and the macro-cell sequences' buffers.
+    struct Local {
+        VerifyReport part;
         std::vector<Int3> ref, got;
-        for (uint64_t begin; (begin = next.fetch_add(kChunk)) < o.rays;) {
-            uint64_t end = std::min(o.rays, begin + kChunk);
-            for (uint64_t i = begin; i < end; ++i) {
-                Ray<float> ray = verificationRay(pv, o.seed, i);
-                RayFamily family = RayFamily(i % uint64_t(RayFamily::kCount));
-                ref.clear();
-                PixelResult<float> r = pv.traceRay(kReferenceRenderer, ray, o.params, &ref);
-                local.hitRays += r.hit ? 1 : 0;
-                local.macroCellsEntered += ref.size();
-                for (VariantReport& v : local.variants) {
-                    got.clear();
-                    auto t0 = std::chrono::steady_clock::now();
-                    PixelResult<float> g = pv.traceRay(v.kind, ray, o.params, &got);
-                    v.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                    v.capHits += g.counters.capHits;
-                    // dda walks cells, not macro cells: only its colour is compared.
-                    bool seq = v.kind == kDdaRenderer || got == ref, col = sameColor(g.color, r.color);
-                    v.sequenceMismatches += seq ? 0 : 1;
-                    v.colorMismatches += col ? 0 : 1;
-                    if ((!seq || !col || g.counters.capHits) && local.examples.size() < 8)
-                        local.examples.push_back(describe(ray, family, rendererName(v.kind),
-                                                          !seq ? "macro-cell sequence" : (!col ? "colour" : "cap hit")));
-                }
-            }
-            uint64_t d = done.fetch_add(end - begin) + (end - begin);
-            if (o.progress) {
-                std::lock_guard<std::mutex> lock(mutex);
-                o.progress(d, o.rays);
-            }
-        }
-        std::lock_guard<std::mutex> lock(mutex);
-        report.hitRays += local.hitRays;
-        report.macroCellsEntered += local.macroCellsEntered;
-        for (std::size_t k = 0; k < kinds.size(); ++k) {
-            report.variants[k].sequenceMismatches += local.variants[k].sequenceMismatches;
-            report.variants[k].colorMismatches += local.variants[k].colorMismatches;
-            report.variants[k].capHits += local.variants[k].capHits;
-            report.variants[k].seconds += local.variants[k].seconds;
-        }
-        for (auto& e : local.examples)
-            if (report.examples.size() < 8) report.examples.push_back(e);
     };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
-    for (auto& th : pool) th.join();
+    std::vector<Local> locals(static_cast<std::size_t>(threads));
+    for (Local& l : locals) l.part.variants = report.variants;
+    std::mutex progressMutex;
+    std::atomic<uint64_t> done{0};
+    constexpr int64_t kChunk = 1024;
+    parallelChunks(threads, int64_t(o.rays), kChunk, [&](int t, int64_t begin, int64_t end) {
+        Local& l = locals[std::size_t(t)];
+        for (uint64_t i = uint64_t(begin); i < uint64_t(end); ++i) {
+            Ray<float> ray = verificationRay(pv, o.seed, i);
+            RayFamily family = RayFamily(i % uint64_t(RayFamily::kCount));
+            l.ref.clear();
+            PixelResult<float> r = pv.traceRay(kReferenceRenderer, ray, o.params, &l.ref);
+            l.part.hitRays += r.hit ? 1 : 0;
+            l.part.macroCellsEntered += l.ref.size();
+            for (VariantReport& v : l.part.variants) {
+                l.got.clear();
+                auto t0 = std::chrono::steady_clock::now();
+                PixelResult<float> g = pv.traceRay(v.kind, ray, o.params, &l.got);
+                v.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                v.capHits += g.counters.capHits;
+                // dda walks cells, not macro cells: only its colour is compared.
+                bool seq = v.kind == kDdaRenderer || l.got == l.ref, col = sameColor(g.color, r.color);
+                v.sequenceMismatches += seq ? 0 : 1;
+                v.colorMismatches += col ? 0 : 1;
+                if ((!seq || !col || g.counters.capHits) && l.part.examples.size() < 8)
+                    l.part.examples.push_back(describe(ray, family, rendererName(v.kind),
+                                                       !seq ? "macro-cell sequence" : (!col ? "colour" : "cap hit")));
+            }
+        }
+        const uint64_t d = done.fetch_add(uint64_t(end - begin)) + uint64_t(end - begin);
+        if (o.progress) {
+            std::lock_guard<std::mutex> lock(progressMutex);
+            o.progress(d, o.rays);
+        }
+    });
+    for (const Local& l : locals) {
+        report.hitRays += l.part.hitRays;
+        report.macroCellsEntered += l.part.macroCellsEntered;
+        for (std::size_t k = 0; k < kinds.size(); ++k) {
+            report.variants[k].sequenceMismatches += l.part.variants[k].sequenceMismatches;
+            report.variants[k].colorMismatches += l.part.variants[k].colorMismatches;
+            report.variants[k].capHits += l.part.variants[k].capHits;
+            report.variants[k].seconds += l.part.variants[k].seconds;
+        }
+        for (const auto& e : l.part.examples)
+            if (report.examples.size() < 8) report.examples.push_back(e);
+    }
     return report;
 }
 

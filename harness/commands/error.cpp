@@ -13,9 +13,11 @@
 // a lattice of pixels against the independent brute-force caster of
 // truth/ground_truth.h (too slow for every pixel at 512^2), and the largest
 // disagreement is reported: ground truth does not rest on the code it judges.
+#include "core/parallel.h"
 #include "harness/commands/commands.h"
 #include "harness/check/error_metrics.h"
 #include "harness/options.h"
+#include "harness/record/median.h"
 #include "harness/record/results.h"
 #include "harness/scenes.h"
 
@@ -28,7 +30,6 @@
 #include <memory>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace oct {
@@ -56,13 +57,9 @@ struct ErrorConfig {
     RendererKind kind;
     Precision precision = Precision::Float;
     IsoTest isoTest = IsoTest::Exact;
-    float stacklessThreshold = -1;  // < 0: not this renderer's knob
-    float marchStep = -1;           // < 0: not march
-    int marchRefine = 0;
-    bool marchSkipEmpty = false;
+    RenderParams knobs;  // the renderers' declared knobs (variants/params.h) are read from here
     float alpha = 1.0f, ertAlpha = RenderParams{}.ertAlpha;
     bool transparent() const { return alpha < 1.0f; }
-    bool march() const { return marchStep > 0; }
 };
 
 constexpr float kErtTruthAlpha = 0.3f;  // opacity per crossing of the early-termination rows
@@ -89,16 +86,16 @@ std::vector<ErrorConfig> allConfigs() {
     c.push_back(lin);
     for (float t : {1e-4f, 1e-3f, 1e-2f, 1e-1f}) {
         ErrorConfig s{"stackless-thesis-" + fmt(t), "thesis", thesis};
-        s.stacklessThreshold = t;
+        s.knobs.stacklessThreshold = t;
         c.push_back(s);
     }
     for (float h : {2.0f, 1.0f, 0.5f, 0.25f, 0.125f, 0.0625f})
         for (int k : {0, 4})
             for (bool skip : {false, true}) {
                 ErrorConfig m{"march-h" + fmt(h) + "-k" + std::to_string(k) + (skip ? "-skip" : ""), "march", march};
-                m.marchStep = h;
-                m.marchRefine = k;
-                m.marchSkipEmpty = skip;
+                m.knobs.marchStep = h;
+                m.knobs.marchRefine = k;
+                m.knobs.marchSkipEmpty = skip;
                 c.push_back(m);
             }
     for (float e : {0.9f, 0.95f, 0.99f, 1.0f}) {
@@ -151,12 +148,7 @@ FrameSettings settingsFor(const ErrorConfig& c, const FrameSettings& base) {
     s.precision = c.precision;
     s.recordHits = true;
     s.render.isoTest = c.isoTest;
-    if (c.stacklessThreshold > 0) s.render.stacklessThreshold = c.stacklessThreshold;
-    if (c.march()) {
-        s.render.marchStep = c.marchStep;
-        s.render.marchRefine = c.marchRefine;
-        s.render.marchSkipEmpty = c.marchSkipEmpty;
-    }
+    applyRendererParams(s.render, c.knobs);
     s.render.alpha = c.alpha;
     s.render.ertAlpha = c.ertAlpha;
     return s;
@@ -190,11 +182,26 @@ std::string volumeLabel(const HostVolume& v, const std::string& spec) {
     return s;
 }
 
-const char* kCsvHeader =
-    "volume,iso,config,group,renderer,precision,iso_test,stackless_threshold,march_step,march_refine,"
-    "march_skip_empty,alpha,ert_alpha,width,height,angles,pixels,truth_hits,hits,hitmiss_differ,hitmiss_share,"
-    "colour_rmse,colour_max,depth_mean_cells,depth_median_cells,depth_max_cells,cpu_ms_per_frame,cpu_threads,samples_per_ray,"
-    "cells_per_ray,cap_hits";
+// Every renderer's knobs (variants/params.h) have a column between iso_test
+// and alpha, empty in the rows of the renderers without that knob.
+std::string csvHeader() {
+    std::string h = "volume,iso,config,group,renderer,precision,iso_test,";
+    for (const RendererParam* p : allRendererParams()) h += std::string(p->key) + ",";
+    return h + "alpha,ert_alpha,width,height,angles,pixels,truth_hits,hits,hitmiss_differ,hitmiss_share,"
+               "colour_rmse,colour_max,depth_mean_cells,depth_median_cells,depth_max_cells,cpu_ms_per_frame,"
+               "cpu_threads,samples_per_ray,cells_per_ray,cap_hits";
+}
+
+// The cells of csvHeader's knob columns for a configuration.
+std::string knobCells(const ErrorConfig& c) {
+    std::string s;
+    const RendererParams own = rendererParams(c.kind);
+    for (const RendererParam* p : allRendererParams()) {
+        const bool mine = std::any_of(own.begin(), own.end(), [p](const RendererParam& q) { return &q == p; });
+        s += (mine ? p->text(c.knobs) : "") + ",";
+    }
+    return s;
+}
 
 std::string csvRow(const std::string& volume, float iso, const Row& r, const FrameSettings& base, int angles,
                    int threads) {
@@ -209,10 +216,7 @@ std::string csvRow(const std::string& volume, float iso, const Row& r, const Fra
     std::ostringstream o;
     o << volume << ',' << fmt(iso) << ',' << c.name << ',' << c.group << ',' << rendererName(c.kind) << ','
       << (c.precision == Precision::Double ? "double" : "float") << ','
-      << (c.isoTest == IsoTest::Exact ? "exact" : "linear") << ','
-      << (c.stacklessThreshold > 0 ? fmt(c.stacklessThreshold) : "") << ','
-      << (c.march() ? fmt(c.marchStep) : "") << ',' << (c.march() ? std::to_string(c.marchRefine) : "") << ','
-      << (c.march() ? (c.marchSkipEmpty ? "1" : "0") : "") << ',' << fmt(c.alpha) << ','
+      << (c.isoTest == IsoTest::Exact ? "exact" : "linear") << ',' << knobCells(c) << fmt(c.alpha) << ','
       << (c.transparent() ? fmt(c.ertAlpha) : "") << ',' << base.width << ',' << base.height << ',' << angles << ','
       << m.pixels << ',' << m.truthHits << ',' << m.hits << ',' << m.hitMissDiffer << ',' << g(m.hitMissShare())
       << ',' << g(m.colourRmse()) << ',' << g(m.colourMax) << ',' << g(m.depthMean()) << ',' << g(m.depthMedian()) << ',' << g(m.depthMax) << ','
@@ -232,7 +236,7 @@ int runError(const ErrorOptions& o) {
     if (o.out.empty()) throw CLI::ValidationError("--out", "a results directory is required");
     auto v = std::make_shared<HostVolume>(loadVolumeOrBuiltin(o.volume));
     auto pv = PreparedVolume::create(v, o.macroLevels);
-    const int threads = base.threads > 0 ? base.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    const int threads = threadCount(base.threads);  // core/parallel.h
     std::filesystem::create_directories(o.out);
     const std::string label = volumeLabel(*v, o.volume);
     const std::string stem = o.out + "/error-" + label + "-" + fmt(o.iso);
@@ -285,19 +289,17 @@ int runError(const ErrorOptions& o) {
             // machine's noise), the first one included.
             std::vector<double> ms{f.milliseconds};
             for (int k = 1; k < o.repeats; ++k) ms.push_back(pv->renderCpu(r.config.kind, fs).milliseconds);
-            std::sort(ms.begin(), ms.end());
-            const std::size_t n = ms.size();
-            const double median = n % 2 ? ms[n / 2] : 0.5 * (ms[n / 2 - 1] + ms[n / 2]);
-            r.msSum += median;
+            const double mid = median(ms);  // harness/record/median.h
+            r.msSum += mid;
             r.counters.merge(f.counters);
             r.rays += f.rays();
             std::fprintf(stderr, "  [%zu/%zu] angle %g %-24s %9.1f ms\n", i + 1, rows.size(), double(angle),
-                         r.config.name.c_str(), median);
+                         r.config.name.c_str(), mid);
         }
     }
 
     std::ofstream csv(stem + ".csv.tmp");
-    csv << kCsvHeader << '\n';
+    csv << csvHeader() << '\n';
     nlohmann::json jrows = nlohmann::json::array();
     for (const Row& r : rows) {
         csv << csvRow(label, o.iso, r, base, int(angles.size()), threads) << '\n';

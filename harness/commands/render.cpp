@@ -51,10 +51,7 @@ FrameSettings settingsFrom(const RenderOptions& o) {
         throw CLI::ValidationError("--transparent", "alpha must be in (0, 1]");
     s.render.alpha = o.transparent > 0.0f ? o.transparent : 1.0f;
     s.threads = o.threads;
-    s.render.stacklessThreshold = o.stacklessThreshold;
-    s.render.marchStep = o.marchStep;
-    s.render.marchRefine = o.marchRefine;
-    s.render.marchSkipEmpty = o.marchSkipEmpty;
+    applyRendererParams(s.render, o.knobs);
     s.precision = parsePrecision("--precision", o.precision);
     s.kernel = parseKernelRequest("--kernel", o.kernel);
     s.treeCache = o.gpu.treeCache == "shared";
@@ -116,7 +113,9 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
     std::vector<std::string> tileLines;  // GPU: each renderer's launch timeline, after the table
     auto renderOne = [&](RendererKind k, nlohmann::json& extra) -> Frame {
         if (!session) return pv.renderCpu(k, s);
-        Frame g = session->render(k, s, extra);
+        KernelFacts facts;
+        Frame g = session->render(k, s, &facts);
+        kernelFactsJson(facts, extra);
         extra["vs_cpu"] = diffJson(compareImages(g, pv.renderCpu(k, s)));
         const TileTimeSummary t =
             session->tileTimes(k, s, tileCsv.empty() ? "" : outPathFor(tileCsv, rendererName(k), kinds.size() > 1));
@@ -286,17 +285,6 @@ void addFrameOptions(CLI::App* c, RenderOptions& o) {
         ->capture_default_str();
 }
 
-void addMarchOptions(CLI::App* c, RenderOptions& o) {
-    c->add_option("--march-step", o.marchStep, "march: sampling step h, in cells along the ray")
-        ->check(CLI::Range(1e-4f, 64.0f))
-        ->capture_default_str();
-    c->add_option("--march-refine", o.marchRefine, "march: bisection steps k refining a sign change")
-        ->check(CLI::Range(0, 64))
-        ->capture_default_str();
-    c->add_flag("--march-skip-empty", o.marchSkipEmpty,
-                "march: skip macro cells whose min/max excludes iso (same sample lattice, same image)");
-}
-
 Command addRenderCommand(CLI::App& app) {
     auto o = std::make_shared<RenderOptions>();
     auto* c = app.add_subcommand("render", "Render a volume with one or all renderers, or the one a calibration finds fastest (auto)");
@@ -334,12 +322,7 @@ Command addRenderCommand(CLI::App& app) {
     c->add_option("--precision", o->precision, "float | double: the scalar type of the CPU render (double: CPU only)")
         ->check(CLI::IsMember({"float", "double"}))
         ->capture_default_str();
-    addMarchOptions(c, *o);
-    c->add_option("--stackless-threshold", o->stacklessThreshold,
-                  "cells: the child-skipping threshold of the renderer stackless-thesis (the thesis' own kernel, "
-                  "5.4.2), which loses surface by design")
-        ->check(CLI::PositiveNumber)
-        ->capture_default_str();
+    addRendererParamOptions(c, o->knobs);
     return {c, [o, levels] {
                 o->macroLevelsGiven = levels->count() > 0;
                 return renderVolume(*o);

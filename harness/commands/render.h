@@ -26,10 +26,7 @@ struct RenderOptions {
     std::string out, stats, tileTimes;
     std::string image;  // run: the reference renderer's image, written before the table
     int threads = 0;
-    float stacklessThreshold = RenderParams{}.stacklessThreshold;
-    float marchStep = RenderParams{}.marchStep;
-    int marchRefine = RenderParams{}.marchRefine;
-    bool marchSkipEmpty = RenderParams{}.marchSkipEmpty;
+    RenderParams knobs;  // the renderers' declared knobs (addRendererParamOptions)
     std::string precision = "float";
     std::string kernel = "auto";  // --kernel auto|generic (core/spec.h)
     GpuOptions gpu;
@@ -42,7 +39,5 @@ int renderVolume(const RenderOptions& o);
 
 // The options `render` and `run` both have.
 void addFrameOptions(CLI::App* c, RenderOptions& o);
-// The march renderer's knobs (variants/march/march.h), on `render` and `run`.
-void addMarchOptions(CLI::App* c, RenderOptions& o);
 
 }  // namespace oct

@@ -46,7 +46,6 @@ public:
         DeviceImage img;
         try {
             GpuSession& s = session(job.volume);
-            nlohmann::json kernel;
             Frame f;
             if (job.orbit) {
                 FrameSettings fs;
@@ -54,11 +53,11 @@ public:
                 fs.height = job.camera.height;
                 fs.camera = job.orbitParams;
                 fs.render.iso = job.iso;
-                f = s.render(kind, fs, kernel);
+                f = s.render(kind, fs);
             } else {
                 RenderParams p;
                 p.iso = job.iso;
-                f = s.render(kind, job.camera, p, kernel);
+                f = s.render(kind, job.camera, p);
             }
             img.rgba = std::move(f.rgba);
             img.capHits = f.counters.capHits();

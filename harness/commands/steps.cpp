@@ -82,10 +82,11 @@ int steps(const StepsOptions& o) {
     const std::vector<RendererKind> kinds = parseRenderers("--renderer", o.renderer);
     if (kinds.size() != 1) throw CLI::ValidationError("--renderer", "one renderer, not all");
     const RendererKind kind = kinds[0];
-    if (needsOracleHints(kind) || std::string(rendererName(kind)) == "march")
+    if (needsOracleHints(kind) || samplesField(kind))
         throw CLI::ValidationError("--renderer", std::string(rendererName(kind)) +
-                                                     " has no traversal steps to record (oracle: per-pixel hints; "
-                                                     "march: samples, not cells)");
+                                                     " has no traversal steps to record (" +
+                                                     (samplesField(kind) ? "it samples the field, it tests no cells"
+                                                                         : "it follows per-pixel hints") + ")");
     int w = 0, h = 0;
     parseSize("--size", o.size, w, h);
     auto v = std::make_shared<HostVolume>(loadVolumeOrBuiltin(o.volume));

@@ -128,9 +128,12 @@ int sweep(const SweepOptions& o) {
         s.render.iso = volumes[it.volume].second;
         nlohmann::json row;
         if (device == Device::Gpu) {
-            nlohmann::json kernel;
-            row = orbitJson(GpuSession::open(*pv, Placement{}, LaunchConfig{})->orbit(it.kind, s, o.frames, o.step, kernel));
-            row.update(kernel);
+            OrbitSettings orbit;
+            orbit.frames = o.frames;
+            orbit.stepDeg = o.step;
+            const OrbitTiming t = GpuSession::open(*pv, Placement{}, LaunchConfig{})->orbit(it.kind, s, orbit);
+            row = orbitJson(t);
+            kernelFactsJson(t.kernel, row);
         } else {
             uint64_t hash0 = 0;
             OrbitTiming t = cpuOrbit(*pv, it.kind, s, o.frames, o.step, hash0);

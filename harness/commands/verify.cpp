@@ -28,7 +28,7 @@ struct VerifyCliOptions {
     std::string isoTest = "exact";
     float alpha = 0.001f;
     int threads = 0;
-    float stacklessThreshold = RenderParams{}.stacklessThreshold;
+    RenderParams knobs;  // the renderers' declared knobs (addRendererParamOptions)
 };
 
 int verify(const VerifyCliOptions& o) {
@@ -49,7 +49,7 @@ int verify(const VerifyCliOptions& o) {
         vo.params.iso = o.iso;
         vo.params.alpha = o.alpha;
         vo.params.isoTest = isoTest;
-        vo.params.stacklessThreshold = o.stacklessThreshold;
+        applyRendererParams(vo.params, o.knobs);
         uint64_t step = std::max<uint64_t>(o.rays / 20, 1);
         uint64_t shown = 0;
         const bool tty = isatty(fileno(stderr));
@@ -101,11 +101,9 @@ Command addVerifyCommand(CLI::App& app) {
                   "full macro-cell sequence is compared (1 = opaque first hit)")
         ->capture_default_str();
     c->add_option("--threads", o->threads, "CPU threads (0 = all)")->capture_default_str();
-    c->add_option("--stackless-threshold", o->stacklessThreshold,
-                  "cells: the child-skipping threshold of stackless-thesis (verified only when named with "
-                  "--renderer; its mismatches are reported, not failed)")
-        ->check(CLI::PositiveNumber)
-        ->capture_default_str();
+    // Inexact renderers (stackless-thesis, march) are verified only when named with --renderer; their
+    // mismatches are reported, not failed.
+    addRendererParamOptions(c, o->knobs);
     return {c, [o] { return verify(*o); }};
 }
 

@@ -3,13 +3,12 @@
 #include "core/coop.h"
 #include "core/octree_build.h"
 #include "core/scene.h"
+#include "core/parallel.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <thread>
 #include <type_traits>
 
 namespace oct {
@@ -214,23 +213,13 @@ private:
         return hints;
     }
 
-    static int threadCount(const FrameSettings& s) {
-        return s.threads > 0 ? s.threads : int(std::max(1u, std::thread::hardware_concurrency()));
-    }
+    static int threadCount(const FrameSettings& s) { return oct::threadCount(s.threads); }
 
     // Calls row(thread, y) for every image row, rows shared out among
-    // threadCount(s) threads.
+    // threadCount(s) threads (io/parallel.h).
     template <typename F>
     static void parallelRows(const FrameSettings& s, F&& row) {
-        const int threads = threadCount(s);
-        std::atomic<int> nextRow{0};
-        auto work = [&](int t) {
-            for (int y; (y = nextRow.fetch_add(1)) < s.height;) row(t, y);
-        };
-        std::vector<std::thread> pool;
-        for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
-        work(0);
-        for (auto& th : pool) th.join();
+        parallelChunks(threadCount(s), s.height, 1, [&](int t, int64_t y, int64_t) { row(t, int(y)); });
     }
 
     static VolumeView<V> makeView(const HostVolume& v) {

@@ -2,7 +2,6 @@
 #include "harness/backend.h"
 
 #include "harness/gpu/gpu_render.h"
-#include "harness/record/results.h"
 
 namespace oct {
 
@@ -37,32 +36,44 @@ public:
 
     std::string deviceLabel() const override { return mName; }
 
-    Frame render(RendererKind kind, const FrameSettings& s, nlohmann::json& kernel) override {
+    SceneFacts scene() const override {
+        SceneFacts f;
+        f.treeDepth = mScene.layout().depth;
+        f.volumeBytes = mScene.volumeBytes();
+        f.treeBytes = mScene.treeBytes();
+        f.treeCacheNodes = cachedTopNodeCount(mScene.layout());
+        return f;
+    }
+
+    void setLaunch(const LaunchConfig& launch) override { mLaunch = launch; }
+
+    Frame render(RendererKind kind, const FrameSettings& s, KernelFacts* kernel) override {
         GpuFrame g = renderGpu(kind, mScene, s, mLaunch, true);
-        describe(g.kernel, g.Frame::kernel, kernel);
+        if (kernel) *kernel = facts(g.kernel, g.Frame::kernel);
         return std::move(g);
     }
 
-    Frame render(RendererKind kind, const Camera& camera, const RenderParams& p, nlohmann::json& kernel) override {
+    Frame render(RendererKind kind, const Camera& camera, const RenderParams& p, KernelFacts* kernel) override {
         GpuFrame g = renderGpu(kind, mScene, camera, p, mLaunch, true);
-        describe(g.kernel, g.Frame::kernel, kernel);
+        if (kernel) *kernel = facts(g.kernel, g.Frame::kernel);
         return std::move(g);
     }
 
-    OrbitTiming orbit(RendererKind kind, const FrameSettings& s, int frames, float stepDeg,
-                      nlohmann::json& kernel) override {
+    OrbitTiming orbit(RendererKind kind, const FrameSettings& s, const OrbitSettings& o) override {
         FpsSettings fs;
-        fs.frames = frames;
-        fs.stepDeg = stepDeg;
+        fs.frames = o.frames;
+        fs.stepDeg = o.stepDeg;
+        fs.warmupFrames = o.warmupFrames;
+        fs.countingPass = o.counting;
         FpsResult r = measureFps(kind, mScene, s, mLaunch, fs);
-        describe(kernelInfo(kind, mScene, mLaunch, false, r.kernel.key), r.kernel, kernel);
         OrbitTiming t;
         t.frameMs.assign(r.frameMs.begin(), r.frameMs.end());
+        t.wallMs = r.wallMs;
         t.raysPerFrame = double(r.raysPerFrame);
         t.haveCounters = r.haveCounters;
         t.counters = r.counters;
         t.hitPixels = r.hitPixels;
-        t.kernel = r.kernel;
+        t.kernel = facts(kernelInfo(kind, mScene, mLaunch, false, r.kernel.key), r.kernel);
         return t;
     }
 
@@ -73,15 +84,18 @@ public:
     }
 
 private:
-    void describe(const KernelInfo& k, const KernelChoice& c, nlohmann::json& j) const {
-        kernelChoiceJson(c, j);
-        j["gpu"] = mName;
-        j["placement"] = placementLabel(mScene.placement());
-        j["launch"] = launchLabel(mLaunch);
-        j["registers"] = k.registers;
-        j["local_bytes"] = k.localBytes;
-        j["static_shared_bytes"] = k.staticSharedBytes;
-        j["occupancy"] = k.occupancy;
+    KernelFacts facts(const KernelInfo& k, const KernelChoice& c) const {
+        KernelFacts f;
+        f.choice = c;
+        f.gpu = mName;
+        f.placement = placementLabel(mScene.placement());
+        f.launch = launchLabel(mLaunch);
+        f.registers = k.registers;
+        f.localBytes = k.localBytes;
+        f.staticSharedBytes = k.staticSharedBytes;
+        f.occupancy = k.occupancy;
+        f.activeWarpsPerSm = k.activeWarpsPerSm;
+        return f;
     }
 
     DeviceScene mScene;

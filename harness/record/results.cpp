@@ -1,11 +1,11 @@
 #include "harness/record/results.h"
 
-#include "harness/backend.h"
+#include "harness/record/median.h"
 #include "octbench_git.h"  // generated at build time (cmake/git_info.cmake)
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <stdexcept>
 
@@ -35,30 +35,73 @@ FpsStats fpsStats(const std::vector<double>& frameMs, double raysPerFrame) {
     s.frames = int(frameMs.size());
     if (frameMs.empty()) return s;
     for (double ms : frameMs) s.totalMs += ms;
-    std::vector<double> sorted = frameMs;
-    std::sort(sorted.begin(), sorted.end());
-    const std::size_t n = sorted.size();
-    s.medianMs = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+    s.medianMs = median(frameMs);  // harness/record/median.h
+    const auto [fastest, slowest] = std::minmax_element(frameMs.begin(), frameMs.end());
     if (s.totalMs > 0) {
         s.avgFps = double(s.frames) * 1e3 / s.totalMs;
         s.mraysPerSec = double(s.frames) * raysPerFrame / (s.totalMs * 1e3);
     }
-    if (sorted.front() > 0) s.maxFps = 1e3 / sorted.front();
-    if (sorted.back() > 0) s.minFps = 1e3 / sorted.back();
+    if (*fastest > 0) s.maxFps = 1e3 / *fastest;
+    if (*slowest > 0) s.minFps = 1e3 / *slowest;
     return s;
 }
 
-void addFpsJson(nlohmann::json& j, const FpsStats& s) {
-    j["frames"] = s.frames;
-    j["frame_ms_median"] = s.medianMs;
-    j["fps_avg"] = s.avgFps;
-    j["fps_min"] = s.minFps;
-    j["fps_max"] = s.maxFps;
-    j["mrays_per_s"] = s.mraysPerSec;
+void addValues(nlohmann::json& j, const ResultValues& v) {
+    for (const auto& [key, value] : v)
+        if (value == std::floor(value) && std::fabs(value) < 9e15) j[key] = int64_t(value);
+        else j[key] = value;
 }
 
-std::vector<std::pair<std::string, double>> perRayValues(const CounterTotals& t, double rays) {
-    std::vector<std::pair<std::string, double>> v;
+ResultValues fpsValues(const FpsStats& s) {
+    return {{"frames", s.frames},       {"frame_ms_median", s.medianMs}, {"fps_avg", s.avgFps},
+            {"fps_min", s.minFps},      {"fps_max", s.maxFps},           {"mrays_per_s", s.mraysPerSec}};
+}
+
+void addFpsJson(nlohmann::json& j, const FpsStats& s) {
+    for (const auto& [key, value] : fpsValues(s))
+        if (key == "frames") j[key] = s.frames;
+        else j[key] = value;
+}
+
+ResultValues kernelValues(const KernelFacts& k) {
+    return {{"registers", k.registers},
+            {"local_bytes", double(k.localBytes)},
+            {"static_smem_bytes", double(k.staticSharedBytes)},
+            {"occupancy", k.occupancy},
+            {"active_warps_per_sm", k.activeWarpsPerSm}};
+}
+
+void kernelChoiceJson(const KernelChoice& c, nlohmann::json& j) {
+    j["kernel"] = c.name;
+    j["kernel_specialised"] = c.specialised;
+    j["kernel_left_out"] = c.leftOut;
+    j["kernel_reason"] = c.reason;
+}
+
+void kernelFactsJson(const KernelFacts& k, nlohmann::json& j) {
+    kernelChoiceJson(k.choice, j);
+    j["gpu"] = k.gpu;
+    j["placement"] = k.placement;
+    j["launch"] = k.launch;
+    addValues(j, kernelValues(k));
+}
+
+ResultValues sceneValues(RendererKind kind, const SceneFacts& s) {
+    return {{"stack_bytes", stackBytes(kind, s.treeDepth)},  // variants/variants.h
+            {"tree_depth", s.treeDepth},
+            {"volume_bytes", double(s.volumeBytes)},
+            {"tree_bytes", double(s.treeBytes)}};
+}
+
+ResultValues tileValues(const TileTimeSummary& t) {
+    return {{"tile_span_us", t.spanUs},          {"tile_p50_us", t.perRecord.p50Us},
+            {"tile_p99_us", t.perRecord.p99Us},  {"tile_max_us", t.perRecord.maxUs},
+            {"sm_busy", t.smBusy},               {"tail_share", t.tailShare},
+            {"longest_share", t.longestShare}};
+}
+
+ResultValues perRayValues(const CounterTotals& t, double rays) {
+    ResultValues v;
     for (int i = 0; i < CounterTotals::kCount; ++i) v.push_back({kRayCounterNames[i], double(t.sum[i]) / rays});
     v.push_back({"deepest_stack", double(t.deepestStack)});
     v.push_back({"cap_hits", double(t.capHits())});
@@ -72,6 +115,14 @@ nlohmann::json perRayJson(const CounterTotals& t, double rays) {
 
     c["cap_hits"] = t.capHits();
     return c;
+}
+
+void addRendererParamsJson(RendererKind kind, const RenderParams& p, nlohmann::json& j) {
+    for (const RendererParam& r : rendererParams(kind)) {
+        if (r.type == RendererParam::Type::Flag) j[r.key] = p.*r.flag;
+        else if (r.type == RendererParam::Type::Integer) j[r.key] = p.*r.integer;
+        else j[r.key] = p.*r.real;
+    }
 }
 
 std::string hexHash(uint64_t h) {
@@ -90,11 +141,7 @@ nlohmann::json frameJson(const Frame& f, RendererKind kind, const std::string& d
     j["iso"] = s.render.iso;
     j["iso_test"] = s.render.isoTest == IsoTest::Exact ? "exact" : "linear";
     j["precision"] = s.precision == Precision::Double ? "double" : "float";
-    if (std::strcmp(rendererName(kind), "march") == 0) {
-        j["march_step"] = s.render.marchStep;
-        j["march_refine"] = s.render.marchRefine;
-        j["march_skip_empty"] = s.render.marchSkipEmpty;
-    }
+    addRendererParamsJson(kind, s.render, j);
     j["alpha"] = s.render.alpha;
     // Cooperative slow rays (core/coop.h): the budget, or -1 when the frame
     // was rendered plainly (off, or a renderer without a cooperative mode).

@@ -1,12 +1,16 @@
 // What every output of octbench records, in one place: the provenance block
 // (NVBench's habit: commit, dirty flag, build, compiler, driver, device), the
 // FPS statistics of an orbit (one definition of the median), the per-ray
-// counter schema and the per-frame record of `render --stats`. The three
-// outputs (`render --stats`, `sweep` rows, the octbench-bench context) all
-// take them from here; analysis/ reads them.
+// counter schema, the kernel and scene facts of a GPU run and the per-frame
+// record of `render --stats`, each as one list of keyed values. The outputs
+// (`render --stats`, `sweep` rows, octbench-bench's counters and context)
+// all write these lists, so one key means one thing everywhere; analysis/
+// reads them.
 #pragma once
 
+#include "harness/backend.h"
 #include "harness/cpu/cpu_render.h"
+#include "harness/record/tile_times.h"
 
 #include <nlohmann/json.hpp>
 
@@ -32,25 +36,38 @@ struct FpsStats {
     double mraysPerSec = 0; // frames * raysPerFrame / totalMs
 };
 FpsStats fpsStats(const std::vector<double>& frameMs, double raysPerFrame);
+
+// One result's numbers by key, in order.
+using ResultValues = std::vector<std::pair<std::string, double>>;
+// Adds them to j; whole numbers as integers.
+void addValues(nlohmann::json& j, const ResultValues& v);
+
 // frames, frame_ms_median, fps_avg, fps_min, fps_max, mrays_per_s.
+ResultValues fpsValues(const FpsStats& s);
 void addFpsJson(nlohmann::json& j, const FpsStats& s);
 
 // The per-ray schema: every counter's per-ray average (OCT_RAY_COUNTERS'
 // keys, in order), then deepest_stack and cap_hits (totals).
-std::vector<std::pair<std::string, double>> perRayValues(const CounterTotals& t, double rays);
+ResultValues perRayValues(const CounterTotals& t, double rays);
 nlohmann::json perRayJson(const CounterTotals& t, double rays);
-// Adds the kernel that ran (core/spec.h) to j: "kernel" (its name),
-// "kernel_specialised", "kernel_left_out" and "kernel_reason". Inline: the
-// GPU backend (octbench_backend, a layer below this file's octbench_app)
-// writes it too, and a static library must not call up into the one that
-// links it (a test linking only auto_select.o from octbench_app failed to
-// link when nothing else pulled results.o in).
-inline void kernelChoiceJson(const KernelChoice& c, nlohmann::json& j) {
-    j["kernel"] = c.name;
-    j["kernel_specialised"] = c.specialised;
-    j["kernel_left_out"] = c.leftOut;
-    j["kernel_reason"] = c.reason;
-}
+
+// registers, local_bytes, static_smem_bytes, occupancy, active_warps_per_sm.
+ResultValues kernelValues(const KernelFacts& k);
+// The kernel that ran (core/spec.h): "kernel" (its name), "kernel_specialised",
+// "kernel_left_out" and "kernel_reason".
+void kernelChoiceJson(const KernelChoice& c, nlohmann::json& j);
+// kernelChoiceJson, "gpu", "placement", "launch", then kernelValues.
+void kernelFactsJson(const KernelFacts& k, nlohmann::json& j);
+// stack_bytes (of `kind`'s traversal at the tree's depth), tree_depth,
+// volume_bytes, tree_bytes.
+ResultValues sceneValues(RendererKind kind, const SceneFacts& s);
+// A launch timeline's summary flat: tile_span_us, tile_p50_us, tile_p99_us,
+// tile_max_us, sm_busy, tail_share, longest_share (tileTimesJson nests more).
+ResultValues tileValues(const TileTimeSummary& t);
+
+// The renderer's declared knobs (variants/params.h) as key: value, numbers
+// for Real and Integer, true/false for Flag.
+void addRendererParamsJson(RendererKind kind, const RenderParams& p, nlohmann::json& j);
 
 std::string hexHash(uint64_t h);  // 16 hex digits
 

@@ -35,6 +35,7 @@
 #pragma once
 
 #include "core/render.h"
+#include "variants/params.h"
 
 namespace oct {
 
@@ -42,6 +43,18 @@ struct MarchTraversal {
     static constexpr const char* kName = "march";
     static constexpr bool kExact = false;
     static constexpr bool kCooperative = false;  // samples, walks no macro cells (core/coop.h)
+    // It samples the field at fixed steps: no iso test to choose, no cells
+    // to record (variants.h samplesField).
+    static constexpr bool kSamples = true;
+    static constexpr RendererParam kParams[] = {
+        RendererParam::makeReal("march_step", "march_step", "sampling step h, in cells along the ray",
+                                &RenderParams::marchStep, 1e-4, 64, true),
+        RendererParam::makeInteger("march_refine", "march_refine", "bisection steps k refining a sign change",
+                                   &RenderParams::marchRefine, 0, 64, true),
+        RendererParam::makeFlag("march_skip_empty", "march_skip_empty",
+                                "skip macro cells whose min/max excludes iso (same sample lattice, same image)",
+                                &RenderParams::marchSkipEmpty, true),
+    };
     OCT_HOSTDEV static constexpr uint32_t stackBytes(int /*depth*/) { return 0; }
 
     template <typename Ctx>

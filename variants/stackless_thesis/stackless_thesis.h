@@ -11,12 +11,19 @@
 #pragma once
 
 #include "core/traversal.h"
+#include "variants/params.h"
 
 namespace oct {
 
 struct StacklessThesisTraversal {
     static constexpr const char* kName = "stackless-thesis";
     static constexpr bool kExact = false;
+    static constexpr RendererParam kParams[] = {
+        RendererParam::makeReal("stackless_threshold", "thr",
+                                "cells: the child-skipping threshold of the thesis' own kernel (5.4.2), which "
+                                "loses surface by design",
+                                &RenderParams::stacklessThreshold, 0, 1e6),
+    };
     OCT_HOSTDEV static constexpr uint32_t stackBytes(int /*depth*/) { return 0; }
 
     template <typename Ctx>
