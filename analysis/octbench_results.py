@@ -444,8 +444,9 @@ def find_bench_files(results_dir, skip_dir=None):
         # tables describe the current kernels only. spec/ holds the kernel
         # specialisation study (issue 10: every renderer, specialised and
         # generic), which analysis/tables.py reports.
-        # error/ holds issue 12's quality configurations (analysis/error_plot.py).
-        dirs[:] = sorted(d for d in dirs if d not in ("baseline", "spec", "error") and
+        # error/ holds issue 12's quality configurations (analysis/error_plot.py);
+        # coop/ the cooperative slow-ray comparison (issue 26, compare_runs.py --axis coop).
+        dirs[:] = sorted(d for d in dirs if d not in ("baseline", "spec", "error", "coop") and
                          not (skip_dir and os.path.abspath(os.path.join(root, d)) == skip_dir))
         for f in sorted(files):
             if f.endswith(".json"):
