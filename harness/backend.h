@@ -48,6 +48,8 @@ struct SceneFacts {
     int treeDepth = 0;
     uint64_t volumeBytes = 0, treeBytes = 0;  // as allocated
     int treeCacheNodes = 0;  // the nodes a tree-cache launch copies (core/octree.h cachedTopNodeCount)
+    double treeBuildMs = 0;  // the octree's build on the CPU (PreparedVolume::buildMs)
+    double uploadMs = 0;     // allocations, copies and texture objects of the scene
 };
 
 // The thesis' FPS protocol (6.1): `frames` frames turning stepDeg about y

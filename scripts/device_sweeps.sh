@@ -9,7 +9,7 @@
 #   SHA=<commit> bash scripts/device_sweeps.sh build test ncu t61 ...
 # with the commit written out here (the host's copy has no usable .git: a
 # $(git rev-parse) evaluated there recorded a stale commit once).
-# Stages: build test tiles quick pair compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad coop.
+# Stages: build test tiles quick pair compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad coop knobs big.
 # t62 needs a build with the caps: CAPS="0;32;40;48;64;96;128" B=/tmp/b3.
 # The build lives in $B (default /tmp/b2, outside the carried tree, so a warm
 # machine keeps it between calls); "build" is a no-op when it is up to date.
@@ -224,5 +224,22 @@ coop)
     --schedules blocks --coops $CB --size 2048x2048 --frames 90
   bench coopscaled 120 --datasets engine@1024,aneurism@1024 --levels 3 --renderers $CR --kernels generic \
     --no-counters --schedules blocks,spread --coops $CB ;;
+knobs)
+  # Issue 27: octbench-bench's knob axes built from the renderers' declared knobs (variants/params.h): march
+  # settings through --settings, a stackless-thesis threshold, both iso tests; then the plain generic kernels of
+  # the coop stage's baseline (engine, aneurism; reference, fullstack, stackless; blocks) through the GpuSession
+  # seam the bench now shares with every command.
+  bench knobs 90 --datasets engine --levels 3 --renderers march,stackless-thesis --frames 30 --iso-tests exact,linear \
+    --settings march:march_step=0.25:march_refine=2,march:march_step=1:march_skip_empty=1 --stackless-thresholds 0.01
+  bench seam 120 --datasets engine,aneurism --levels 3 --renderers reference,fullstack,stackless --kernels generic \
+    --no-counters ;;
+big)
+  # Issue 26 item 4: the 2048^3-class volumes (engine resampled to 2048x2048x1024, 4 GB uint8; aneurism to
+  # 2048^3, 8 GB) through every renderer at 512^2 (360 frames) and 2048^2 (90), L3, blocks; every benchmark
+  # reports the scene's load, resample, octree-build and upload times (load_ms, resample_ms, tree_build_ms,
+  # upload_ms) apart from its frame times.
+  bench big512 240 --datasets engine@2048x2048x1024,aneurism@2048 --levels 3 --renderers all --no-counters
+  bench big2048 240 --datasets engine@2048x2048x1024,aneurism@2048 --levels 3 --renderers all --no-counters \
+    --size 2048x2048 --frames 90 ;;
 *) echo "unknown stage $stage"; exit 2 ;;
 esac; done

@@ -12,7 +12,10 @@
 // counters, so the timed kernel carries no counting code. After them one
 // more launch at the first angle records every warp's (persistent: tile's)
 // start and end: the counters tile_*_us, sm_busy, tail_share and
-// longest_share (harness/record/tile_times.h).
+// longest_share (harness/record/tile_times.h). The scene's own times sit
+// apart from the frame times: load_ms, resample_ms (name@N), tree_build_ms
+// and upload_ms. Every benchmark reaches the GPU through GpuSession
+// (harness/backend.h), as every other command does.
 //
 // Our flags (CLI11, harness/options.h; everything else goes to Google
 // Benchmark; --octbench-help lists ours):
@@ -125,6 +128,8 @@ void runCase(benchmark::State& state, const Case& asked, const Options& o, Scene
         put(tileValues(tiles));
         put(kernelValues(k));
         put(sceneValues(c.kind, scene));
+        ctr["load_ms"] = cache.times(c.name).loadMs;
+        ctr["resample_ms"] = cache.times(c.name).resampleMs;
         // The axes as numbers too (the label has them all as text).
         ctr["macro_levels"] = c.levels;
         ctr["iso"] = c.dataset.iso;

@@ -10,6 +10,7 @@
 #include "io/resample.h"
 #include "io/volume_io.h"
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -65,7 +66,15 @@ public:
         if (v) return v;
         const std::string path = dataDirectory(dir) + "/" + file;
         if (!std::filesystem::exists(path)) throw InputError(path + ": no such file (set --data DIR)");
+        auto t0 = std::chrono::steady_clock::now();
+        auto since = [&t0] {
+            const auto t = std::chrono::steady_clock::now();
+            const double ms = std::chrono::duration<double, std::milli>(t - t0).count();
+            t0 = t;
+            return ms;
+        };
         auto source = std::make_shared<HostVolume>(loadVolume(path));
+        mTimes[name] = {since(), 0.0};
         if (name.find('@') == std::string::npos) return v = source;
         const Dims3 src{source->dims[0], source->dims[1], source->dims[2]};
         const Dims3 dims = targetDims(parseScaledSpec(name), src);
@@ -74,13 +83,25 @@ public:
                      name.c_str(), file.c_str(), (long long)dims[0], (long long)dims[1], (long long)dims[2],
                      double(m.deviceBytes) / (1 << 20));
         auto scaled = std::make_shared<HostVolume>(resampleTrilinear(*source, dims));
+        mTimes[name].resampleMs = since();
         scaled->source = name;
         mVolumes.erase(fileStem(file));  // one large volume in host memory at a time
         return v = scaled;
     }
 
+    // How long `name` took to load and (name@...) to resample, apart from
+    // the octree build and the upload (SceneFacts).
+    struct VolumeTimes {
+        double loadMs = 0, resampleMs = 0;
+    };
+    VolumeTimes times(const std::string& name) const {
+        auto it = mTimes.find(name);
+        return it == mTimes.end() ? VolumeTimes{} : it->second;
+    }
+
 private:
     std::map<std::string, std::shared_ptr<const HostVolume>> mVolumes;
+    std::map<std::string, VolumeTimes> mTimes;
     std::string mPreparedKey, mDeviceKey;
     std::unique_ptr<PreparedVolume> mPrepared;
     std::unique_ptr<GpuSession> mDevice;

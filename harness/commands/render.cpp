@@ -11,6 +11,7 @@
 #include "io/image_io.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -35,6 +36,7 @@ nlohmann::json diffJson(const ImageDiff& d) {
 
 struct RenderOutcome {
     nlohmann::json stats = nlohmann::json::array();
+    SceneFacts scene;  // GPU: the uploaded scene (its upload time); CPU: the octree's build time only
     bool allIdentical = true;
     Device device = Device::Cpu;  // the device that rendered
 };
@@ -105,11 +107,15 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
             std::fprintf(stderr, "octbench: %s: rendering on the CPU instead\n", e.what());
             device = Device::Cpu;
         }
-        if (session)
-            std::printf("GPU: %s, %s placement, launch %s\n", session->deviceLabel().c_str(), gpu.placement.c_str(),
-                        launchLabel(launch).c_str());
+        if (session) {
+            r.scene = session->scene();
+            std::printf("GPU: %s, %s placement, launch %s; scene uploaded in %.1f ms\n",
+                        session->deviceLabel().c_str(), gpu.placement.c_str(), launchLabel(launch).c_str(),
+                        r.scene.uploadMs);
+        }
     }
     r.device = device;
+    r.scene.treeBuildMs = pv.buildMs();
     std::vector<std::string> tileLines;  // GPU: each renderer's launch timeline, after the table
     auto renderOne = [&](RendererKind k, nlohmann::json& extra) -> Frame {
         if (!session) return pv.renderCpu(k, s);
@@ -219,7 +225,9 @@ int renderVolume(const RenderOptions& o) {
     for (const std::string* path : {&o.out, &o.image})
         if (!path->empty() && imageFormatFromPath(*path) != ImageFormat::PAM && !imageOutputAvailable())
             throw std::runtime_error(*path + ": this build has no PNG/EXR output (OpenImageIO off); .pam works");
+    const auto t0 = std::chrono::steady_clock::now();
     auto v = std::make_shared<HostVolume>(loadVolumeOrBuiltin(o.volume));
+    const double loadMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     Device device = s.precision == Precision::Double
                               ? Device::Cpu  // --device auto: the CPU, the only device with a double path
                               : resolveDevice(parseDevice(o.device));  // after the input is known to be good
@@ -240,6 +248,7 @@ int renderVolume(const RenderOptions& o) {
                 s.render.alpha < 1.0f ? (", alpha " + std::to_string(s.render.alpha)).c_str() : ", opaque", s.width,
                 s.height, s.camera.angleDeg, l.macroLevels, l.depth, deviceName(device),
                 s.precision == Precision::Double ? ", double precision" : "");
+    std::printf("volume loaded in %.1f ms, octree built in %.1f ms\n", loadMs, pv->buildMs());
     if (!o.tileTimes.empty() && device != Device::Gpu)
         throw CLI::ValidationError("--tile-times", "records GPU launches only; use --device gpu");
     RenderOutcome r = renderTable(*pv, kinds, s, device, o.device == "auto", o.gpu, o.out, o.tileTimes, o.image);
@@ -253,6 +262,9 @@ int renderVolume(const RenderOptions& o) {
     if (!o.stats.empty()) {
         nlohmann::json j;
         j["volume"] = v->source;
+        // Apart from every frame time (issue 26 item 4): the volume's load, the octree's build, the upload.
+        j["scene"] = {{"load_ms", loadMs}, {"tree_build_ms", r.scene.treeBuildMs}};
+        if (r.device == Device::Gpu) j["scene"]["upload_ms"] = r.scene.uploadMs;
         j["provenance"] = provenanceJson();
         j["renderers"] = r.stats;
         if (autoPick) j["auto"] = autoBlock;

@@ -44,10 +44,11 @@ template <typename V>
 class PreparedVolumeT final : public PreparedVolume {
 public:
     PreparedVolumeT(std::shared_ptr<const HostVolume> v, const OctreeLayout& l)
-        : mVolume(std::move(v)), mView(makeView(*mVolume)), mTree(mView, l) {}
+        : mVolume(std::move(v)), mView(makeView(*mVolume)), mTree(build(mView, l, mBuildMs)) {}
 
     const HostVolume& volume() const override { return *mVolume; }
     const OctreeLayout& layout() const override { return mTree.layout(); }
+    double buildMs() const override { return mBuildMs; }
     const void* octreeNodes() const override { return mTree.nodes().data(); }
 
     std::array<double, 2> valueRange() const override {
@@ -222,6 +223,13 @@ private:
         parallelChunks(threadCount(s), s.height, 1, [&](int t, int64_t y, int64_t) { row(t, int(y)); });
     }
 
+    static HostOctree<V> build(const VolumeView<V>& view, const OctreeLayout& l, double& ms) {
+        const auto t0 = std::chrono::steady_clock::now();
+        HostOctree<V> tree(view, l);
+        ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        return tree;
+    }
+
     static VolumeView<V> makeView(const HostVolume& v) {
         VolumeView<V> view;
         view.data = reinterpret_cast<const V*>(v.data.data());
@@ -232,6 +240,7 @@ private:
 
     std::shared_ptr<const HostVolume> mVolume;
     VolumeView<V> mView;
+    double mBuildMs = 0;  // before mTree: build() sets it while mTree is initialised
     HostOctree<V> mTree;
 };
 

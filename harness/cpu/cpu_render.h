@@ -81,6 +81,9 @@ public:
 
     virtual const HostVolume& volume() const = 0;
     virtual const OctreeLayout& layout() const = 0;
+    // The octree build's wall time in create (every hardware thread), apart
+    // from any frame (issue 26 item 4: build, upload and frame times apart).
+    virtual double buildMs() const = 0;
     virtual Frame renderCpu(RendererKind kind, const FrameSettings& s) const = 0;
     // Traces one world-space ray; when macroCells is given, appends the
     // non-empty macro cells the ray enters, in order.

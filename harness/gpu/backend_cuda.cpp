@@ -32,7 +32,7 @@ namespace {
 class CudaSession final : public GpuSession {
 public:
     CudaSession(const PreparedVolume& pv, Placement p, const LaunchConfig& l)
-        : mScene(pv, p), mLaunch(l), mName(deviceInfo().name) {}
+        : mScene(pv, p), mLaunch(l), mName(deviceInfo().name), mBuildMs(pv.buildMs()) {}
 
     std::string deviceLabel() const override { return mName; }
 
@@ -42,6 +42,8 @@ public:
         f.volumeBytes = mScene.volumeBytes();
         f.treeBytes = mScene.treeBytes();
         f.treeCacheNodes = cachedTopNodeCount(mScene.layout());
+        f.treeBuildMs = mBuildMs;
+        f.uploadMs = mScene.uploadMs();
         return f;
     }
 
@@ -101,6 +103,7 @@ private:
     DeviceScene mScene;
     LaunchConfig mLaunch;
     std::string mName;
+    double mBuildMs;
 };
 
 }  // namespace

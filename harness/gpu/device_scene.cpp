@@ -6,6 +6,7 @@
 #include "gpu/accessors.cuh"  // NodeTexelT
 #include "gpu/cuda_check.h"
 
+#include <chrono>
 #include <cstdio>
 
 namespace oct {
@@ -67,6 +68,7 @@ DeviceScene::Impl::~Impl() {
 }
 
 DeviceScene::DeviceScene(const PreparedVolume& pv, Placement placement) : mImpl(std::make_unique<Impl>()) {
+    const auto t0 = std::chrono::steady_clock::now();
     Impl& s = *mImpl;
     DeviceSceneView& view = s.view;
     const HostVolume& v = pv.volume();
@@ -150,6 +152,8 @@ DeviceScene::DeviceScene(const PreparedVolume& pv, Placement placement) : mImpl(
     }
     OCT_CUDA_CHECK(cudaMalloc(&s.work, 2 * sizeof(unsigned)));
     OCT_CUDA_CHECK(cudaMemset(s.work, 0, 2 * sizeof(unsigned)));
+    OCT_CUDA_CHECK(cudaDeviceSynchronize());
+    s.uploadMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 DeviceScene::~DeviceScene() = default;
@@ -158,5 +162,6 @@ Placement DeviceScene::placement() const { return mImpl->view.placement; }
 const OctreeLayout& DeviceScene::layout() const { return mImpl->view.layout; }
 uint64_t DeviceScene::volumeBytes() const { return mImpl->volumeBytes; }
 uint64_t DeviceScene::treeBytes() const { return mImpl->treeBytes; }
+double DeviceScene::uploadMs() const { return mImpl->uploadMs; }
 
 }  // namespace oct

@@ -23,6 +23,7 @@ struct DeviceScene::Impl {
     cudaArray_t nodesArray = nullptr;
 
     uint64_t volumeBytes = 0, treeBytes = 0;
+    double uploadMs = 0;  // the constructor's wall time: allocations, copies, texture objects
 
     ~Impl();  // waits for `stream`, then frees; never throws
 };

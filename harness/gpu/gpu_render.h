@@ -53,6 +53,7 @@ public:
     const OctreeLayout& layout() const;
     uint64_t volumeBytes() const;  // as allocated on the device
     uint64_t treeBytes() const;
+    double uploadMs() const;  // the constructor's wall time: allocations, copies, texture objects
 
     struct Impl;  // CUDA handles: harness/gpu/device_scene.h
     const Impl& impl() const { return *mImpl; }

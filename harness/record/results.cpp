@@ -90,7 +90,9 @@ ResultValues sceneValues(RendererKind kind, const SceneFacts& s) {
     return {{"stack_bytes", stackBytes(kind, s.treeDepth)},  // variants/variants.h
             {"tree_depth", s.treeDepth},
             {"volume_bytes", double(s.volumeBytes)},
-            {"tree_bytes", double(s.treeBytes)}};
+            {"tree_bytes", double(s.treeBytes)},
+            {"tree_build_ms", s.treeBuildMs},
+            {"upload_ms", s.uploadMs}};
 }
 
 ResultValues tileValues(const TileTimeSummary& t) {
