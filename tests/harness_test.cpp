@@ -11,6 +11,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -82,41 +83,75 @@ TEST(Registry, DeclaredKnobsAreTheRenderersOwn) {
 // knobs: what the hand-written code of 2f4c147 wrote. The labels hold the
 // same key=value pairs (march's knobs now after iso_test).
 TEST(BenchCase, NamesAndLabelsFromTheDeclaredKnobs) {
-    bench::Options o;
-    o.width = o.height = 256;
     auto make = [](const char* renderer) {
         bench::Case c{};
-        EXPECT_TRUE(findRenderer(renderer, c.kind));
+        EXPECT_TRUE(findRenderer(renderer, c.run.renderer));
         c.name = "aneurism";
         c.dataset = {"aneurism.nrrd", 80.0f};
-        c.levels = 3;
+        c.run.params.iso = 80.0f;
+        c.run.macroLevels = 3;
+        c.run.width = c.run.height = 256;
         return c;
     };
     bench::Case m = make("march");
-    m.knobs.marchStep = 0.0625f;
-    m.knobs.marchRefine = 0;
-    EXPECT_EQ(bench::caseName(m, o), "fps/march/aneurism/L3/iso80/256thr/16x16/reg0/tex3d-tex2d/256x256/"
-                                     "march_step0.0625-march_refine0-march_skip_empty0");
-    EXPECT_EQ(bench::caseLabel(m, o), "renderer=march dataset=aneurism iso=80 levels=3 threads=256 block=16x16 reg=0 "
-                                      "schedule=blocks tree_cache=none coop=-1 placement=tex3d-tex2d size=256x256 "
-                                      "iso_test=exact march_step=0.0625 march_refine=0 march_skip_empty=0 alpha=1 "
-                                      "shading=lit kernel_request=auto");
+    m.run.params.marchStep = 0.0625f;
+    m.run.params.marchRefine = 0;
+    EXPECT_EQ(bench::caseName(m), "fps/march/aneurism/L3/iso80/256thr/16x16/reg0/tex3d-tex2d/256x256/"
+                                  "march_step0.0625-march_refine0-march_skip_empty0");
+    EXPECT_EQ(bench::caseLabel(m), "renderer=march dataset=aneurism iso=80 levels=3 threads=256 block=16x16 reg=0 "
+                                   "schedule=blocks tree_cache=none coop=-1 placement=tex3d-tex2d size=256x256 "
+                                   "iso_test=exact march_step=0.0625 march_refine=0 march_skip_empty=0 alpha=1 "
+                                   "shading=lit kernel_request=auto");
     bench::Case t = make("stackless-thesis");
-    EXPECT_EQ(bench::caseName(t, o), "fps/stackless-thesis/aneurism/L3/iso80/256thr/16x16/reg0/tex3d-tex2d/256x256");
-    t.knobs.stacklessThreshold = 0.01f;
-    t.isoTest = IsoTest::Linear;
-    t.compositing.alpha = 0.3f;
-    t.compositing.ertAlpha = 0.9f;
-    t.lit = false;
-    EXPECT_EQ(bench::caseName(t, o),
+    EXPECT_EQ(bench::caseName(t), "fps/stackless-thesis/aneurism/L3/iso80/256thr/16x16/reg0/tex3d-tex2d/256x256");
+    RenderParams& p = t.run.params;
+    p.stacklessThreshold = 0.01f;
+    p.isoTest = IsoTest::Linear;
+    p.alpha = 0.3f;
+    p.ertAlpha = 0.9f;
+    p.shading.lit = false;
+    EXPECT_EQ(bench::caseName(t),
               "fps/stackless-thesis/aneurism/L3/iso80/256thr/16x16/reg0/tex3d-tex2d/256x256/linear/thr0.01/a0.3-ert0.9/flat");
-    EXPECT_NE(bench::caseLabel(t, o).find(" iso_test=linear stackless_threshold=0.01 alpha=0.3 ert_alpha=0.9 "
-                                          "shading=flat kernel_request=auto"),
+    EXPECT_NE(bench::caseLabel(t).find(" iso_test=linear stackless_threshold=0.01 alpha=0.3 ert_alpha=0.9 "
+                                       "shading=flat kernel_request=auto"),
               std::string::npos)
-        << bench::caseLabel(t, o);
+        << bench::caseLabel(t);
     bench::Case r = make("reference");
-    r.kernel = KernelRequest::Generic;
-    EXPECT_EQ(bench::caseName(r, o), "fps/reference/aneurism/L3/iso80/256thr/16x16/reg0/tex3d-tex2d/256x256/generic");
+    r.run.kernel = KernelRequest::Generic;
+    EXPECT_EQ(bench::caseName(r), "fps/reference/aneurism/L3/iso80/256thr/16x16/reg0/tex3d-tex2d/256x256/generic");
+    // The run's frame is what a render reads: its params, size, kernel request, and the launch's CPU-side knobs.
+    r.run.launch.coopBudget = 2;
+    const FrameSettings f = r.run.frame();
+    EXPECT_EQ(f.width, 256);
+    EXPECT_EQ(f.render.iso, 80.0f);
+    EXPECT_EQ(f.kernel, KernelRequest::Generic);
+    EXPECT_EQ(f.coopBudget, 2);
+}
+
+// One timed run's values under the bench's key set (results.h runValues).
+TEST(Results, RunValuesHoldTheStatisticsAxesAndPerRayCounters) {
+    RunSpec spec;
+    spec.width = 4;
+    spec.height = 2;
+    spec.params.iso = 7;
+    RunResult r;
+    r.frameMs = {2.0, 4.0};
+    r.wallMs = 8.0;
+    r.counted.haveCounters = true;
+    r.counted.frameMs = {1.0};
+    r.counted.hitPixels = 4;
+    r.counted.counters.sum[0] = 16;
+    std::map<std::string, double> v;
+    for (const auto& [key, value] : runValues(spec, r)) EXPECT_TRUE(v.emplace(key, value).second) << key << " twice";
+    EXPECT_DOUBLE_EQ(v.at("fps"), 2 * 1e3 / 6.0);
+    EXPECT_DOUBLE_EQ(v.at("fps_avg"), v.at("fps"));
+    EXPECT_DOUBLE_EQ(v.at("frame_ms_median"), 3.0);
+    EXPECT_DOUBLE_EQ(v.at("fps_wall"), 2 * 1e3 / 8.0);
+    EXPECT_DOUBLE_EQ(v.at("iso"), 7.0);
+    EXPECT_DOUBLE_EQ(v.at("width"), 4.0);
+    EXPECT_DOUBLE_EQ(v.at(std::string(kRayCounterNames[0]) + "_per_ray"), 2.0);
+    EXPECT_DOUBLE_EQ(v.at("hit_fraction"), 0.5);
+    EXPECT_EQ(v.count("tree_build_ms") + v.count("upload_ms") + v.count("tile_max_us") + v.count("registers"), 4u);
 }
 
 TEST(Options, RendererListsAndAll) {

@@ -73,86 +73,42 @@ namespace {
 void runCase(benchmark::State& state, const Case& asked, const Options& o, SceneCache& cache, AutoPicks& picks) {
     try {
         Case c = asked;
+        RunSpec& run = c.run;
         const AutoPick* pick = nullptr;
         if (c.autoPick) {
-            pick = &picks.get(cache, o.data, c.name, c.dataset, o.width, o.height, o.levels, o.autoFrames, c.launch,
-                              c.placement);
-            c.kind = pick->kind;
-            c.levels = pick->levels;
+            pick = &picks.get(cache, o.data, c.name, c.dataset, run.width, run.height, o.levels, o.autoFrames,
+                              run.launch, run.placement);
+            run.renderer = pick->kind;
+            run.macroLevels = pick->levels;
         }
-        GpuSession& session = cache.get(o.data, c.name, c.dataset.file, c.levels, c.placement, c.launch);
-        FrameSettings fs;
-        fs.width = o.width;
-        fs.height = o.height;
-        fs.render.iso = c.dataset.iso;
-        applyRendererParams(fs.render, c.knobs);
-        fs.render.isoTest = c.isoTest;
-        fs.render.alpha = c.compositing.alpha;
-        fs.render.ertAlpha = c.compositing.ertAlpha;
-        fs.render.shading.lit = c.lit;
-        fs.kernel = c.kernel;
-        OrbitSettings orbit;
-        orbit.frames = o.frames;
-        orbit.warmupFrames = o.warmup;
-        orbit.counting = o.counters;
+        GpuSession& session = cache.get(o.data, c.name, c.dataset.file, run.macroLevels, run.placement, run.launch);
+        const FrameSettings fs = run.frame();
+        RunResult result;
         // The untimed first orbit: warm-up, and the counters.
-        const OrbitTiming counted = session.orbit(c.kind, fs, orbit);
-        orbit.counting = false;
-        double wallMs = 0;
-        std::vector<double> all;
+        result.counted = session.orbit(run.renderer, fs, run.protocol);
+        OrbitSettings timed = run.protocol;
+        timed.counting = false;
         for (auto _ : state) {
-            const OrbitTiming r = session.orbit(c.kind, fs, orbit);
+            const OrbitTiming r = session.orbit(run.renderer, fs, timed);
             double ms = 0;
             for (double f : r.frameMs) ms += f;
             state.SetIterationTime(ms * 1e-3);
-            wallMs += r.wallMs;
-            all.insert(all.end(), r.frameMs.begin(), r.frameMs.end());
+            result.wallMs += r.wallMs;
+            result.frameMs.insert(result.frameMs.end(), r.frameMs.begin(), r.frameMs.end());
         }
-        if (all.empty()) return;
+        if (result.frameMs.empty()) return;
         // One more launch at the orbit's first angle, every warp's (tile's)
         // span recorded: how much of a frame the SMs are busy, and its tail.
-        const TileTimeSummary tiles = session.tileTimes(c.kind, fs, "");
-        const double rays = double(fs.width) * double(fs.height);
-        const FpsStats st = fpsStats(all, rays);
-        const KernelFacts& k = counted.kernel;
-        const SceneFacts scene = session.scene();
-        // One key set (harness/record/results.h); "fps" is fps_avg under the
-        // name analysis/ and every earlier result read.
-        auto& ctr = state.counters;
-        auto put = [&ctr](const ResultValues& v) {
-            for (const auto& [key, value] : v) ctr[key] = value;
-        };
-        put(fpsValues(st));
-        ctr["fps"] = st.avgFps;
-        ctr["fps_wall"] = double(all.size()) * 1e3 / wallMs;  // launch gaps included
-        put(tileValues(tiles));
-        put(kernelValues(k));
-        put(sceneValues(c.kind, scene));
-        ctr["load_ms"] = cache.times(c.name).loadMs;
-        ctr["resample_ms"] = cache.times(c.name).resampleMs;
-        // The axes as numbers too (the label has them all as text).
-        ctr["macro_levels"] = c.levels;
-        ctr["iso"] = c.dataset.iso;
-        ctr["block_x"] = c.launch.blockX;
-        ctr["block_y"] = c.launch.blockY;
-        ctr["reg_cap"] = c.launch.maxRegisters;
-        ctr["persistent"] = c.launch.schedule == Schedule::Persistent ? 1 : 0;
-        ctr["spread"] = c.launch.schedule == Schedule::Spread ? 1 : 0;
-        ctr["tree_cache"] = c.launch.treeCache ? 1 : 0;
-        ctr["coop_budget"] = c.launch.coopBudget;
-        ctr["tree_cache_nodes"] = c.launch.treeCache ? scene.treeCacheNodes : 0;
-        ctr["specialised"] = k.choice.specialised ? 1 : 0;
-        ctr["width"] = fs.width;
-        ctr["height"] = fs.height;
-        if (counted.haveCounters) {
-            const double orbitRays = rays * double(counted.frameMs.size());
-            for (const auto& [key, value] : perRayValues(counted.counters, orbitRays))
-                ctr[key == "deepest_stack" || key == "cap_hits" ? key : key + "_per_ray"] = value;
-            ctr["hit_fraction"] = double(counted.hitPixels) / orbitRays;
-        }
-        const std::string label = caseLabel(c, o) + " kernel=" + k.choice.name;
+        result.tiles = session.tileTimes(run.renderer, fs, "");
+        result.scene = session.scene();
+        result.loadMs = cache.times(c.name).loadMs;
+        result.resampleMs = cache.times(c.name).resampleMs;
+        // One key set (harness/record/results.h runValues).
+        for (const auto& [key, value] : runValues(run, result)) state.counters[key] = value;
+        const KernelFacts& k = result.counted.kernel;
+        const std::string label = caseLabel(c) + " kernel=" + k.choice.name;
         if (pick) {
-            addAutoCounters(ctr, *pick);
+            addAutoCounters(state.counters, *pick);
             state.SetLabel("renderer=auto chosen_" + label + " auto_frames=" + std::to_string(pick->frames) +
                            " auto_ms=" + pick->times);
         } else {
@@ -230,11 +186,13 @@ int main(int argc, char** argv) {
             for (const RenderParams& kn : o.knobSettings[std::size_t(k)])
                 for (const CompositingSetting& cm : o.compositing)
                     for (bool lit : o.shadings) {
+                        RenderParams p = kn;  // its declared knobs; the shared ones here
+                        if (!samplesField(k)) p.isoTest = o.isoTests[ti];
+                        p.alpha = cm.alpha;
+                        p.ertAlpha = cm.ertAlpha;
+                        p.shading.lit = lit;
                         Case c{};
-                        if (!samplesField(k)) c.isoTest = o.isoTests[ti];
-                        c.knobs = kn;
-                        c.compositing = cm;
-                        c.lit = lit;
+                        c.run.params = p;
                         out.push_back(c);
                     }
         return out;
@@ -252,7 +210,7 @@ int main(int argc, char** argv) {
                                 // Cooperative slow rays: the renderers with the mode, opaque, uncapped, in whole
                                 // warps, blocks or spread (core/coop.h).
                                 if (coop >= 0 && (!isCooperative(k) || pick || sc == Schedule::Persistent || reg != 0 ||
-                                                  b.threads() % 32 != 0 || c.compositing.transparent()))
+                                                  b.threads() % 32 != 0 || c.run.params.alpha < 1.0f))
                                     continue;
                                 if (coop >= 0 && kr == KernelRequest::Auto &&
                                     std::count(o.kernels.begin(), o.kernels.end(), KernelRequest::Generic))
@@ -261,14 +219,21 @@ int main(int argc, char** argv) {
                                 b.maxRegisters = reg;
                                 b.schedule = sc;
                                 b.treeCache = treeCache;
-                                c.kind = k;
+                                RunSpec& run = c.run;
+                                run.renderer = k;
+                                run.params.iso = d.iso;
+                                run.macroLevels = levels;
+                                run.width = o.width;
+                                run.height = o.height;
+                                run.launch = b;
+                                run.placement = p;
+                                run.kernel = kr;
+                                run.protocol.frames = o.frames;
+                                run.protocol.warmupFrames = o.warmup;
+                                run.protocol.counting = o.counters;
                                 c.name = name;
                                 c.dataset = d;
-                                c.levels = levels;
-                                c.launch = b;
-                                c.placement = p;
                                 c.autoPick = pick;
-                                c.kernel = kr;
                                 cases.push_back(c);
                             }
     };
@@ -282,7 +247,7 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < cases.size(); ++i) {
         if (int(i % std::size_t(o.shards)) != o.shard) continue;
         const Case c = cases[i];
-        benchmark::RegisterBenchmark(caseName(c, o).c_str(),
+        benchmark::RegisterBenchmark(caseName(c).c_str(),
                                      [c, &o, &cache, &picks](benchmark::State& st) { runCase(st, c, o, cache, picks); })
             ->UseManualTime()
             ->Iterations(o.iterations)

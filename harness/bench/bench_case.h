@@ -10,6 +10,7 @@
 #include "harness/auto/auto_select.h"
 #include "harness/datasets.h"
 #include "harness/options.h"
+#include "harness/run.h"
 #include "variants/variants.h"
 
 #include <array>
@@ -61,21 +62,14 @@ struct Options {
     int autoFrames = kDefaultAutoFrames;
 };
 
+// One benchmark: a run description (harness/run.h) of a dataset as named
+// on the command line.
 struct Case {
-    RendererKind kind;
+    RunSpec run;
     std::string name;  // the dataset as named on the command line (stem, or stem@N)
     DatasetIso dataset;
-    int levels;
-    LaunchConfig launch;
-    Placement placement;
-    RenderParams knobs;  // the renderer's declared knobs are read from here (variants/params.h)
-    bool autoPick = false;  // `auto`: kind and levels come from the calibration
-    KernelRequest kernel = KernelRequest::Auto;
-    IsoTest isoTest = IsoTest::Exact;  // samplers (march): always Exact (they have no iso test)
-    CompositingSetting compositing;
-    bool lit = true;  // ShadingParams::lit
+    bool autoPick = false;  // `auto`: the renderer and levels come from the calibration
 };
-
 
 // The quality knobs that differ from the defaults, for the name
 // ("/linear/thr0.01/a0.3-ert0.9/flat"; a renderer's knobs as one token group
@@ -84,55 +78,58 @@ struct Case {
 // label (" iso_test=exact stackless_threshold=0.001 alpha=1 shading=lit",
 // ert_alpha where it applies), the keys analysis/error_plot.py matches
 // against octbench error's CSV columns.
-inline std::string qualityName(const Case& c) {
-    std::string n = c.isoTest == IsoTest::Linear ? "/linear" : "", knobs;
-    for (const RendererParam& p : rendererParams(c.kind))
-        if (p.alwaysNamed || !p.isDefault(c.knobs)) knobs += (knobs.empty() ? "/" : "-") + (p.tag + p.text(c.knobs));
+inline std::string qualityName(const RunSpec& r) {
+    const RenderParams& p = r.params;
+    std::string n = p.isoTest == IsoTest::Linear ? "/linear" : "", knobs;
+    for (const RendererParam& k : rendererParams(r.renderer))
+        if (k.alwaysNamed || !k.isDefault(p)) knobs += (knobs.empty() ? "/" : "-") + (k.tag + k.text(p));
     n += knobs;
     char b[64];
-    if (c.compositing.transparent()) {
-        std::snprintf(b, sizeof b, "/a%g-ert%g", double(c.compositing.alpha), double(c.compositing.ertAlpha));
+    if (p.alpha < 1.0f) {
+        std::snprintf(b, sizeof b, "/a%g-ert%g", double(p.alpha), double(p.ertAlpha));
         n += b;
     }
-    return c.lit ? n : n + "/flat";
+    return p.shading.lit ? n : n + "/flat";
 }
 
-inline std::string qualityLabel(const Case& c) {
-    std::string l = std::string(" iso_test=") + (c.isoTest == IsoTest::Linear ? "linear" : "exact");
-    for (const RendererParam& p : rendererParams(c.kind)) l += std::string(" ") + p.key + "=" + p.text(c.knobs);
+inline std::string qualityLabel(const RunSpec& r) {
+    const RenderParams& p = r.params;
+    std::string l = std::string(" iso_test=") + (p.isoTest == IsoTest::Linear ? "linear" : "exact");
+    for (const RendererParam& k : rendererParams(r.renderer)) l += std::string(" ") + k.key + "=" + k.text(p);
     char b[64];
-    std::snprintf(b, sizeof b, " alpha=%g", double(c.compositing.alpha));
+    std::snprintf(b, sizeof b, " alpha=%g", double(p.alpha));
     l += b;
-    if (c.compositing.transparent()) {
-        std::snprintf(b, sizeof b, " ert_alpha=%g", double(c.compositing.ertAlpha));
+    if (p.alpha < 1.0f) {
+        std::snprintf(b, sizeof b, " ert_alpha=%g", double(p.ertAlpha));
         l += b;
     }
-    return l + " shading=" + (c.lit ? "lit" : "flat");
+    return l + " shading=" + (p.shading.lit ? "lit" : "flat");
 }
 
-inline std::string caseName(const Case& c, const Options& o) {
+inline std::string caseName(const Case& c) {
+    const RunSpec& r = c.run;
     char iso[32];
     std::snprintf(iso, sizeof iso, "%g", double(c.dataset.iso));
-    return std::string("fps/") + (c.autoPick ? "auto" : rendererName(c.kind)) + "/" + c.name + "/L" +
-           (c.autoPick ? "auto" : std::to_string(c.levels)) +
-           "/iso" + iso + "/" + launchLabel(c.launch) + "/" + placementLabel(c.placement) + "/" +
-           std::to_string(o.width) + "x" + std::to_string(o.height) + qualityName(c) +
-           (c.kernel == KernelRequest::Generic ? "/generic" : "");
+    return std::string("fps/") + (c.autoPick ? "auto" : rendererName(r.renderer)) + "/" + c.name + "/L" +
+           (c.autoPick ? "auto" : std::to_string(r.macroLevels)) + "/iso" + iso + "/" + launchLabel(r.launch) + "/" +
+           placementLabel(r.placement) + "/" + std::to_string(r.width) + "x" + std::to_string(r.height) +
+           qualityName(r) + (r.kernel == KernelRequest::Generic ? "/generic" : "");
 }
 
 // The axes as data: "renderer=dda dataset=aneurism iso=80 levels=3
 // threads=256 block=16x16 reg=0 placement=tex3d-tex2d size=512x512".
-inline std::string caseLabel(const Case& c, const Options& o) {
+inline std::string caseLabel(const Case& c) {
+    const RunSpec& r = c.run;
+    const LaunchConfig& l = r.launch;
     char iso[32];
     std::snprintf(iso, sizeof iso, "%g", double(c.dataset.iso));
-    return std::string("renderer=") + rendererName(c.kind) + " dataset=" + c.name + " iso=" + iso +
-           " levels=" + std::to_string(c.levels) + " threads=" + std::to_string(c.launch.threads()) + " block=" +
-           std::to_string(c.launch.blockX) + "x" + std::to_string(c.launch.blockY) + " reg=" +
-           std::to_string(c.launch.maxRegisters) + " schedule=" + scheduleName(c.launch.schedule) +
-           " tree_cache=" + (c.launch.treeCache ? "shared" : "none") + " coop=" + std::to_string(c.launch.coopBudget) +
-           " placement=" + placementLabel(c.placement) + " size=" +
-           std::to_string(o.width) + "x" + std::to_string(o.height) + qualityLabel(c) +
-           " kernel_request=" + kernelRequestName(c.kernel);
+    return std::string("renderer=") + rendererName(r.renderer) + " dataset=" + c.name + " iso=" + iso +
+           " levels=" + std::to_string(r.macroLevels) + " threads=" + std::to_string(l.threads()) + " block=" +
+           std::to_string(l.blockX) + "x" + std::to_string(l.blockY) + " reg=" + std::to_string(l.maxRegisters) +
+           " schedule=" + scheduleName(l.schedule) + " tree_cache=" + (l.treeCache ? "shared" : "none") +
+           " coop=" + std::to_string(l.coopBudget) + " placement=" + placementLabel(r.placement) + " size=" +
+           std::to_string(r.width) + "x" + std::to_string(r.height) + qualityLabel(r) +
+           " kernel_request=" + kernelRequestName(r.kernel);
 }
 
 // Parses our flags and leaves the rest (in order) in argv for

@@ -8,6 +8,7 @@
 #include "harness/record/results.h"
 #include "harness/scenes.h"
 #include "harness/record/sweep.h"
+#include "harness/run.h"
 
 #include <csignal>
 #include <cstdio>
@@ -74,9 +75,8 @@ int sweep(const SweepOptions& o) {
     int shardIndex = 0, shardCount = 1;
     parseShard("--shard", o.shard, shardIndex, shardCount);
     const Device device = resolveDevice(parseDevice(o.device));
-    FrameSettings base;
-    parseSize("--size", o.size, base.width, base.height);
-    base.threads = o.threads;
+    int width = 0, height = 0;
+    parseSize("--size", o.size, width, height);
     if (o.frames < 1) throw CLI::ValidationError("--frames", "must be at least 1");
     std::vector<std::pair<std::string, float>> volumes;
     for (const std::string& v : o.volumes) {
@@ -123,20 +123,26 @@ int sweep(const SweepOptions& o) {
     for (const Item& it : todo) {
         if (gInterrupted) break;
         if (it.volume != loaded) vol = std::make_shared<HostVolume>(loadVolumeOrBuiltin(volumes[it.volume].first)), loaded = it.volume;
-        auto pv = PreparedVolume::create(vol, it.level);
-        FrameSettings s = base;
-        s.render.iso = volumes[it.volume].second;
+        RunSpec run;  // the default placement and launch
+        run.renderer = it.kind;
+        run.macroLevels = it.level;
+        run.params.iso = volumes[it.volume].second;
+        run.width = width;
+        run.height = height;
+        run.protocol.frames = o.frames;
+        run.protocol.stepDeg = o.step;
+        auto pv = PreparedVolume::create(vol, run.macroLevels);
+        FrameSettings s = run.frame();
+        s.threads = o.threads;
         nlohmann::json row;
         if (device == Device::Gpu) {
-            OrbitSettings orbit;
-            orbit.frames = o.frames;
-            orbit.stepDeg = o.step;
-            const OrbitTiming t = GpuSession::open(*pv, Placement{}, LaunchConfig{})->orbit(it.kind, s, orbit);
+            const OrbitTiming t =
+                GpuSession::open(*pv, run.placement, run.launch)->orbit(run.renderer, s, run.protocol);
             row = orbitJson(t);
             kernelFactsJson(t.kernel, row);
         } else {
             uint64_t hash0 = 0;
-            OrbitTiming t = cpuOrbit(*pv, it.kind, s, o.frames, o.step, hash0);
+            OrbitTiming t = cpuOrbit(*pv, run.renderer, s, run.protocol.frames, run.protocol.stepDeg, hash0);
             if (gInterrupted) break;
             row = orbitJson(t);
             row["image_hash_frame0"] = hexHash(hash0);

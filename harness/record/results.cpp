@@ -102,6 +102,41 @@ ResultValues tileValues(const TileTimeSummary& t) {
             {"longest_share", t.longestShare}};
 }
 
+ResultValues runValues(const RunSpec& spec, const RunResult& r) {
+    const double rays = double(spec.width) * double(spec.height);
+    const FpsStats st = fpsStats(r.frameMs, rays);
+    ResultValues v = fpsValues(st);
+    v.push_back({"fps", st.avgFps});
+    v.push_back({"fps_wall", r.wallMs > 0 ? double(r.frameMs.size()) * 1e3 / r.wallMs : 0.0});
+    for (const ResultValues& part : {tileValues(r.tiles), kernelValues(r.counted.kernel),
+                                     sceneValues(spec.renderer, r.scene)})
+        v.insert(v.end(), part.begin(), part.end());
+    const LaunchConfig& l = spec.launch;
+    const ResultValues axes = {{"load_ms", r.loadMs},
+                               {"resample_ms", r.resampleMs},
+                               {"macro_levels", spec.macroLevels},
+                               {"iso", spec.params.iso},
+                               {"block_x", l.blockX},
+                               {"block_y", l.blockY},
+                               {"reg_cap", l.maxRegisters},
+                               {"persistent", l.schedule == Schedule::Persistent ? 1 : 0},
+                               {"spread", l.schedule == Schedule::Spread ? 1 : 0},
+                               {"tree_cache", l.treeCache ? 1 : 0},
+                               {"coop_budget", l.coopBudget},
+                               {"tree_cache_nodes", l.treeCache ? r.scene.treeCacheNodes : 0},
+                               {"specialised", r.counted.kernel.choice.specialised ? 1 : 0},
+                               {"width", spec.width},
+                               {"height", spec.height}};
+    v.insert(v.end(), axes.begin(), axes.end());
+    if (r.counted.haveCounters) {
+        const double orbitRays = rays * double(r.counted.frameMs.size());
+        for (const auto& [key, value] : perRayValues(r.counted.counters, orbitRays))
+            v.push_back({key == "deepest_stack" || key == "cap_hits" ? key : key + "_per_ray", value});
+        v.push_back({"hit_fraction", double(r.counted.hitPixels) / orbitRays});
+    }
+    return v;
+}
+
 ResultValues perRayValues(const CounterTotals& t, double rays) {
     ResultValues v;
     for (int i = 0; i < CounterTotals::kCount; ++i) v.push_back({kRayCounterNames[i], double(t.sum[i]) / rays});

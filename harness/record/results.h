@@ -11,6 +11,7 @@
 #include "harness/backend.h"
 #include "harness/cpu/cpu_render.h"
 #include "harness/record/tile_times.h"
+#include "harness/run.h"
 
 #include <nlohmann/json.hpp>
 
@@ -64,6 +65,13 @@ ResultValues sceneValues(RendererKind kind, const SceneFacts& s);
 // A launch timeline's summary flat: tile_span_us, tile_p50_us, tile_p99_us,
 // tile_max_us, sm_busy, tail_share, longest_share (tileTimesJson nests more).
 ResultValues tileValues(const TileTimeSummary& t);
+// Everything a timed run's numbers say, as octbench-bench's counters: the
+// FPS statistics (and "fps", fps_avg under the name every earlier result
+// and analysis/ use), fps_wall, the tile, kernel and scene values, the
+// scene's load and resample times, the run's axes as numbers, and with a
+// counting orbit every counter per ray (<key>_per_ray; deepest_stack and
+// cap_hits as totals) and hit_fraction.
+ResultValues runValues(const RunSpec& spec, const RunResult& r);
 
 // The renderer's declared knobs (variants/params.h) as key: value, numbers
 // for Real and Integer, true/false for Flag.

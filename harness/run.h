@@ -1,0 +1,56 @@
+// One run, described and answered in one typed form (issue 27): what a
+// command asks of a renderer (RunSpec) and what came back (RunResult). The
+// bench and the sweep build RunSpecs and hand them to the GPU seam
+// (backend.h) or the CPU loop; render and error take their frames from
+// RunSpec::frame(), the one mapping to what a frame reads. results.h writes
+// a result under the one key set (runValues).
+#pragma once
+
+#include "harness/backend.h"
+#include "harness/cpu/cpu_render.h"
+#include "harness/record/tile_times.h"
+#include "harness/scenes.h"
+
+#include <vector>
+
+namespace oct {
+
+struct RunSpec {
+    RendererKind renderer = kReferenceRenderer;
+    int macroLevels = kDefaultMacroLevels;
+    // iso, the iso test, compositing, shading, and the renderer's declared
+    // knobs (variants/params.h).
+    RenderParams params;
+    int width = 512, height = 512;
+    CameraParams camera;
+    Placement placement;     // GPU only
+    LaunchConfig launch;     // GPU only; launch.treeCache and launch.coopBudget reach the CPU loop too
+    KernelRequest kernel = KernelRequest::Auto;
+    OrbitSettings protocol;  // the thesis' FPS protocol (6.1): frames, step, warm-up, counting pass
+
+    // The frame at the orbit's first angle.
+    FrameSettings frame() const {
+        FrameSettings s;
+        s.width = width;
+        s.height = height;
+        s.camera = camera;
+        s.render = params;
+        s.kernel = kernel;
+        s.treeCache = launch.treeCache;
+        s.coopBudget = launch.coopBudget;
+        return s;
+    }
+};
+
+// What a timed run gave: the timed orbits' frames, the counting orbit's
+// counters (when it ran), one launch's timeline, and the scene's facts.
+struct RunResult {
+    std::vector<double> frameMs;  // every timed frame, orbit after orbit
+    double wallMs = 0;            // the timed orbits' first event to last: launch gaps included
+    OrbitTiming counted;          // the untimed counting orbit: counters, hit pixels, the kernel that ran
+    TileTimeSummary tiles;
+    SceneFacts scene;
+    double loadMs = 0, resampleMs = 0;  // the volume's load and (name@N) resampling, once per volume
+};
+
+}  // namespace oct
