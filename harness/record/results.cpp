@@ -130,8 +130,14 @@ ResultValues runValues(const RunSpec& spec, const RunResult& r) {
     v.insert(v.end(), axes.begin(), axes.end());
     if (r.counted.haveCounters) {
         const double orbitRays = rays * double(r.counted.frameMs.size());
-        for (const auto& [key, value] : perRayValues(r.counted.counters, orbitRays))
-            v.push_back({key == "deepest_stack" || key == "cap_hits" ? key : key + "_per_ray", value});
+        // Every counter per ray, but cap_hits: that one is the total (perRayValues' last two), which
+        // must stay 0.
+        const ResultValues perRay = perRayValues(r.counted.counters, orbitRays);
+        for (std::size_t i = 0; i < perRay.size(); ++i) {
+            const bool total = i + 2 >= perRay.size();
+            if (!total && perRay[i].first == "cap_hits") continue;
+            v.push_back({total ? perRay[i].first : perRay[i].first + "_per_ray", perRay[i].second});
+        }
         v.push_back({"hit_fraction", double(r.counted.hitPixels) / orbitRays});
     }
     return v;
