@@ -19,6 +19,7 @@
 #include "harness/options.h"
 #include "harness/record/median.h"
 #include "harness/record/results.h"
+#include "harness/run.h"
 #include "harness/scenes.h"
 
 #include <algorithm>
@@ -52,14 +53,16 @@ struct ErrorOptions {
 
 // One configuration: a renderer and the settings it renders with.
 struct ErrorConfig {
-    ErrorConfig(std::string n, std::string g, RendererKind k) : name(std::move(n)), group(std::move(g)), kind(k) {}
+    ErrorConfig(std::string n, std::string g, RendererKind k) : name(std::move(n)), group(std::move(g)) {
+        run.renderer = k;
+    }
     std::string name, group;
-    RendererKind kind;
+    // The renderer and its settings (iso test, compositing, declared knobs);
+    // the iso, size, angles and macro cells are the command's.
+    RunSpec run;
     Precision precision = Precision::Float;
-    IsoTest isoTest = IsoTest::Exact;
-    RenderParams knobs;  // the renderers' declared knobs (variants/params.h) are read from here
-    float alpha = 1.0f, ertAlpha = RenderParams{}.ertAlpha;
-    bool transparent() const { return alpha < 1.0f; }
+    RendererKind kind() const { return run.renderer; }
+    bool transparent() const { return run.params.alpha < 1.0f; }
 };
 
 constexpr float kErtTruthAlpha = 0.3f;  // opacity per crossing of the early-termination rows
@@ -82,26 +85,26 @@ std::vector<ErrorConfig> allConfigs() {
     d.precision = Precision::Double;
     c.push_back(d);
     ErrorConfig lin{"reference-linear", "linear", ref};
-    lin.isoTest = IsoTest::Linear;
+    lin.run.params.isoTest = IsoTest::Linear;
     c.push_back(lin);
     for (float t : {1e-4f, 1e-3f, 1e-2f, 1e-1f}) {
         ErrorConfig s{"stackless-thesis-" + fmt(t), "thesis", thesis};
-        s.knobs.stacklessThreshold = t;
+        s.run.params.stacklessThreshold = t;
         c.push_back(s);
     }
     for (float h : {2.0f, 1.0f, 0.5f, 0.25f, 0.125f, 0.0625f})
         for (int k : {0, 4})
             for (bool skip : {false, true}) {
                 ErrorConfig m{"march-h" + fmt(h) + "-k" + std::to_string(k) + (skip ? "-skip" : ""), "march", march};
-                m.knobs.marchStep = h;
-                m.knobs.marchRefine = k;
-                m.knobs.marchSkipEmpty = skip;
+                m.run.params.marchStep = h;
+                m.run.params.marchRefine = k;
+                m.run.params.marchSkipEmpty = skip;
                 c.push_back(m);
             }
     for (float e : {0.9f, 0.95f, 0.99f, 1.0f}) {
         ErrorConfig t{e < 1.0f ? "ert-" + fmt(e) : "ert-none", "ert", ref};
-        t.alpha = kErtTruthAlpha;
-        t.ertAlpha = e;
+        t.run.params.alpha = kErtTruthAlpha;
+        t.run.params.ertAlpha = e;
         c.push_back(t);
     }
     return c;
@@ -147,10 +150,10 @@ FrameSettings settingsFor(const ErrorConfig& c, const FrameSettings& base) {
     FrameSettings s = base;
     s.precision = c.precision;
     s.recordHits = true;
-    s.render.isoTest = c.isoTest;
-    applyRendererParams(s.render, c.knobs);
-    s.render.alpha = c.alpha;
-    s.render.ertAlpha = c.ertAlpha;
+    s.render.isoTest = c.run.params.isoTest;
+    applyRendererParams(s.render, c.run.params);
+    s.render.alpha = c.run.params.alpha;
+    s.render.ertAlpha = c.run.params.ertAlpha;
     return s;
 }
 
@@ -159,7 +162,7 @@ FrameSettings settingsFor(const ErrorConfig& c, const FrameSettings& base) {
 FrameSettings truthSettings(const FrameSettings& base, bool transparent) {
     ErrorConfig t{"truth", "truth", kReferenceRenderer};
     t.precision = Precision::Double;
-    if (transparent) t.alpha = kErtTruthAlpha, t.ertAlpha = 1.0f;
+    if (transparent) t.run.params.alpha = kErtTruthAlpha, t.run.params.ertAlpha = 1.0f;
     return settingsFor(t, base);
 }
 
@@ -195,10 +198,10 @@ std::string csvHeader() {
 // The cells of csvHeader's knob columns for a configuration.
 std::string knobCells(const ErrorConfig& c) {
     std::string s;
-    const RendererParams own = rendererParams(c.kind);
+    const RendererParams own = rendererParams(c.kind());
     for (const RendererParam* p : allRendererParams()) {
         const bool mine = std::any_of(own.begin(), own.end(), [p](const RendererParam& q) { return &q == p; });
-        s += (mine ? p->text(c.knobs) : "") + ",";
+        s += (mine ? p->text(c.run.params) : "") + ",";
     }
     return s;
 }
@@ -214,10 +217,10 @@ std::string csvRow(const std::string& volume, float iso, const Row& r, const Fra
     };
     const double rays = double(r.rays);
     std::ostringstream o;
-    o << volume << ',' << fmt(iso) << ',' << c.name << ',' << c.group << ',' << rendererName(c.kind) << ','
+    o << volume << ',' << fmt(iso) << ',' << c.name << ',' << c.group << ',' << rendererName(c.kind()) << ','
       << (c.precision == Precision::Double ? "double" : "float") << ','
-      << (c.isoTest == IsoTest::Exact ? "exact" : "linear") << ',' << knobCells(c) << fmt(c.alpha) << ','
-      << (c.transparent() ? fmt(c.ertAlpha) : "") << ',' << base.width << ',' << base.height << ',' << angles << ','
+      << (c.run.params.isoTest == IsoTest::Exact ? "exact" : "linear") << ',' << knobCells(c)
+      << fmt(c.run.params.alpha) << ',' << (c.transparent() ? fmt(c.run.params.ertAlpha) : "") << ',' << base.width << ',' << base.height << ',' << angles << ','
       << m.pixels << ',' << m.truthHits << ',' << m.hits << ',' << m.hitMissDiffer << ',' << g(m.hitMissShare())
       << ',' << g(m.colourRmse()) << ',' << g(m.colourMax) << ',' << g(m.depthMean()) << ',' << g(m.depthMedian()) << ',' << g(m.depthMax) << ','
       << g(r.msSum / angles) << ',' << threads << ',' << g(double(r.counters[RayCounterIndex::samples]) / rays)
@@ -283,12 +286,12 @@ int runError(const ErrorOptions& o) {
         for (std::size_t i = 0; i < rows.size(); ++i) {
             Row& r = rows[i];
             const FrameSettings fs = settingsFor(r.config, at);
-            const Frame f = pv->renderCpu(r.config.kind, fs);
+            const Frame f = pv->renderCpu(r.config.kind(), fs);
             r.metrics.add(f, truth[r.config.transparent() ? 1 : 0]);
             // The frame time: the median of --repeats renders (a shared
             // machine's noise), the first one included.
             std::vector<double> ms{f.milliseconds};
-            for (int k = 1; k < o.repeats; ++k) ms.push_back(pv->renderCpu(r.config.kind, fs).milliseconds);
+            for (int k = 1; k < o.repeats; ++k) ms.push_back(pv->renderCpu(r.config.kind(), fs).milliseconds);
             const double mid = median(ms);  // harness/record/median.h
             r.msSum += mid;
             r.counters.merge(f.counters);

@@ -7,6 +7,7 @@
 #include "harness/commands/commands.h"
 #include "harness/check/image_diff.h"
 #include "harness/record/results.h"
+#include "harness/run.h"
 #include "harness/scenes.h"
 #include "io/image_io.h"
 
@@ -41,25 +42,35 @@ struct RenderOutcome {
     Device device = Device::Cpu;  // the device that rendered
 };
 
-FrameSettings settingsFrom(const RenderOptions& o) {
-    FrameSettings s;
-    parseSize("--size", o.size, s.width, s.height);
-    s.camera.angleDeg = o.angle;
-    s.camera.elevationDeg = o.elevation;
-    s.render.iso = o.iso;
-    s.render.isoTest = parseIsoTest("--iso-test", o.isoTest);
-    s.render.shading.lit = parseShading("--shading", o.shading);
+// The run description of render's and run's options: all but the renderer
+// (one table row each) and the GPU placement and launch shape, which are
+// parsed only where the GPU renders (renderTable).
+RunSpec runFrom(const RenderOptions& o) {
+    RunSpec run;
+    parseSize("--size", o.size, run.width, run.height);
+    run.camera.angleDeg = o.angle;
+    run.camera.elevationDeg = o.elevation;
+    run.macroLevels = o.macroLevels;
+    RenderParams& p = run.params;
+    p.iso = o.iso;
+    p.isoTest = parseIsoTest("--iso-test", o.isoTest);
+    p.shading.lit = parseShading("--shading", o.shading);
     if (o.transparent < 0.0f || o.transparent > 1.0f)
         throw CLI::ValidationError("--transparent", "alpha must be in (0, 1]");
-    s.render.alpha = o.transparent > 0.0f ? o.transparent : 1.0f;
-    s.threads = o.threads;
-    applyRendererParams(s.render, o.knobs);
-    s.precision = parsePrecision("--precision", o.precision);
-    s.kernel = parseKernelRequest("--kernel", o.kernel);
-    s.treeCache = o.gpu.treeCache == "shared";
-    s.coopBudget = o.gpu.coop;
-    if (s.coopBudget >= 0 && s.render.alpha < 1.0f)
+    p.alpha = o.transparent > 0.0f ? o.transparent : 1.0f;
+    applyRendererParams(p, o.knobs);
+    run.kernel = parseKernelRequest("--kernel", o.kernel);
+    run.launch.treeCache = o.gpu.treeCache == "shared";
+    run.launch.coopBudget = o.gpu.coop;
+    if (run.launch.coopBudget >= 0 && p.alpha < 1.0f)
         throw CLI::ValidationError("--coop", "cooperative slow rays are opaque only (not with --transparent)");
+    return run;
+}
+
+FrameSettings settingsFrom(const RenderOptions& o) {
+    FrameSettings s = runFrom(o).frame();
+    s.threads = o.threads;
+    s.precision = parsePrecision("--precision", o.precision);
     return s;
 }
 
