@@ -4,9 +4,10 @@
     /usr/bin/python3 analysis/error_plot.py RESULTS_DIR [--bench BENCH.json ...] [--out DIR]
 
 Reads every error-<volume>-<iso>.csv under RESULTS_DIR (written by `octbench
-error`) and, where given or found under RESULTS_DIR (*.json with a
-"benchmarks" list: octbench-bench output), GPU frame times. Writes, into
---out (default RESULTS_DIR):
+error`) and, where given or found under RESULTS_DIR (the octbench-bench JSON
+among the *.json), GPU frame times: every repetition's `frame_ms_median`,
+errored runs left out, as analysis/octbench_results.py (the one reader of
+bench JSON) reads them. Writes, into --out (default RESULTS_DIR):
   pareto-<volume>-<iso>.svg  per volume: error vs ms, log-log, one panel per
                              metric (hit/miss share, colour RMSE, median
                              depth error); CPU time, and GPU time where a
@@ -21,12 +22,13 @@ error`) and, where given or found under RESULTS_DIR (*.json with a
                              float reference (geometric means over volumes),
                              with the GPU benchmarks' card, commit and size
 
-A GPU benchmark matches a configuration when its label's renderer, dataset
-and iso are the configuration's and every knob the label names equals the
-configuration's value (renderer=march march_step=0.25 march_refine=4
-march_skip_empty=1 iso_test=linear stackless_threshold=0.01 alpha=0.3
-ert_alpha=0.9); a knob the label does not name is taken at its default
-(RenderParams in core/render.h). Double-precision rows have no GPU time.
+A GPU benchmark matches a configuration when its renderer, dataset and iso
+(octbench_results' axes) are the configuration's and every knob its label
+names (octbench_results.label_pairs) equals the configuration's value
+(renderer=march march_step=0.25 march_refine=4 march_skip_empty=1
+iso_test=linear stackless_threshold=0.01 alpha=0.3 ert_alpha=0.9); a knob
+the label does not name is taken at its default (RenderParams in
+core/render.h). Double-precision rows have no GPU time.
 
 Deterministic output (as analysis/thesis_tables.py): SVG with a fixed hash
 salt, no dates, text kept as text; rows in the CSVs' order. Zero errors are
@@ -38,10 +40,12 @@ only the markdown is written (with a note).
 import argparse
 import csv
 import glob
-import json
 import math
 import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from octbench_results import label_pairs, load_bench  # noqa: E402
 
 # RenderParams' defaults (core/render.h): what a label without a knob means.
 DEFAULTS = {"iso_test": "exact", "stackless_threshold": "0.001", "march_step": "0.5", "march_refine": "4",
@@ -81,28 +85,22 @@ def config_knobs(row):
 
 
 def read_bench(paths, sources=None):
-    """[(label dict, frame_ms_median)] of every benchmark repetition; appends to `sources` one line per file
+    """[(row, label pairs, frame_ms_median)] of every benchmark repetition of the bench JSON among `paths` (rows
+    and pairs as octbench_results reads them; other files are skipped); appends to `sources` one line per file
     that had any (its card, commit, protocol and image sizes)."""
     out = []
     for p in paths:
-        try:
-            with open(p) as f:
-                j = json.load(f)
-        except (OSError, json.JSONDecodeError):
+        got = load_bench(p)
+        if got is None:
             continue
-        if not isinstance(j, dict) or "benchmarks" not in j:
-            continue
+        rows, c = got
         sizes, n = set(), 0
-        for b in j["benchmarks"]:
-            if b.get("run_type", "iteration") != "iteration" or b.get("error_occurred"):
-                continue
-            kv = dict(item.split("=", 1) for item in b.get("label", "").split() if "=" in item)
-            if "renderer" in kv and "frame_ms_median" in b:
-                out.append((kv, float(b["frame_ms_median"])))
-                sizes.add(kv.get("size", "?"))
+        for r in rows:
+            if "frame_ms_median" in r["raw"]:
+                out.append((r, label_pairs(r["raw"].get("label")), float(r["raw"]["frame_ms_median"])))
+                sizes.add(r["size"] or "?")
                 n += 1
         if n and sources is not None:
-            c = j.get("context", {}) if isinstance(j.get("context"), dict) else {}
             sources.append(f"`{os.path.basename(p)}`: {n} benchmarks, {c.get('gpu', 'GPU unknown')}, octbench commit "
                            f"{str(c.get('octbench_git_sha', '?'))[:7]}, {c.get('octbench_protocol', 'protocol unknown')}, "
                            f"image {', '.join(sorted(sizes))}; GPU ms = the median frame time")
@@ -115,8 +113,8 @@ def gpu_ms(bench, row):
         return None
     want = config_knobs(row)
     hits = []
-    for kv, ms in bench:
-        if kv.get("renderer") != row["renderer"] or kv.get("dataset") != row["volume"] or g(kv.get("iso", "nan")) != g(row["iso"]):
+    for axes, kv, ms in bench:
+        if axes["renderer"] != row["renderer"] or axes["dataset"] != row["volume"] or axes["iso"] != g(row["iso"]):
             continue
         ok = True
         for key, default in DEFAULTS.items():

@@ -67,6 +67,9 @@ import sys
 from dataclasses import dataclass, replace
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+from octbench_results import bench_axes, load_bench  # noqa: E402
+
 THESIS_VALUES = os.path.join(HERE, "thesis_values.json")
 
 
@@ -382,42 +385,39 @@ def thesis_csv(values=None):
 
 
 # ---------------------------------------------------------------------------
-# Bench JSON: the model beside what cudaOccupancyMaxActiveBlocksPerMultiprocessor
-# reported for our kernels.
-
-def parse_bench_name(name):
-    # fps/<renderer>/<dataset>/L3/iso80/256thr/16x16/reg0/tex3d-tex2d/512x512[/...]
-    parts = name.split("/")
-    bx, by = (int(v) for v in parts[6].split("x"))
-    return {"renderer": parts[1], "dataset": parts[2], "block": parts[6], "threads": bx * by,
-            "reg_cap": parts[7], "placement": parts[8]}
-
+# Bench JSON (read by octbench_results.py): the model beside what
+# cudaOccupancyMaxActiveBlocksPerMultiprocessor reported for our kernels.
 
 def device_for_cc(cc):
     return {"9.0": "sm_90", "1.3": "sm_13"}.get(str(cc))
 
 
 def bench_rows(path, device=None):
-    with open(path) as f:
-        j = json.load(f)
-    ctx = j.get("context", {})
+    """(device, context, rows) of a bench JSON (octbench_results.load_bench's repetitions with a `registers`
+    counter): one row per distinct launch (renderer, block, register cap, placement, schedule, tree cache, coop
+    budget, and the kernel's registers, local and shared bytes and runtime occupancy), the model's occupancy
+    beside the runtime's."""
+    got = load_bench(path)
+    if got is None:
+        raise ValueError(f"{path}: not an octbench-bench JSON")
+    runs, ctx = got
     dev = device or device_for_cc(ctx.get("gpu_cc")) or "sm_90"
     seen = {}
-    for b in j.get("benchmarks", []):
-        if b.get("run_type", "iteration") != "iteration" or b.get("error_occurred"):
+    for r in runs:
+        b = r["raw"]
+        threads = bench_axes(b).get("threads")
+        if "registers" not in b or threads is None:
             continue
-        if "registers" not in b:
-            continue
-        n = parse_bench_name(b["name"])
         regs, local, smem = int(b["registers"]), int(b.get("local_bytes", 0)), int(b.get("static_smem_bytes", 0))
-        key = (n["renderer"], n["block"], n["reg_cap"], n["placement"], regs, local, smem, b.get("occupancy"))
+        key = (r["renderer"], r["block"], r["reg"], r["placement"], r["schedule"], r["tree_cache"], r["coop"], regs,
+               local, smem, b.get("occupancy"))
         if key in seen:
             seen[key]["runs"] += 1
             continue
-        o = occupancy(dev, n["threads"], regs, smem)
+        o = occupancy(dev, threads, regs, smem)
         runtime = b.get("occupancy")
-        seen[key] = {"renderer": n["renderer"], "block": n["block"], "threads": n["threads"],
-                     "reg_cap": n["reg_cap"], "placement": n["placement"], "registers": regs,
+        seen[key] = {"renderer": r["renderer"], "block": r["block"], "threads": threads,
+                     "reg_cap": r["reg"], "placement": r["placement"], "registers": regs,
                      "local_bytes": local, "shared_bytes": smem, "model_blocks": o.active_blocks,
                      "model_occupancy": o.occupancy, "limiters": "+".join(o.limiters),
                      "runtime_occupancy": runtime,

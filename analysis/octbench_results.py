@@ -1,8 +1,9 @@
 """The one reader of octbench output: every kind as uniform rows, and bench JSON as one record per benchmark.
 Standard library only.
 
-    from octbench_results import load, load_records
+    from octbench_results import load, load_bench, load_records
     rows, context = load(path)                    # one file of any kind: a row per repetition
+    got = load_bench(path)                        # (rows, context) of a bench JSON file, None for any other
     records, files = load_records(results_dir)    # every bench JSON under a folder: a record per benchmark
 
 Kinds (detected from the content):
@@ -26,7 +27,9 @@ the time (DEFAULTS): schedule "blocks", kernel_request and kernel "generic",
 tree_cache "none", coop "-1" (every earlier run used the generic kernel
 without the cache). Plus "fps" (bench: the repetition's mean FPS; sweep:
 fps_avg) where there is one, and "raw", the record as stored. context is the
-bench context, or the provenance block of the first render/sweep record.
+bench context ({} where it is missing or no object), or the provenance block
+of the first render/sweep record. load_bench is load for the bench JSON
+among other files: None for a file of another kind or one it cannot read.
 
 A benchmark's axes (bench_axes) come from its top-level keys (AXIS_KEYS:
 renderer, dataset, iso, macro_levels, block, threads_per_block, reg_cap,
@@ -314,7 +317,8 @@ def _bench(j):
         spec = b.get("specialised")
         axes["specialised"] = bool(spec) if isinstance(spec, (int, float)) else axes["kernel"] != "generic"
         rows.append(dict(axes, fps=b.get("fps"), raw=b))
-    return rows, j.get("context", {})
+    context = j.get("context")
+    return rows, context if isinstance(context, dict) else {}
 
 
 def _stem(path):
@@ -380,19 +384,29 @@ def _truncated_bench(text):
         return None
 
 
+def _parse(path, text):
+    """The JSON of a file's text; a bench JSON file cut short is read up to its last complete benchmark, with a
+    warning; json.JSONDecodeError where the text is neither (sweep JSON lines, anything else)."""
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError:
+        j = _truncated_bench(text)
+        if j is None:
+            raise
+        print(f"warning: {path} is cut short; read its {len(j['benchmarks'])} complete benchmark records",
+              file=sys.stderr)
+        return j
+
+
 def load(path):
     """(rows, context) of one octbench output file of any kind. A bench file
     cut short is read up to its last complete benchmark, with a warning."""
     with open(path) as f:
         text = f.read()
     try:
-        j = json.loads(text)
+        j = _parse(path, text)
     except json.JSONDecodeError:
-        j = _truncated_bench(text)
-        if j is None:
-            return _sweep([json.loads(line) for line in text.splitlines() if line.strip()])
-        print(f"warning: {path} is cut short; read its {len(j['benchmarks'])} complete benchmark records",
-              file=sys.stderr)
+        return _sweep([json.loads(line) for line in text.splitlines() if line.strip()])
     if isinstance(j, dict) and "benchmarks" in j:
         return _bench(j)
     if isinstance(j, dict) and "renderers" in j:
@@ -400,6 +414,20 @@ def load(path):
     if isinstance(j, dict) and "key" in j:  # a one-row sweep log
         return _sweep([j])
     raise ValueError(f"{path}: not an octbench output (bench JSON, render --stats JSON or sweep JSON lines)")
+
+
+def load_bench(path):
+    """(rows, context) of one bench JSON file, as load reads it; None where the file cannot be read or is no
+    bench JSON (render --stats JSON, sweep lines, other JSON), for the scripts that take every *.json of a
+    folder and read the bench files among them."""
+    try:
+        with open(path) as f:
+            j = _parse(path, f.read())
+    except (OSError, ValueError):  # ValueError: not UTF-8, not JSON
+        return None
+    if not (isinstance(j, dict) and isinstance(j.get("benchmarks"), list)):
+        return None
+    return _bench(j)
 
 
 def kind(path):

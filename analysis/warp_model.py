@@ -75,15 +75,20 @@ shared; a fetch stalls it for `latency` cycles less what the other resident warp
 the SMs in launch order, warps-per-sm / 8 at a time per SM, the next to the SM where a block's last
 warp ended first. Printed per file: frame time (us at --clock GHz), longest warp, sm_busy (as
 harness/record/tile_times.h), for blocks and spread with read-ahead and blocks without; the spread/blocks
-FPS ratio and the read-ahead's (with / without, blocks). --bench bench-sched.json and --readahead
-compare.md (compare_runs' table, new / base) give the measured ratios and the model's error
-(predicted / measured - 1); --fit LATENCIES:HIDES picks the grid point with the least largest
-|error| over the spread/blocks ratios of the --fit-on dataset and reports in- and out-of-sample
-errors separately.
+FPS ratio and the read-ahead's (with / without, blocks). --bench bench-sched.json (octbench-bench JSON,
+read by octbench_results.py) and --readahead compare.md (compare_runs' table, new / base) give the
+measured ratios and the model's error (predicted / measured - 1); --fit LATENCIES:HIDES picks the
+grid point with the least largest |error| over the spread/blocks ratios of the --fit-on dataset and
+reports in- and out-of-sample errors separately.
 """
 
 import argparse
+import os
+import statistics
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from octbench_results import load_bench  # noqa: E402
 
 DEFAULT_COSTS = dict(leaf=60, node=200, enter=120, cell=90, exact=100, search=200, ray=900, idle=100, share=40)
 TRAVERSAL = set("mMn")
@@ -461,7 +466,6 @@ def simulate(blocks, sms=132, warps_per_sm=16, issue=4.0, latency=400.0, hide=8.
 
 def steps_header(path):
     """(dataset, iso, renderer) from a steps file's first line, or the file name's."""
-    import os
     with open(path) as f:
         first = f.readline().split()
     try:
@@ -474,16 +478,17 @@ def steps_header(path):
 
 
 def bench_fps(path):
-    """{(renderer, dataset, iso, schedule): fps} of a bench JSON (labels key=value)."""
-    import json
-    out = {}
-    with open(path) as f:
-        for b in json.load(f).get("benchmarks", []):
-            lab = dict(kv.split("=", 1) for kv in b.get("label", "").split() if "=" in kv)
-            if "fps" in b and "renderer" in lab:
-                out[(lab["renderer"], lab.get("dataset"), "%g" % float(lab.get("iso", "nan")),
-                     lab.get("schedule", "blocks"))] = b["fps"]
-    return out
+    """{(renderer, dataset, iso, schedule): fps} of a bench JSON (octbench_results.load_bench's rows): the
+    median over the repetitions of that key (of every benchmark with it, where other axes such as the levels
+    or the kernel vary)."""
+    got = load_bench(path)
+    if got is None:
+        raise ValueError("%s: not an octbench-bench JSON" % path)
+    fps = {}
+    for r in got[0]:
+        if r["fps"] is not None:
+            fps.setdefault((r["renderer"], r["dataset"], r["iso"], r["schedule"]), []).append(r["fps"])
+    return {k: statistics.median(v) for k, v in fps.items()}
 
 
 def compare_ratios(path):

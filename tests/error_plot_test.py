@@ -17,7 +17,9 @@ them (harness/bench/bench_case.h caseLabel + qualityLabel, bench.cpp's
    the double-precision row has no GPU time.
 2. Summary: error_summary.md names the JSON file and its GPU on a
    "GPU source:" line, and the GPU ms column follows the matches.
-3. Determinism: two runs give byte-identical error_time CSV and summary
+3. Without --bench, the bench JSON among RESULTS' *.json is found
+   (octbench_results.load_bench) and the other JSON left out.
+4. Determinism: two runs give byte-identical error_time CSV and summary
    (and SVG where matplotlib is here); without matplotlib (simulated) the
    CSV is the same and the summary says the plots were skipped.
 """
@@ -183,6 +185,22 @@ class ErrorPlot(unittest.TestCase):
         by = {r["config"]: r for r in rows}
         self.assertEqual(by["reference"]["cpu_ms_per_frame"], "15.06096")
         self.assertEqual(by["march-h0.5-k4-skip"]["march_skip_empty"], "1")
+
+    def test_bench_found_under_results(self):
+        # Without --bench: the bench JSON among RESULTS' *.json; octbench error's own JSON (provenance, a label)
+        # and text that is no JSON are no bench files.
+        with open(os.path.join(self.results, "error-engine-80.json"), "w") as f:
+            json.dump({"angles": 2, "iso": 80, "label": "renderer=reference", "provenance": {}}, f)
+        with open(os.path.join(self.results, "notes.json"), "w") as f:
+            f.write("not json\n")
+        shutil.copy(self.json, os.path.join(self.results, BENCH_NAME))
+        out = os.path.join(self.dir, "found")
+        self.assertEqual(quiet(ep.main, [self.results, "--out", out]), 0)
+        for r in self.time_rows(out):
+            self.assertEqual(r["gpu_ms_per_frame"], EXPECTED_GPU_MS[r["config"]], r["config"])
+        src = [ln for ln in read(os.path.join(out, "error_summary.md")).splitlines() if ln.startswith("GPU source:")]
+        self.assertEqual(len(src), 1, src)
+        self.assertIn("`" + BENCH_NAME + "`", src[0])
 
     def test_summary_names_the_gpu_source(self):
         text = read(os.path.join(self.generate("out"), "error_summary.md"))

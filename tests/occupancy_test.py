@@ -24,6 +24,7 @@ import unittest
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "analysis"))
 import occupancy as occ  # noqa: E402
+import octbench_results as obr  # noqa: E402
 
 VALUES = occ.load_thesis_values()
 BENCH = os.path.join(ROOT, "results", "h100-80gb-hbm3", "bench-L3.json")
@@ -194,13 +195,16 @@ class Sm90(unittest.TestCase):
             runs = [b for b in json.load(f)["benchmarks"] if b.get("run_type") == "iteration" and "registers" in b]
         self.assertTrue(runs)
         for b in runs:
-            n = occ.parse_bench_name(b["name"])
-            o = occ.occupancy("sm_90", n["threads"], int(b["registers"]), int(b["static_smem_bytes"]))
+            o = occ.occupancy("sm_90", obr.bench_axes(b)["threads"], int(b["registers"]), int(b["static_smem_bytes"]))
             self.assertAlmostEqual(o.occupancy, b["occupancy"], places=9, msg=b["name"])
             self.assertEqual(o.active_warps, int(b["active_warps_per_sm"]), b["name"])
         dev, _, rows = occ.bench_rows(BENCH)
         self.assertEqual(dev, "sm_90")
         self.assertTrue(all(r["agrees"] for r in rows))
+        # The launch axes as the labels name them: a persistent run's placement, not its name's schedule token.
+        self.assertEqual({(r["renderer"], r["placement"]) for r in rows},
+                         {(obr.label_pairs(b["label"])["renderer"], obr.label_pairs(b["label"])["placement"])
+                          for b in runs})
 
 
 def squash(s):

@@ -14,14 +14,21 @@
 4. label_pairs: values holding commas (auto_ms), , and ; as separators.
 5. The two views agree on the committed results: every record's axes are
    those of a row of its file.
+6. load_bench: a bench JSON file's rows and context as load reads them
+   (context {} where it has none), a file cut short up to its last complete
+   benchmark; None for render --stats JSON, sweep lines, other JSON, text
+   that is no JSON, a file not UTF-8 and a missing file; every committed
+   bench JSON as load reads it, every other committed JSON None.
 """
 
+import io
 import json
 import os
 import shutil
 import sys
 import tempfile
 import unittest
+from contextlib import redirect_stderr
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "analysis"))
@@ -197,6 +204,87 @@ class Records(unittest.TestCase):
             ("oracle", "tooth", 3, 50.0, 5, None, "bench.json", None),  # an aggregate alone: its repetitions
         ])
         self.assertEqual(recs[2]["kernel_request"], "generic")  # /generic in the name, kernel_request in the label
+
+
+class LoadBench(unittest.TestCase):
+    def setUp(self):
+        self.dir = tempfile.mkdtemp(prefix="octbench_results_test.")
+
+    def tearDown(self):
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+    def write(self, name, text, mode="w"):
+        path = os.path.join(self.dir, name)
+        with open(path, mode) as f:
+            f.write(text)
+        return path
+
+    def test_bench_json_as_load_reads_it(self):
+        path = self.write("bench.json", json.dumps({"context": {"gpu": "H999"}, "benchmarks": BENCH}))
+        rows, context = obr.load_bench(path)
+        self.assertEqual((rows, context), obr.load(path))
+        self.assertEqual(context, {"gpu": "H999"})
+        # The repetitions: aggregates and the errored run are no rows.
+        self.assertEqual([(r["renderer"], r["fps"]) for r in rows],
+                         [("stackless", 100.0), ("stackless", 300.0), ("stackless", 110.0), ("dda", 100.0),
+                          ("dda", 300.0), ("dda", 110.0), ("reference", 40.0)])
+
+    def test_context_missing_or_no_object(self):
+        entry = {"fps": 50.0, "label": "renderer=dda dataset=toy iso=80 schedule=spread"}
+        for j in ({"benchmarks": [entry]}, {"context": None, "benchmarks": [entry]},
+                  {"context": [1], "benchmarks": [entry]}):
+            rows, context = obr.load_bench(self.write("bench.json", json.dumps(j)))
+            self.assertEqual(context, {}, j)
+            self.assertEqual([(r["renderer"], r["dataset"], r["iso"], r["schedule"], r["fps"]) for r in rows],
+                             [("dda", "toy", "80", "spread", 50.0)], j)
+
+    def test_cut_short(self):
+        text = json.dumps({"context": {"date": "1"}, "benchmarks": BENCH[:3]}, indent=2)
+        cut = text[:text.rindex('"fps"')]  # inside the third benchmark record
+        path = self.write("cut.json", cut)
+        err = io.StringIO()
+        with redirect_stderr(err):
+            rows, context = obr.load_bench(path)
+        self.assertEqual([r["fps"] for r in rows], [100.0, 300.0])
+        self.assertEqual(context, {"date": "1"})
+        self.assertIn("cut short; read its 2 complete benchmark records", err.getvalue())
+
+    def test_other_files_are_none(self):
+        sweep = json.dumps({"key": "k", "renderer": "dda", "volume": "a.nrrd", "iso": 80, "macro_levels": 3,
+                            "width": 8, "height": 8})
+        others = {
+            "render.json": json.dumps({"volume": "a.nrrd", "renderers": []}),
+            "sweep.json": sweep + "\n" + sweep + "\n",
+            "one-line-sweep.json": sweep,
+            "provenance.json": json.dumps({"provenance": {"git_sha": "x"}, "volume": "engine"}),
+            "list.json": json.dumps([{"benchmarks": []}]),
+            "no-list.json": json.dumps({"context": {}, "benchmarks": {"name": "x"}}),
+            "text.json": "not json\n",
+            "empty.json": "",
+        }
+        for name, text in others.items():
+            self.assertIsNone(obr.load_bench(self.write(name, text)), name)
+        self.assertIsNone(obr.load_bench(self.write("binary.json", b'\xff\xfe{"benchmarks": []}', "wb")))
+        self.assertIsNone(obr.load_bench(os.path.join(self.dir, "missing.json")))
+        self.assertIsNone(obr.load_bench(self.dir))  # a folder
+        # load reads the render and sweep files as their kinds (load_bench only leaves them out).
+        self.assertEqual(len(obr.load(os.path.join(self.dir, "sweep.json"))[0]), 2)
+
+    def test_committed_bench_files_as_load_reads_them(self):
+        results = os.path.join(ROOT, "results")
+        n = 0
+        for root, _, names in sorted(os.walk(results)):
+            for name in sorted(names):
+                if not name.endswith(".json"):
+                    continue
+                path = os.path.join(root, name)
+                got = obr.load_bench(path)
+                if obr.kind(path) == "bench":
+                    self.assertEqual(got, obr.load(path), path)
+                    n += 1
+                else:
+                    self.assertIsNone(got, path)
+        self.assertTrue(n)
 
 
 class CommittedResults(unittest.TestCase):

@@ -246,6 +246,14 @@ class WarpModel(unittest.TestCase):
         md = self._write("| renderer | dataset | base FPS | new FPS | new / base |\n|---|---|---:|---:|---:|\n"
                          "| dda | toy iso 80 | 10 | 12 | 1.200 | 1 / 1 |\n", ".md")
         self.assertEqual(wm.bench_fps(bench)[("dda", "toy", "80", "spread")], 50)
+        # Repetitions: their median; aggregates and errored runs are no repetitions.
+        lab = '"label": "renderer=dda dataset=toy iso=80 schedule=blocks"'
+        reps = self._write('{"benchmarks": [{"fps": 10, %s}, {"fps": 30, %s}, {"fps": 20, %s}, '
+                           '{"fps": 1, "run_type": "aggregate", "aggregate_name": "cv", %s}, '
+                           '{"fps": 99, "error_occurred": true, %s}]}' % ((lab,) * 5), ".json")
+        self.assertEqual(wm.bench_fps(reps), {("dda", "toy", "80", "blocks"): 20})
+        with self.assertRaises(ValueError):
+            wm.bench_fps(md)  # no bench JSON
         self.assertEqual(wm.compare_ratios(md), {("dda", "toy", "80"): 1.2})
         out = io.StringIO()
         with redirect_stdout(out):
