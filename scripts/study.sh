@@ -26,7 +26,7 @@ usage() {
 usage: scripts/study.sh [--out DIR] [--quick] [--build DIR] [--data DIR] [--dry-run] [--help]
 
   --out DIR    where the results go (default: results/<gpu-name>/, e.g. results/nvidia-h100-80gb-hbm3/)
-  --quick      a short study: 4 volumes, 90-frame orbits, fewer axes (under 5 minutes on an H100)
+  --quick      a short study: 4 volumes, 90-frame orbits, fewer axes (12 s on an H200)
   --build DIR  the build folder holding harness/octbench-bench (default: build/, made by scripts/build.sh)
   --data DIR   the datasets (default: $OCTBENCH_DATA, else ../shared/data)
   --dry-run    print the stages and their commands, run nothing
@@ -74,7 +74,9 @@ OUTDIR=$(cd "$OUTDIR" && pwd)
 DATA_ARGS=(); [ -n "$DATA" ] && DATA_ARGS=(--data "$DATA")
 
 # stage NAME SHARDS SECONDS_PER_SHARD FLAGS...: the stage's benchmarks in SHARDS shards, each skipped when
-# its done-marker exists; SECONDS is the expected length of one shard on an H100/H200.
+# its done-marker exists; SECONDS is the expected length of one shard on an H100/H200 (--quick's: measured
+# on an H200 at 8a9e21b, 12 s for the whole quick study; the full study's: estimates from the rates of the
+# H200 run of 040bfbe).
 FAILED=0
 stage() {
   local name=$1 shards=$2 secs=$3 i json; shift 3
@@ -102,12 +104,12 @@ K=--no-counters
 if [ $QUICK = 1 ]; then
   Q=(--frames 90 --warmup 5)
   SETS=engine,aneurism,bonsai,headsq
-  stage fps 2 40 "${Q[@]}" $K --levels 3 --datasets $SETS --renderers all
-  stage levels 1 40 "${Q[@]}" $K --levels 2,3,4,5 --datasets engine --renderers dda,reference,fullstack,stackless --kernels generic
-  stage sched 1 50 "${Q[@]}" $K --levels 3 --datasets engine,aneurism --renderers reference,fullstack,stackless \
+  stage fps 2 3 "${Q[@]}" $K --levels 3 --datasets $SETS --renderers all
+  stage levels 1 2 "${Q[@]}" $K --levels 2,3,4,5 --datasets engine --renderers dda,reference,fullstack,stackless --kernels generic
+  stage sched 1 4 "${Q[@]}" $K --levels 3 --datasets engine,aneurism --renderers reference,fullstack,stackless \
     --kernels generic --schedules blocks,persistent,spread --coops -1,2
-  stage size2048 1 30 --frames 20 --warmup 2 $K --levels 3 --datasets engine --renderers dda,reference,fullstack --size 2048x2048
-  stage scaled 1 60 "${Q[@]}" $K --levels 3 --datasets engine,engine@512,engine@1024 --renderers dda,reference,fullstack,oracle
+  stage size2048 1 1 --frames 20 --warmup 2 $K --levels 3 --datasets engine --renderers dda,reference,fullstack --size 2048x2048
+  stage scaled 1 2 "${Q[@]}" $K --levels 3 --datasets engine,engine@512,engine@1024 --renderers dda,reference,fullstack,oracle
 else
   THESIS=engine,cranium@512x512x174,engine@1004x525x439
   stage fps 4 120 --levels 3 --renderers all
@@ -145,13 +147,18 @@ fi
 [ -f "$OUTDIR/bench-scaled.json" ] && analyse - $PY "$R/analysis/scaling.py" "$OUTDIR/bench-scaled.json" --out "$OUTDIR/scaling.md"
 analyse - $PY "$R/analysis/thesis_tables.py" "$OUTDIR"
 card=$(nvidia-smi --query-gpu=name,driver_version --format=csv,noheader 2>/dev/null | head -1 || echo "unknown")
-commit=$(git -C "$R" rev-parse --short HEAD 2>/dev/null || echo unknown)
-dirty=$(git -C "$R" status --porcelain 2>/dev/null | grep -qv '^??' && echo " (dirty)" || true)
+# The commit the binary was built from, as its results say (the source tree's git may be another commit, or a
+# stale copy on a host without one): the first merged file's context.
+first=$(ls "$OUTDIR"/bench-*.json 2>/dev/null | head -1)
+commit=$([ -n "$first" ] && $PY -c 'import json, sys
+c = json.load(open(sys.argv[1])).get("context", {})
+print(c.get("octbench_git_sha", "unknown") + (" (dirty)" if c.get("octbench_git_dirty") in ("1", "true") else ""))' \
+  "$first" 2>/dev/null || echo unknown)
 {
   echo "# Study on ${card%%,*}"
   echo
   echo "Made by \`scripts/study.sh $( [ $QUICK = 1 ] && echo --quick )\` on $(date -u +%F), card ${card%%,*}, driver${card#*,},"
-  echo "commit $commit$dirty. Every bench JSON carries the same in its context (gpu, cuda_driver,"
+  echo "commit $commit (the binary's). Every bench JSON carries the same in its context (gpu, cuda_driver,"
   echo "octbench_git_sha). Shards are in shards/; the merged files are bench-STAGE.json; tables.md,"
   echo "coop.md, schedules.md, scaling.md and thesis/ are regenerated from them."
 } > "$OUTDIR/STUDY.md"

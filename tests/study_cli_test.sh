@@ -54,6 +54,9 @@ grep -q "\[fps 1/2\] done already" "$T/run2.log" || fail "no 'done already' line
 for f in bench-fps.json bench-sched.json bench-scaled.json tables.md STUDY.md; do
   [ -s "$T/study/$f" ] || { cat "$T/run2.log" "$T/study/analysis.log"; fail "no $f"; }
 done
+# STUDY.md names the commit the binary's results give (the template's context), not the source tree's.
+sha=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["context"]["octbench_git_sha"])' "$FAKE_TEMPLATE")
+grep -q "commit $sha (the binary's)" "$T/study/STUDY.md" || { cat "$T/study/STUDY.md"; fail "STUDY.md's commit is not $sha"; }
 python3 - "$T/study/bench-fps.json" "$FAKE_TEMPLATE" <<'PY' || fail "the merged fps file lost rows"
 import json, sys
 merged, template = (json.load(open(p)) for p in sys.argv[1:])
