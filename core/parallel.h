@@ -1,7 +1,8 @@
-// The one CPU thread pool of octbench (host only): an index range shared
-// out in chunks, in order, among a fixed number of threads, the calling
-// thread being thread 0. The octree build (leaf slices), the CPU renderer
-// (rows), `verify` (rays) and the resampler (slices) all run on it.
+// The one parallel loop of octbench's CPU work (host only): an index range
+// shared out in chunks, in order, among a fixed number of threads started
+// for the call, the calling thread being thread 0. The octree build (leaf
+// slices), the CPU renderer (rows), `verify` (rays) and the resampler
+// (slices) all run on it.
 #pragma once
 
 #include <algorithm>
@@ -43,7 +44,13 @@ void parallelChunks(int threads, int64_t count, int64_t chunk, F&& body) {
         }
     };
     std::vector<std::thread> pool;
-    for (int t = 1; t < n; ++t) pool.emplace_back(work, t);
+    try {
+        for (int t = 1; t < n; ++t) pool.emplace_back(work, t);
+    } catch (...) {  // no thread to be had: stop the started ones, then report it
+        next = count;
+        for (std::thread& t : pool) t.join();
+        throw;
+    }
     work(0);
     for (std::thread& t : pool) t.join();
     if (error) std::rethrow_exception(error);

@@ -32,7 +32,7 @@ std::vector<std::pair<std::string, std::string>> gpuProvenance();
 
 // What ran on the GPU: the timed kernel (core/spec.h) and what the
 // compiler made of it, on which GPU, placement and launch. Written by
-// results.h (kernelFactsJson, kernelFactsValues) under one key set.
+// results.h (kernelFactsJson, kernelValues) under one key set.
 struct KernelFacts {
     KernelChoice choice;
     std::string gpu, placement, launch;

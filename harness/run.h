@@ -1,9 +1,10 @@
 // One run, described and answered in one typed form (issue 27): what a
 // command asks of a renderer (RunSpec) and what came back (RunResult). The
 // bench and the sweep build RunSpecs and hand them to the GPU seam
-// (backend.h) or the CPU loop; render and error take their frames from
-// RunSpec::frame(), the one mapping to what a frame reads. results.h writes
-// a result under the one key set (runValues).
+// (backend.h) or the CPU loop, render and run take their frames from
+// RunSpec::frame(), the one mapping to what a frame reads, and each of
+// error's configurations is one (its renderer and settings). results.h
+// writes a result under the one key set (runValues).
 #pragma once
 
 #include "harness/backend.h"
@@ -50,7 +51,9 @@ struct RunResult {
     OrbitTiming counted;          // the untimed counting orbit: counters, hit pixels, the kernel that ran
     TileTimeSummary tiles;
     SceneFacts scene;
-    double loadMs = 0, resampleMs = 0;  // the volume's load and (name@N) resampling, once per volume
+    // The volume's load and (name@N) resampling: once per volume, so every run
+    // on it reports the same (as scene's build and upload times, once per scene).
+    double loadMs = 0, resampleMs = 0;
 };
 
 }  // namespace oct

@@ -14,7 +14,8 @@
 // start and end: the counters tile_*_us, sm_busy, tail_share and
 // longest_share (harness/record/tile_times.h). The scene's own times sit
 // apart from the frame times: load_ms, resample_ms (name@N), tree_build_ms
-// and upload_ms. Every benchmark reaches the GPU through GpuSession
+// and upload_ms, the scene's once (every benchmark on it reports the same
+// figures; do not sum them over benchmarks). Every benchmark reaches the GPU through GpuSession
 // (harness/backend.h), as every other command does.
 //
 // Our flags (CLI11, harness/options.h; everything else goes to Google

@@ -31,8 +31,8 @@ auto parseEach(const char* flag, const std::string& s, F item) {
     return out;
 }
 
-// A number that fills the whole of s; false otherwise.
-bool wholeNumber(const std::string& s, double& v) {
+// A finite number that fills the whole of s; false otherwise.
+bool fullNumber(const std::string& s, double& v) {
     char* end = nullptr;
     v = std::strtod(s.c_str(), &end);
     return !s.empty() && *end == 0 && std::isfinite(v);
@@ -71,7 +71,7 @@ RenderParams parseKnobs(const char* flag, RendererKind k, const std::vector<std:
             throw CLI::ValidationError(flag, std::string(rendererName(k)) + " has no knob '" + key + "' (it has: " +
                                                  (keys.empty() ? "none" : keys) + ")");
         double v = 0;
-        if (eq == std::string::npos || !wholeNumber(item.substr(eq + 1), v) || !param->accepts(v))
+        if (eq == std::string::npos || !fullNumber(item.substr(eq + 1), v) || !param->accepts(v))
             throw CLI::ValidationError(flag, "expected " + key + "=V with V in [" + shortNumber(param->min) + ", " +
                                                  shortNumber(param->max) + "]" +
                                                  (param->type == RendererParam::Type::Real ? "" : ", whole") +
@@ -174,7 +174,8 @@ Options parseOptions(int& argc, char** argv) {
     });
     o.regs = parseEach("--regs", regs, [](const std::string& r) {
         double cap = 0;
-        if (!wholeNumber(r, cap) || cap != double(int(cap)) || !registerCapCompiled(int(cap)))
+        if (!fullNumber(r, cap) || !(cap >= 0 && cap <= 1024) || cap != double(int(cap)) ||
+            !registerCapCompiled(int(cap)))
             throw CLI::ValidationError("--regs", "cap " + r + " is not compiled (see OCTBENCH_REGISTER_CAPS)");
         return int(cap);
     });
@@ -192,7 +193,7 @@ Options parseOptions(int& argc, char** argv) {
     });
     o.coops = parseEach("--coops", coops, [](const std::string& cp) {
         double n = 0;
-        if (!wholeNumber(cp, n) || n != double(int64_t(n)) || n < -1 || n > (1 << 20))
+        if (!fullNumber(cp, n) || n < -1 || n > (1 << 20) || n != double(int64_t(n)))
             throw CLI::ValidationError("--coops", "expected budgets -1..1048576, got '" + cp + "'");
         return int(n);
     });
@@ -207,9 +208,14 @@ Options parseOptions(int& argc, char** argv) {
     findRenderer("stackless-thesis", thesisKind);
     o.knobSettings[std::size_t(marchKind)] = parseEach("--march", march, [&](const std::string& m) {
         const std::vector<std::string> hks = splitColons(m);
-        if (hks.size() != 3) throw CLI::ValidationError("--march", "expected H:K:S, got '" + m + "'");
-        return parseKnobs("--march", marchKind,
-                          {"march_step=" + hks[0], "march_refine=" + hks[1], "march_skip_empty=" + hks[2]});
+        try {
+            if (hks.size() != 3) throw CLI::ValidationError("--march", "");
+            return parseKnobs("--march", marchKind,
+                              {"march_step=" + hks[0], "march_refine=" + hks[1], "march_skip_empty=" + hks[2]});
+        } catch (const CLI::ValidationError&) {
+            throw CLI::ValidationError("--march", "expected H:K:S (h in [1e-4, 64] cells, k a whole 0..64, s 0 or 1), "
+                                                  "got '" + m + "'");
+        }
     });
     if (!thresholds.empty())
         o.knobSettings[std::size_t(thesisKind)] = parseEach("--stackless-thresholds", thresholds, [&](const std::string& t) {
@@ -218,6 +224,9 @@ Options parseOptions(int& argc, char** argv) {
     if (!settings.empty()) {
         std::array<bool, kRendererCount> named{};
         for (const auto& [k, p] : parseEach("--settings", settings, parseSetting)) {
+            if (std::find(o.renderers.begin(), o.renderers.end(), k) == o.renderers.end())
+                throw CLI::ValidationError("--settings", std::string("names ") + rendererName(k) +
+                                                             ", which --renderers leaves out");
             if (!named[std::size_t(k)]) o.knobSettings[std::size_t(k)].clear();
             named[std::size_t(k)] = true;
             o.knobSettings[std::size_t(k)].push_back(p);

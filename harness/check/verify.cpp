@@ -155,7 +155,7 @@ VerifyReport verifyRays(const PreparedVolume& pv, const VerifyOptions& o) {
     for (RendererKind k : kinds)
         if (needsOracleHints(k))
             throw std::invalid_argument(std::string(rendererName(k)) + " needs per-pixel hints: it cannot trace a lone ray");
-    const int threads = threadCount(o.threads);  // io/parallel.h
+    const int threads = threadCount(o.threads);  // core/parallel.h
     VerifyReport report;
     report.rays = o.rays;
     for (RendererKind k : kinds) report.variants.push_back({k});

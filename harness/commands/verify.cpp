@@ -94,15 +94,16 @@ Command addVerifyCommand(CLI::App& app) {
         ->capture_default_str();
     c->add_option("--seed", o->seed, "ray sequence seed")->capture_default_str();
     c->add_option("--macro-levels", o->macroLevels, "2..5 or all")->capture_default_str();
-    c->add_option("--renderer", o->renderer, "renderer to compare with the reference, or all")->capture_default_str();
+    c->add_option("--renderer", o->renderer,
+                  "renderer to compare with the reference, or all (the exact ones; an inexact one, named, has its "
+                  "mismatches reported, not failed)")
+        ->capture_default_str();
     c->add_option("--iso-test", o->isoTest, "exact | linear")->capture_default_str();
     c->add_option("--alpha", o->alpha,
                   "opacity per crossing; the small default lets rays run through the whole volume so the "
                   "full macro-cell sequence is compared (1 = opaque first hit)")
         ->capture_default_str();
     c->add_option("--threads", o->threads, "CPU threads (0 = all)")->capture_default_str();
-    // Inexact renderers (stackless-thesis, march) are verified only when named with --renderer; their
-    // mismatches are reported, not failed.
     addRendererParamOptions(c, o->knobs);
     return {c, [o] { return verify(*o); }};
 }

@@ -217,7 +217,7 @@ private:
     static int threadCount(const FrameSettings& s) { return oct::threadCount(s.threads); }
 
     // Calls row(thread, y) for every image row, rows shared out among
-    // threadCount(s) threads (io/parallel.h).
+    // threadCount(s) threads (core/parallel.h).
     template <typename F>
     static void parallelRows(const FrameSettings& s, F&& row) {
         parallelChunks(threadCount(s), s.height, 1, [&](int t, int64_t y, int64_t) { row(t, int(y)); });

@@ -22,7 +22,7 @@ struct StacklessThesisTraversal {
         RendererParam::makeReal("stackless_threshold", "thr",
                                 "cells: the child-skipping threshold of the thesis' own kernel (5.4.2), which "
                                 "loses surface by design",
-                                &RenderParams::stacklessThreshold, 0, 1e6),
+                                &RenderParams::stacklessThreshold, 0, 1e30),
     };
     OCT_HOSTDEV static constexpr uint32_t stackBytes(int /*depth*/) { return 0; }
 
