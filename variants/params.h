@@ -55,10 +55,14 @@ struct RendererParam {
         return type == Type::Real || v == double(int64_t(v));
     }
     // The value as results and names print it: %g, or a whole number.
-    std::string text(const RenderParams& p) const {
+    std::string text(const RenderParams& p) const { return number(get(p)); }
+    // The accepted range, as an error message names it: "[0, 64]".
+    std::string range() const { return "[" + number(min) + ", " + number(max) + "]"; }
+    // v as this knob's values print: %g (Real), a whole number (Integer, Flag).
+    std::string number(double v) const {
         char b[32];
-        if (type == Type::Real) std::snprintf(b, sizeof b, "%g", get(p));
-        else std::snprintf(b, sizeof b, "%d", int(get(p)));
+        if (type == Type::Real) std::snprintf(b, sizeof b, "%g", v);
+        else std::snprintf(b, sizeof b, "%d", int(v));
         return b;
     }
     std::string option() const {

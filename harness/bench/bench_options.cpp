@@ -48,13 +48,6 @@ std::vector<std::string> splitColons(const std::string& s) {
     return parts;
 }
 
-// %g: a range's ends as a user writes them.
-std::string shortNumber(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%g", v);
-    return b;
-}
-
 // One setting of renderer k's declared knobs from KEY=V items (the rest at
 // RenderParams' defaults).
 RenderParams parseKnobs(const char* flag, RendererKind k, const std::vector<std::string>& items) {
@@ -72,8 +65,7 @@ RenderParams parseKnobs(const char* flag, RendererKind k, const std::vector<std:
                                                  (keys.empty() ? "none" : keys) + ")");
         double v = 0;
         if (eq == std::string::npos || !fullNumber(item.substr(eq + 1), v) || !param->accepts(v))
-            throw CLI::ValidationError(flag, "expected " + key + "=V with V in [" + shortNumber(param->min) + ", " +
-                                                 shortNumber(param->max) + "]" +
+            throw CLI::ValidationError(flag, "expected " + key + "=V with V in " + param->range() +
                                                  (param->type == RendererParam::Type::Real ? "" : ", whole") +
                                                  ", got '" + item + "'");
         param->set(p, v);

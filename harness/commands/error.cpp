@@ -150,10 +150,8 @@ FrameSettings settingsFor(const ErrorConfig& c, const FrameSettings& base) {
     FrameSettings s = base;
     s.precision = c.precision;
     s.recordHits = true;
-    s.render.isoTest = c.run.params.isoTest;
-    applyRendererParams(s.render, c.run.params);
-    s.render.alpha = c.run.params.alpha;
-    s.render.ertAlpha = c.run.params.ertAlpha;
+    s.render = c.run.params;  // the configuration's settings, on the command's isovalue
+    s.render.iso = base.render.iso;
     return s;
 }
 

@@ -37,7 +37,7 @@ nlohmann::json diffJson(const ImageDiff& d) {
 
 struct RenderOutcome {
     nlohmann::json stats = nlohmann::json::array();
-    SceneFacts scene;  // GPU: the uploaded scene (its upload time); CPU: the octree's build time only
+    double uploadMs = 0;  // GPU: the scene's upload (SceneFacts)
     bool allIdentical = true;
     Device device = Device::Cpu;  // the device that rendered
 };
@@ -119,14 +119,13 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
             device = Device::Cpu;
         }
         if (session) {
-            r.scene = session->scene();
+            r.uploadMs = session->scene().uploadMs;
             std::printf("GPU: %s, %s placement, launch %s; scene uploaded in %.1f ms\n",
                         session->deviceLabel().c_str(), gpu.placement.c_str(), launchLabel(launch).c_str(),
-                        r.scene.uploadMs);
+                        r.uploadMs);
         }
     }
     r.device = device;
-    r.scene.treeBuildMs = pv.buildMs();
     std::vector<std::string> tileLines;  // GPU: each renderer's launch timeline, after the table
     auto renderOne = [&](RendererKind k, nlohmann::json& extra) -> Frame {
         if (!session) return pv.renderCpu(k, s);
@@ -274,8 +273,8 @@ int renderVolume(const RenderOptions& o) {
         nlohmann::json j;
         j["volume"] = v->source;
         // Apart from every frame time (issue 26 item 4): the volume's load, the octree's build, the upload.
-        j["scene"] = {{"load_ms", loadMs}, {"tree_build_ms", r.scene.treeBuildMs}};
-        if (r.device == Device::Gpu) j["scene"]["upload_ms"] = r.scene.uploadMs;
+        j["scene"] = {{"load_ms", loadMs}, {"tree_build_ms", pv->buildMs()}};
+        if (r.device == Device::Gpu) j["scene"]["upload_ms"] = r.uploadMs;
         j["provenance"] = provenanceJson();
         j["renderers"] = r.stats;
         if (autoPick) j["auto"] = autoBlock;

@@ -57,11 +57,7 @@ ResultValues fpsValues(const FpsStats& s) {
             {"fps_min", s.minFps},      {"fps_max", s.maxFps},           {"mrays_per_s", s.mraysPerSec}};
 }
 
-void addFpsJson(nlohmann::json& j, const FpsStats& s) {
-    for (const auto& [key, value] : fpsValues(s))
-        if (key == "frames") j[key] = s.frames;
-        else j[key] = value;
-}
+void addFpsJson(nlohmann::json& j, const FpsStats& s) { addValues(j, fpsValues(s)); }
 
 ResultValues kernelValues(const KernelFacts& k) {
     return {{"registers", k.registers},
