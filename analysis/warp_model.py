@@ -6,7 +6,8 @@
 
 STEPS.txt is what `octbench steps` writes: per pixel its sequence of steps,
 m / M a leaf test that excludes / admits the isovalue, n an inner node's
-test, E / N a cell whose corner range excludes / holds it (N: the exact test
+test, E / N a cell whose corner range excludes / holds it, e a cell an occupancy mask steps over
+without reading its corners (--cell-masks on; core/cell_mask.h) (N: the exact test
 runs). A hit ray's last N is its hit, where the exact test's root search
 runs; the model charges the search there only (see the costs below). A warp is a tile of pixels (8x4: the persistent schedule's; 16x2: a
 warp of a 16x16 block), or with --tile spread the spread schedule's 32
@@ -28,7 +29,8 @@ enter=120 entering a leaf's cell walk, cell=90 a cell step, exact=100 the
 exact test's cubic and no-root proof on top of a cell step (N), search=200
 the root search on top of that (extrema, four evaluations, refinement) at a
 hit ray's last N, ray=900 ray setup and shading for a warp with any step,
-idle=100 a warp whose rays take none. The search is charged at hits only
+idle=100 a warp whose rays take none, skip=30 a masked cell step (e: the DDA step and a bit test; no
+fetch, so an iteration of e steps only waits on nothing). The search is charged at hits only
 because the proof (core/isosurface.h provablyNoRoot) rules out nearly every
 other cell: counted on the CPU at 13a22b8 (reference, 512x512, angle 0, the
 11 shared pairs), 28,567-161,648 exact tests per pair, of which every search
@@ -90,11 +92,13 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from octbench_results import load_bench  # noqa: E402
 
-DEFAULT_COSTS = dict(leaf=60, node=200, enter=120, cell=90, exact=100, search=200, ray=900, idle=100, share=40)
+DEFAULT_COSTS = dict(leaf=60, node=200, enter=120, cell=90, exact=100, search=200, ray=900, idle=100, share=40,
+                     skip=30)
 TRAVERSAL = set("mMn")
 SEARCH = "H"  # internal: the hit cell of a hit ray (an N whose root search runs)
-CELLS = set("EN")
-KINDS = ("leaf", "node", "enter", "cell", "exact", "search", "share")
+MASKED = "e"  # a cell an occupancy mask steps over: no corner fetch (core/cell_mask.h)
+CELLS = set("EN") | {MASKED}
+KINDS = ("leaf", "node", "enter", "cell", "exact", "search", "share", "skip")
 
 
 def parse_costs(s):
@@ -145,6 +149,8 @@ def kinds(active):
             need.add("node")
         if s in ("E", "N", SEARCH):
             need.add("cell")
+        if s == MASKED:
+            need.add("skip")
         if s in ("N", SEARCH):
             need.add("exact")
         if s == SEARCH:
@@ -373,6 +379,8 @@ def fetches(lanes, ahead=True, costs=None):
     n, ahead_after = 0, {}
     for j in range(max((len(s) for s in lanes), default=0)):
         active = [s for s in lanes if j < len(s)]
+        if all(s[j] == MASKED for s in active):
+            continue  # the mask's word is in a register: no lane waits on a fetch
         if not ahead or any(s[j] in TRAVERSAL or j == 0 or s[j - 1] in TRAVERSAL for s in active):
             n += 1
         elif costs is not None:

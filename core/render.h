@@ -11,6 +11,7 @@
 #pragma once
 
 #include "core/camera.h"
+#include "core/cell_mask.h"
 #include "core/grid.h"
 #include "core/isosurface.h"
 #include "core/octree.h"
@@ -45,6 +46,13 @@ struct RenderParams {
     // kNoOracleLeaf: what the `oracle` renderer is told (variants/oracle/).
     // Host or device memory, as the renderer runs; null for every other one.
     const uint32_t* oracleLeaves = nullptr;
+    // Occupancy masks (core/cell_mask.h, issue 31): `cellMasks` asks for
+    // them (--cell-masks on); the harness then builds this isovalue's words
+    // and points `cellMask` at them (host or device memory, as the renderer
+    // runs) for every renderer but dda and march (usesCellMasks). The image
+    // is the same either way; only the work to get it differs.
+    bool cellMasks = false;
+    CellMaskView cellMask;
     ShadingParams shading;
 };
 
@@ -123,12 +131,14 @@ struct Scene {
 
 // Observers see the macro cells a ray enters (equivalence tests record them),
 // and each node test and cell step with its outcome: whether the node's or
-// the cell's range holds the isovalue (`octbench steps` records them);
-// renderers use the no-op.
+// the cell's range holds the isovalue (`octbench steps` records them), and
+// the cells a mask steps over without reading their corners (maskedCell;
+// core/cell_mask.h); renderers use the no-op.
 struct NullObserver {
     OCT_HOSTDEV void macroCell(Int3) {}
     OCT_HOSTDEV void nodeTest(int /*level*/, bool /*holdsIso*/) {}
-    OCT_HOSTDEV void cell(bool /*holdsIso*/) {}
+    OCT_HOSTDEV void cell(Int3 /*c*/, bool /*holdsIso*/) {}
+    OCT_HOSTDEV void maskedCell(Int3 /*c*/) {}
 };
 
 // A traversal's run of macro cells (RayContext::walkMacroCellRun): the cell
@@ -168,8 +178,14 @@ struct RayContext {
 
     OCT_HOSTDEV const OctreeLayout& layout() const { return scene.octree.layout; }
     // The min/max test of node (level, c); the observer sees it.
+    // With masks (core/cell_mask.h), a leaf's test is whether any of its
+    // cells' bits is set: the tree's own test and its cells' corner tests
+    // in one word, which the walk then reads again from the cache.
     OCT_HOSTDEV bool mayContain(int level, Int3 c) const {
-        const bool r = scene.octree.mayContain(level, c, scene.params.iso);
+        const CellMaskView& mask = scene.params.cellMask;
+        const bool r = mask.enabled() && level == layout().depth - 1 && maskDecidesLeaves(layout())
+                           ? mask.leafBits(c, layout().macroSize) != 0
+                           : scene.octree.mayContain(level, c, scene.params.iso);
         if (observer) observer->nodeTest(level, r);
         return r;
     }
@@ -200,11 +216,11 @@ struct RayContext {
         // instructions for the integer types). Its bounds are those of the
         // converted corners exactly (CellVoxels). Both bounds are always
         // computed: no branch between them in the hottest loop.
-        const T iso = T(p.iso);
-        const bool below = iso < T(float(voxels.lo())), above = iso > T(float(voxels.hi()));
-        if (observer) observer->cell(!(below | above));
-        if (below | above) return true;  // the trilinear field stays inside its corner range
+        const bool holdsIso = cornersHoldIso(voxels, p.iso);  // core/cell_mask.h: the masks' predicate
+        if (observer) observer->cell(c, holdsIso);
+        if (!holdsIso) return true;  // the trilinear field stays inside its corner range
         ++counters.isoTests;
+        const T iso = T(p.iso);
         const CellCorners<T> k = voxels.template as<T>();
         const T tIn = in.t, tOut = out.t;
         Vec3<T> cell{T(c.x), T(c.y), T(c.z)};
@@ -268,11 +284,12 @@ struct RayContext {
     // [0, cells - 1], as GridWalker's kCells requires), entered at event e:
     // the very cells the continuous DDA visits there (core/grid.h), each
     // with its entry and exit event. False once the ray is finished.
+    // No masks: this is dda's walk, the plain baseline.
     OCT_HOSTDEV bool walkCells(const Event<T>& e, Int3 lo, Int3 hi) {
         GridWalker<T, true> w;
         w.start(grid, e, lo, hi, 0);
         Event<T> left;
-        return walkOn(w, left);
+        return walkOn<false>(w, left);
     }
 
     // The canonical cell walk inside macro cell m, entered at event e: the
@@ -316,7 +333,7 @@ private:
                             run.w.stepInto(grid, left, lo, hi);
         if (!onward) run.w.start(grid, e, lo, hi, 0);
         run.live = true;
-        return walkOn(run.w, run.left);
+        return walkOn<true>(run.w, run.left);
     }
 
     // Walks w's cells from its current one until the ray is finished (false)
@@ -324,7 +341,28 @@ private:
     // (Reading each cell's corners one step ahead, f8a1011-040bfbe, was
     // measured at 0.976-0.997 of this loop's FPS per renderer on an H200,
     // with 5-11 more registers: results/h200/README.md.)
+    // kMasked: with the scene's masks, a cell whose bit is clear is stepped
+    // over without reading its corners (the decision processCell would
+    // make; core/cell_mask.h). The brick's word is read once per brick.
+    template <bool kMasked>
     OCT_HOSTDEV bool walkOn(GridWalker<T, true>& w, Event<T>& left) {
+        const CellMaskView& mask = scene.params.cellMask;
+        if (kMasked && mask.enabled()) {
+            uint32_t at = ~0u;
+            uint64_t word = 0;
+            for (;;) {
+                left = w.nextEvent(grid);
+                const uint32_t i = mask.wordIndex(w.cell);
+                if (i != at) at = i, word = mask.word(i);
+                if ((word >> CellMaskView::bitIndex(w.cell)) & 1u) {
+                    if (!processCell(w.cell, scene.volume.cornerVoxels(w.cell), w.current, left)) return false;
+                } else {
+                    ++counters.cellsStepped;
+                    if (observer) observer->maskedCell(w.cell);
+                }
+                if (!w.advanceTo(grid, left)) return true;
+            }
+        }
         for (;;) {
             left = w.nextEvent(grid);
             if (!processCell(w.cell, scene.volume.cornerVoxels(w.cell), w.current, left)) return false;

@@ -83,7 +83,9 @@ struct VolumeSampling {
         Int3 c;
         Vec3<T> f;
         OCT_UNROLL for (int a = 0; a < 3; ++a) {
-            T q = clampTo(p[a], T(0), T(dims[a] - 1));
+            // A NaN coordinate (march's crossing between NaN samples) reads
+            // voxel 0, not memory outside the data: !(p >= 0) catches it.
+            T q = !(p[a] >= T(0)) ? T(0) : minOf(p[a], T(dims[a] - 1));
             int i = int(q);
             if (i > dims[a] - 2) i = dims[a] - 2;
             c[a] = i;

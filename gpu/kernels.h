@@ -74,4 +74,9 @@ struct RendererKernels {
 // cell of the reference renderer's first hit, or kNoOracleLeaf; untimed.
 void launchOracleHints(const DeviceSceneView& s, cudaStream_t stream, const FrameSpec& frame, uint32_t* hints);
 
+// The occupancy masks of isovalue iso (gpu/cell_mask.cu, core/cell_mask.h):
+// cellMaskWordCount(cells) words, the CPU's build bit for bit; enqueued on
+// `stream`. Throws GpuError past kMaxCellMaskWords.
+void launchCellMask(const DeviceSceneView& s, cudaStream_t stream, float iso, uint64_t* words);
+
 }  // namespace oct::gpu

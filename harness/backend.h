@@ -50,6 +50,10 @@ struct SceneFacts {
     int treeCacheNodes = 0;  // the nodes a tree-cache launch copies (core/octree.h cachedTopNodeCount)
     double treeBuildMs = 0;  // the octree's build on the CPU (PreparedVolume::buildMs)
     double uploadMs = 0;     // allocations, copies and texture objects of the scene
+    // The occupancy masks built last (core/cell_mask.h; 0 when none were):
+    // their bytes and the build kernel's time, apart from every frame.
+    uint64_t maskBytes = 0;
+    double maskBuildMs = 0;
 };
 
 // The thesis' FPS protocol (6.1): `frames` frames turning stepDeg about y

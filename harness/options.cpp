@@ -195,6 +195,22 @@ void addRendererParamOptions(CLI::App* c, RenderParams& knobs) {
         }
 }
 
+void addCellMaskOption(CLI::App* c, std::string& m) {
+    c->add_option("--cell-masks", m,
+                  "on: one bit per cell, per isovalue, says which cells' corners hold it (core/cell_mask.h); "
+                  "walks skip empty cells and leaves without reading their corners. Same image; built once per "
+                  "isovalue, apart from the frame time. dda (the baseline) and march never read them")
+        ->check(CLI::IsMember({"off", "on"}))
+        ->capture_default_str();
+}
+
+bool parseCellMasks(const std::string& flag, const std::string& s) {
+    if (s != "off" && s != "on") throw CLI::ValidationError(flag, "expected off or on, got '" + s + "'");
+    return s == "on";
+}
+
+const char* cellMasksName(bool on) { return on ? "on" : "off"; }
+
 void addDataOption(CLI::App* c, std::string& dir) {
     c->add_option("--data", dir,
                   "directory of the shared datasets (default: $OCTBENCH_DATA, else ../shared/data beside the "

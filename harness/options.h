@@ -72,6 +72,12 @@ const char* kernelRequestName(KernelRequest r);
 // copies them into the RenderParams a render uses.
 void addRendererParamOptions(CLI::App* c, RenderParams& knobs);
 
+// --cell-masks off|on (core/cell_mask.h, issue 31): RenderParams::cellMasks.
+// Default off: the thesis' variants as the thesis had them.
+void addCellMaskOption(CLI::App* c, std::string& m);
+bool parseCellMasks(const std::string& flag, const std::string& s);
+const char* cellMasksName(bool on);
+
 // --data DIR (default: harness/data_dir.h's resolution).
 void addDataOption(CLI::App* c, std::string& dir);
 

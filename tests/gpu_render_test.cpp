@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cuda_runtime.h>
+
 #include <cstring>
 #include <filesystem>
 
@@ -250,4 +252,47 @@ TEST(GpuRender, SpecialisedKernelsMatchGeneric) {
                         }
                     }
         }
+}
+
+// Occupancy masks (core/cell_mask.h): the device's build gives the CPU's
+// words bit for bit on every placement and macro size, and every renderer's
+// masked image is its plain one: bit for bit without FMA contraction, by the
+// agreement criterion with it (the masked walk is other code, contracted its
+// own way), and against the CPU's image either way.
+TEST(GpuRender, CellMasksMatchCpuWordsAndImages) {
+    OCT_REQUIRE_GPU();
+    auto v = std::make_shared<HostVolume>(makeMarschnerLobb(41));
+    for (int L = kMinMacroLevels; L <= kMaxMacroLevels; ++L) {
+        auto pv = PreparedVolume::create(v, L);
+        const FrameSettings s = frame(kMarschnerLobbIso, 33.0f);
+        FrameSettings m = s;
+        m.render.cellMasks = true;
+        for (Placement p : kPlacements) {
+            DeviceScene scene(*pv, p);
+            for (float iso : {kMarschnerLobbIso, 0.25f}) {
+                const CellMaskBuild cpu = pv->cellMask(iso), gpu = scene.cellMask(iso);
+                ASSERT_EQ(gpu.bytes, cpu.bytes);
+                std::vector<uint64_t> words(gpu.bytes / sizeof(uint64_t));
+                ASSERT_EQ(cudaMemcpy(words.data(), gpu.view.words, gpu.bytes, cudaMemcpyDeviceToHost), cudaSuccess);
+                EXPECT_EQ(std::memcmp(words.data(), cpu.view.words, gpu.bytes), 0)
+                    << "L" << L << " " << placementLabel(p) << " iso " << iso;
+            }
+            for (RendererKind k : kAllRenderers) {
+                const std::string tag = std::string(rendererName(k)) + " L" + std::to_string(L) + " " + placementLabel(p);
+                const GpuFrame plain = renderGpu(k, scene, s, LaunchConfig{16, 8, 0});
+                const GpuFrame masked = renderGpu(k, scene, m, LaunchConfig{16, 8, 0});
+                EXPECT_EQ(masked.counters.capHits(), 0u) << tag;
+                EXPECT_EQ(masked.counters.sum[RayCounterIndex::isoTests], plain.counters.sum[RayCounterIndex::isoTests])
+                    << tag;
+                const ImageDiff d = compareImages(pv->renderCpu(k, m), masked);
+                EXPECT_TRUE(d.passes()) << tag << ": hit agreement " << d.hitAgreement() << ", "
+                                        << d.colourMismatches << " colour mismatches";
+#if OCTBENCH_CUDA_FMAD
+                EXPECT_TRUE(compareImages(plain, masked).passes()) << tag;
+#else
+                EXPECT_TRUE(plain.rgba == masked.rgba) << tag;
+#endif
+            }
+        }
+    }
 }

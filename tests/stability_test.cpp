@@ -69,7 +69,7 @@ TEST(Stability, RegistryNamesAreUniqueAndDescribed) {
     }
     std::sort(names.begin(), names.end());
     EXPECT_EQ(std::adjacent_find(names.begin(), names.end()), names.end());
-    EXPECT_GE(registry(false).size(), 20u);
+    EXPECT_GE(registry(false).size(), 27u);
     EXPECT_EQ(findCase("no-such-case"), nullptr);
 }
 
@@ -83,13 +83,14 @@ namespace {
 class CpuAsDevice final : public DeviceRenderer {
 public:
     std::string label() const override { return "cpu-as-device"; }
-    DeviceImage render(RendererKind kind, const Job& job) override {
+    DeviceImage render(RendererKind kind, const Job& job, bool masks) override {
         if (mVolume != job.volume) {  // held, so a new volume never reuses its address
             mPrepared = PreparedVolume::create(hostVolume(*job.volume), macroLevels(*job.volume));
             mVolume = job.volume;
         }
         RenderParams p;
         p.iso = job.iso;
+        p.cellMasks = masks;  // PreparedVolume's masks: the CPU backend's path
         DeviceImage img;
         if (job.orbit) {
             FrameSettings fs;

@@ -109,6 +109,10 @@ struct HintsTrait : std::false_type {};
 template <typename T>
 struct HintsTrait<T, std::void_t<decltype(T::kNeedsOracleHints)>> : std::bool_constant<T::kNeedsOracleHints> {};
 template <typename T, typename = void>
+struct MasksTrait : std::true_type {};
+template <typename T>
+struct MasksTrait<T, std::void_t<decltype(T::kCellMasks)>> : std::bool_constant<T::kCellMasks> {};
+template <typename T, typename = void>
 struct SamplesTrait : std::false_type {};
 template <typename T>
 struct SamplesTrait<T, std::void_t<decltype(T::kSamples)>> : std::bool_constant<T::kSamples> {};
@@ -150,6 +154,14 @@ inline bool isExact(RendererKind k) {
 // ray-by-ray verification leaves it out.
 inline bool needsOracleHints(RendererKind k) {
     return withTraversal(k, [](auto t) { return detail::HintsTrait<decltype(t)>::value; });
+}
+
+// Whether the renderer reads occupancy masks when they are asked for
+// (RenderParams::cellMasks, core/cell_mask.h): every one but those that say
+// `static constexpr bool kCellMasks = false;`: dda, the plain baseline every
+// comparison is against, and march, which samples instead of testing cells.
+inline bool usesCellMasks(RendererKind k) {
+    return withTraversal(k, [](auto t) { return detail::MasksTrait<decltype(t)>::value; });
 }
 
 inline RendererParams rendererParams(RendererKind k) {

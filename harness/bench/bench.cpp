@@ -31,6 +31,8 @@
 //   --iso-tests exact,linear
 //   --compositing opaque,0.3:0.95   issue 12's quality knobs (alpha:ert-alpha = transparent)
 //   --shadings lit,flat   flat: the surface colour, no gradient (core/shading.h)
+//   --cell-masks off,on   occupancy masks (core/cell_mask.h; name part /masks, counters mask_bytes,
+//                         mask_build_ms: the build's, apart from the frame times)
 //   --size 512x512        --frames 360   --warmup 10   --iterations 1   --no-counters
 //   --auto-frames 4       calibration frames per candidate of `auto`
 // `auto` in --renderers adds fps/auto/<dataset>/Lauto/... per launch and
@@ -102,6 +104,8 @@ void runCase(benchmark::State& state, const Case& asked, const Options& o, Scene
         // span recorded: how much of a frame the SMs are busy, and its tail.
         result.tiles = session.tileTimes(run.renderer, fs, "");
         result.scene = session.scene();
+        if (!(run.params.cellMasks && usesCellMasks(run.renderer)))
+            result.scene.maskBytes = 0, result.scene.maskBuildMs = 0;  // the masks of another benchmark
         result.loadMs = cache.times(c.name).loadMs;
         result.resampleMs = cache.times(c.name).resampleMs;
         // One key set (harness/record/results.h runValues).
@@ -186,12 +190,15 @@ int main(int argc, char** argv) {
         for (std::size_t ti = 0; ti < (samplesField(k) ? 1 : o.isoTests.size()); ++ti)
             for (const RenderParams& kn : o.knobSettings[std::size_t(k)])
                 for (const CompositingSetting& cm : o.compositing)
-                    for (bool lit : o.shadings) {
+                    for (bool lit : o.shadings)
+                      for (bool masks : o.cellMasks) {
+                        if (masks && !usesCellMasks(k)) continue;  // dda and march: without, always
                         RenderParams p = kn;  // its declared knobs; the shared ones here
                         if (!samplesField(k)) p.isoTest = o.isoTests[ti];
                         p.alpha = cm.alpha;
                         p.ertAlpha = cm.ertAlpha;
                         p.shading.lit = lit;
+                        p.cellMasks = masks;
                         Case c{};
                         c.run.params = p;
                         out.push_back(c);

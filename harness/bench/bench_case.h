@@ -55,6 +55,7 @@ struct Options {
     std::vector<IsoTest> isoTests{IsoTest::Exact};
     std::vector<CompositingSetting> compositing{CompositingSetting{}};
     std::vector<bool> shadings{true};  // ShadingParams::lit
+    std::vector<bool> cellMasks{false};  // RenderParams::cellMasks (core/cell_mask.h); dda and march: off only
     int width = 512, height = 512;
     int frames = 360, warmup = 10, iterations = 1;
     bool counters = true;
@@ -89,7 +90,8 @@ inline std::string qualityName(const RunSpec& r) {
         std::snprintf(b, sizeof b, "/a%g-ert%g", double(p.alpha), double(p.ertAlpha));
         n += b;
     }
-    return p.shading.lit ? n : n + "/flat";
+    if (!p.shading.lit) n += "/flat";
+    return p.cellMasks ? n + "/masks" : n;
 }
 
 inline std::string qualityLabel(const RunSpec& r) {
@@ -103,7 +105,7 @@ inline std::string qualityLabel(const RunSpec& r) {
         std::snprintf(b, sizeof b, " ert_alpha=%g", double(p.ertAlpha));
         l += b;
     }
-    return l + " shading=" + (p.shading.lit ? "lit" : "flat");
+    return l + " shading=" + (p.shading.lit ? "lit" : "flat") + " cell_masks=" + (p.cellMasks ? "on" : "off");
 }
 
 inline std::string caseName(const Case& c) {

@@ -92,7 +92,7 @@ Options parseOptions(int& argc, char** argv) {
     std::string shard = "0/1", renderers = "all", datasets = "all", levels = "2,3,4", blocks = "16x16", regs = "0",
                 placements = "tex3d-tex2d", size = "512x512", schedules = "blocks", march = "0.5:4:0",
                 kernels = "auto", treeCaches = "none", isoTests = "exact", thresholds, compositing = "opaque",
-                shadings = "lit", coops = "-1", settings;
+                shadings = "lit", coops = "-1", cellMasks = "off", settings;
     bool noCounters = false;
     addDataOption(&app, o.data);
     app.add_option("--shard", shard, "i/N: keep benchmark k only if k % N == i");
@@ -120,6 +120,9 @@ Options parseOptions(int& argc, char** argv) {
                    "comma-separated: none, shared (the top 3 tree levels in shared memory per block, thesis 5.4.1; "
                    "specialised opaque exact kernels)");
     app.add_option("--placements", placements, "comma-separated VOLUME-TREE placements, or all");
+    app.add_option("--cell-masks", cellMasks,
+                   "comma-separated: off, on (occupancy masks, core/cell_mask.h: empty cells and leaves skipped "
+                   "without reading their corners; same image). dda and march never read them: off only");
     app.add_option("--settings", settings,
                    "comma-separated RENDERER:KEY=V[:KEY=V...] settings of a renderer's declared knobs "
                    "(variants/params.h; e.g. march:march_step=0.25:march_refine=2), one benchmark each; the "
@@ -172,6 +175,7 @@ Options parseOptions(int& argc, char** argv) {
         return int(cap);
     });
     o.kernels = parseEach("--kernels", kernels, [](const std::string& k) { return parseKernelRequest("--kernels", k); });
+    o.cellMasks = parseEach("--cell-masks", cellMasks, [](const std::string& m) { return parseCellMasks("--cell-masks", m); });
     o.treeCaches = parseEach("--tree-caches", treeCaches, [](const std::string& t) {
         if (t != "none" && t != "shared")
             throw CLI::ValidationError("--tree-caches", "expected none|shared, got '" + t + "'");

@@ -70,6 +70,7 @@ const std::vector<Case>& cases() {
         std::vector<Case> v;
         detail::appendRayCases(v);
         detail::appendVolumeCases(v);
+        detail::appendMaskCases(v);
         return v;
     }();
     return all;
@@ -135,6 +136,15 @@ void checkPrecision(CaseResult& r, const TestVolume<V>& vol, const gt::BruteForc
                    std::to_string(outcomes.front().hit) + ")");
         if (outcomes.empty()) firstName = Tr::kName;
         outcomes.push_back(o);
+        // 5. With occupancy masks (core/cell_mask.h), the same outcome bit for bit.
+        if constexpr (oct::detail::MasksTrait<Tr>::value) {
+            RenderParams masked = p;
+            masked.cellMask = vol.cellMask(job.iso);
+            const Outcome m = vol.template render<Tr, T>(job.camera, masked, x, y);
+            if (!m.sameAs(o) || m.capHits != o.capHits)
+                r.fail(who + ": with cell masks differs from without (hit " + std::to_string(m.hit) + " vs " +
+                       std::to_string(o.hit) + ")");
+        }
     });
     truth::cameraRay<T>(job.camera, x, y, pt.o, pt.d);
     pt.ill.reset();
@@ -188,19 +198,29 @@ std::vector<RendererKind> exactKinds() {
 }
 
 // The GPU image of each renderer against its CPU float twin and the caster.
+// One GPU image of a case's job: a renderer, with or without occupancy
+// masks; `cpu` indexes its CPU float twin among the exact renderers.
+struct DeviceRun {
+    RendererKind kind;
+    bool masks;
+    std::size_t cpu;
+    std::string name;
+};
+
 void checkDevicePixel(CaseResult& r, const Job& job, int x, int y, const std::vector<DeviceImage>& images,
-                      const std::vector<RendererKind>& kinds, const std::vector<Outcome>& cpu, PixelTruth& pt,
+                      const std::vector<DeviceRun>& runs, const std::vector<Outcome>& cpuOut, PixelTruth& pt,
                       const gt::BruteForceCaster& bf, Vec3<float> spacing, const std::string& device) {
     const std::size_t px = (std::size_t(y) * std::size_t(job.camera.width) + std::size_t(x)) * 4;
-    for (std::size_t i = 0; i < kinds.size(); ++i) {
+    for (std::size_t i = 0; i < runs.size(); ++i) {
         ++r.deviceChecks;
         const float* c = &images[i].rgba[px];
         const bool hit = c[3] > 0.0f;
-        const std::string who = pixelLabel(job, x, y) + " " + rendererName(kinds[i]) + " [" + device + "]";
+        const std::string who = pixelLabel(job, x, y) + " " + runs[i].name + " [" + device + "]";
         const uint64_t before = r.failureCount;
+        const Outcome& twin = cpuOut[runs[i].cpu];
         if (job.tol.finite && !(std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2]) && std::isfinite(c[3])))
             r.fail(who + ": non-finite colour");
-        const float cc[4] = {cpu[i].color.r, cpu[i].color.g, cpu[i].color.b, cpu[i].color.a};
+        const float cc[4] = {twin.color.r, twin.color.g, twin.color.b, twin.color.a};
         double diff = 0;
         for (int k = 0; k < 4; ++k) diff = std::max(diff, double(std::fabs(c[k] - cc[k])));
         if (std::isfinite(diff)) r.maxColourDiff = std::max(r.maxColourDiff, diff);
@@ -209,7 +229,7 @@ void checkDevicePixel(CaseResult& r, const Job& job, int x, int y, const std::ve
         const auto illCond = [&] {
             return checkTruth && pt.illConditioned(bf, spacing, job.tol.probeFloat, job.tol.depthFloat);
         };
-        if (hit != cpu[i].hit) {
+        if (hit != twin.hit) {
             ++r.hitMissVsCpu;
             if (illCond()) ++r.hitMissVsCpuIllCond;
         }
@@ -264,6 +284,14 @@ CaseResult runCase(const Case& c, const RunOptions& o) {
     c.build(b);
     for (const std::string& s : b.broken) r.fail("precondition: " + s);
     const std::vector<RendererKind> kinds = exactKinds();
+    // Through the device: every exact renderer, and again with occupancy
+    // masks where it reads them; each against its CPU twin (the CPU's own
+    // masked outcome equals the plain one, check 5).
+    std::vector<DeviceRun> runs;
+    for (std::size_t i = 0; i < kinds.size(); ++i) {
+        runs.push_back({kinds[i], false, i, rendererName(kinds[i])});
+        if (usesCellMasks(kinds[i])) runs.push_back({kinds[i], true, i, std::string(rendererName(kinds[i])) + "+masks"});
+    }
     std::vector<Outcome> outF, outD;
     PixelTruth ptF, ptD;
     for (const Job& job : b.jobs) {
@@ -273,10 +301,10 @@ CaseResult runCase(const Case& c, const RunOptions& o) {
         std::vector<DeviceImage> images;
         bool onDeviceOk = onDevice;
         if (onDevice) {
-            for (RendererKind k : kinds) {
-                images.push_back(o.device->render(k, job));
+            for (const DeviceRun& run : runs) {
+                images.push_back(o.device->render(run.kind, job, run.masks));
                 const DeviceImage& im = images.back();
-                const std::string who = job.label + " " + rendererName(k) + " [" + o.device->label() + "]";
+                const std::string who = job.label + " " + run.name + " [" + o.device->label() + "]";
                 if (!im.error.empty() || im.rgba.size() != std::size_t(job.pixels()) * 4) {
                     r.fail(who + ": no image: " + (im.error.empty() ? "wrong size" : im.error));
                     ++r.deviceFailures;
@@ -296,7 +324,7 @@ CaseResult runCase(const Case& c, const RunOptions& o) {
                         if (doFloat) checkPrecision<float>(r, vol, bf, job, x, y, !doDouble, outF, ptF);
                         if (doDouble) checkPrecision<double>(r, vol, bf, job, x, y, true, outD, ptD);
                         if (onDeviceOk)
-                            checkDevicePixel(r, job, x, y, images, kinds, outF, ptF, bf, vol.spacing(),
+                            checkDevicePixel(r, job, x, y, images, runs, outF, ptF, bf, vol.spacing(),
                                              o.device->label());
                     }
             },

@@ -17,10 +17,13 @@
 //      A disagreement is excused only where the true answer is
 //      ill-conditioned: moving the ray origin by +-probe cells (1e-4 float,
 //      1e-9 double) along any axis flips the caster's hit/miss or moves its
-//      hit by more than the tolerance.
+//      hit by more than the tolerance;
+//   5. with occupancy masks (core/cell_mask.h; every renderer that reads
+//      them) it gives the outcome without them, bit for bit.
 // Through the GPU kernels (float rays, colour only: the kernels do not
-// report the hit point): 1, 2, and 4's hit/miss rule per renderer, and each
-// renderer's hit/miss and colour against its CPU twin (reported per case).
+// report the hit point): 1, 2, and 4's hit/miss rule per renderer, with and
+// without masks, and each image's hit/miss and colour against its CPU twin
+// (reported per case).
 #pragma once
 
 #include "harness/check/truth_scene.h"
@@ -120,7 +123,8 @@ class DeviceRenderer {
 public:
     virtual ~DeviceRenderer() = default;
     virtual std::string label() const = 0;
-    virtual DeviceImage render(RendererKind kind, const Job& job) = 0;
+    // masks: with occupancy masks (RenderParams::cellMasks).
+    virtual DeviceImage render(RendererKind kind, const Job& job, bool masks) = 0;
 };
 
 struct RunOptions {

@@ -1,4 +1,5 @@
-// What the stability cases (stability_cases_rays.cpp, stability_cases_volumes.cpp)
+// What the stability cases (stability_cases_rays.cpp, stability_cases_volumes.cpp,
+// stability_cases_masks.cpp)
 // share: building their small volumes and placing rays in cell coordinates.
 // Internal to the suite; the registry is harness/check/stability.h.
 #pragma once
@@ -82,5 +83,6 @@ inline std::string num(double v) {
 
 void appendRayCases(std::vector<Case>& out);
 void appendVolumeCases(std::vector<Case>& out);
+void appendMaskCases(std::vector<Case>& out);
 
 }  // namespace oct::stability::detail

@@ -16,7 +16,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -131,6 +133,24 @@ public:
                                                 &half);
     }
 
+    // The occupancy masks of isovalue iso (core/cell_mask.h), built by the
+    // renderers' own cellMaskWord on first use and kept; thread-safe.
+    CellMaskView cellMask(float iso) const {
+        uint32_t key;
+        std::memcpy(&key, &iso, sizeof key);
+        std::lock_guard<std::mutex> lock(mMasks->mutex);
+        std::vector<uint64_t>& w = mMasks->words[key];
+        const Int3 cells{mDims.x - 1, mDims.y - 1, mDims.z - 1}, b = cellMaskBricks(cells);
+        if (w.empty()) {
+            w.resize(cellMaskWordCount(cells));
+            for (int z = 0; z < b.z; ++z)
+                for (int y = 0; y < b.y; ++y)
+                    for (int x = 0; x < b.x; ++x)
+                        w[(std::size_t(z) * b.y + y) * b.x + x] = cellMaskWord(view(), mTree->view(), Int3{x, y, z}, iso);
+        }
+        return {w.data(), b};
+    }
+
     // renderPixel<Tr, T> of pixel (x, y) through `camera`; the hit point is
     // recorded by the accessor.
     template <typename Tr, typename T>
@@ -160,6 +180,11 @@ private:
     Int3 mDims;
     Vec3<float> mSpacing;
     std::unique_ptr<HostOctree<V>> mTree;
+    struct MaskCache {
+        std::mutex mutex;
+        std::map<uint32_t, std::vector<uint64_t>> words;  // by the isovalue's bits
+    };
+    std::shared_ptr<MaskCache> mMasks = std::make_shared<MaskCache>();
 };
 
 // A camera whose only pixel (1x1 image) is the ray from `o` along

@@ -38,6 +38,7 @@ nlohmann::json diffJson(const ImageDiff& d) {
 struct RenderOutcome {
     nlohmann::json stats = nlohmann::json::array();
     double uploadMs = 0;  // GPU: the scene's upload (SceneFacts)
+    CellMaskBuild mask;   // --cell-masks on: the isovalue's masks as built (bytes 0 when none were)
     bool allIdentical = true;
     Device device = Device::Cpu;  // the device that rendered
 };
@@ -59,6 +60,7 @@ RunSpec runFrom(const RenderOptions& o) {
         throw CLI::ValidationError("--transparent", "alpha must be in (0, 1]");
     p.alpha = o.transparent > 0.0f ? o.transparent : 1.0f;
     applyRendererParams(p, o.knobs);
+    p.cellMasks = parseCellMasks("--cell-masks", o.cellMasks);
     run.kernel = parseKernelRequest("--kernel", o.kernel);
     run.launch.treeCache = o.gpu.treeCache == "shared";
     run.launch.coopBudget = o.gpu.coop;
@@ -184,6 +186,18 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
         writeImage(referenceImage, ref.width, ref.height, ref.rgba.data());
         std::printf("image: %s (the reference renderer's)\n", referenceImage.c_str());
     }
+    if (s.render.cellMasks) {
+        if (session) {
+            const SceneFacts f = session->scene();
+            r.mask.bytes = f.maskBytes;
+            r.mask.buildMs = f.maskBuildMs;
+        } else {
+            r.mask = pv.cellMask(s.render.iso);
+        }
+        if (r.mask.bytes)
+            std::printf("cell masks: %.2f MiB, built on the %s in %.2f ms (apart from the frame times)\n",
+                        double(r.mask.bytes) / (1024.0 * 1024.0), session ? "GPU" : "CPU", r.mask.buildMs);
+    }
     if (!tileLines.empty()) std::printf("one more timed launch each, every warp's start and end (harness/record/tile_times.h):\n");
     for (const std::string& line : tileLines) std::printf("  %s\n", line.c_str());
     return r;
@@ -275,6 +289,7 @@ int renderVolume(const RenderOptions& o) {
         // Apart from every frame time (issue 26 item 4): the volume's load, the octree's build, the upload.
         j["scene"] = {{"load_ms", loadMs}, {"tree_build_ms", pv->buildMs()}};
         if (r.device == Device::Gpu) j["scene"]["upload_ms"] = r.uploadMs;
+        if (r.mask.bytes) j["scene"]["mask_bytes"] = r.mask.bytes, j["scene"]["mask_build_ms"] = r.mask.buildMs;
         j["provenance"] = provenanceJson();
         j["renderers"] = r.stats;
         if (autoPick) j["auto"] = autoBlock;
@@ -341,6 +356,7 @@ Command addRenderCommand(CLI::App& app) {
     c->add_option("--threads", o->threads, "CPU threads (0 = all)")->capture_default_str();
     addGpuOptions(c, o->gpu);
     addKernelOption(c, o->kernel);
+    addCellMaskOption(c, o->cellMasks);
     c->add_option("--precision", o->precision, "float | double: the scalar type of the CPU render (double: CPU only)")
         ->check(CLI::IsMember({"float", "double"}))
         ->capture_default_str();

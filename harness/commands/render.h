@@ -29,6 +29,7 @@ struct RenderOptions {
     RenderParams knobs;  // the renderers' declared knobs (addRendererParamOptions)
     std::string precision = "float";
     std::string kernel = "auto";  // --kernel auto|generic (core/spec.h)
+    std::string cellMasks = "off";  // --cell-masks off|on (core/cell_mask.h)
     GpuOptions gpu;
 };
 

@@ -31,6 +31,7 @@ Command addRunCommand(CLI::App& app) {
     c->add_option("--stats", o->stats, "write per-renderer statistics as JSON");
     c->add_option("--threads", o->threads, "CPU threads (0 = all)")->capture_default_str();
     addGpuOptions(c, o->gpu);
+    addCellMaskOption(c, o->cellMasks);
     addRendererParamOptions(c, o->knobs);
     return {c, [o] { return renderVolume(*o); }};
 }

@@ -42,7 +42,7 @@ public:
 
     // A job the GPU cannot run (an upload or launch error) gives an image
     // with `error` set: that case fails, the others still run.
-    DeviceImage render(RendererKind kind, const Job& job) override {
+    DeviceImage render(RendererKind kind, const Job& job, bool masks) override {
         DeviceImage img;
         try {
             GpuSession& s = session(job.volume);
@@ -53,10 +53,12 @@ public:
                 fs.height = job.camera.height;
                 fs.camera = job.orbitParams;
                 fs.render.iso = job.iso;
+                fs.render.cellMasks = masks;
                 f = s.render(kind, fs);
             } else {
                 RenderParams p;
                 p.iso = job.iso;
+                p.cellMasks = masks;
                 f = s.render(kind, job.camera, p);
             }
             img.rgba = std::move(f.rgba);

@@ -37,13 +37,15 @@ struct StepRecordingObserver : NullObserver {
     void nodeTest(int level, bool holdsIso) const {
         steps->push_back(layout->isLeafLevel(level) ? (holdsIso ? 'M' : 'm') : 'n');
     }
-    void cell(bool holdsIso) const { steps->push_back(holdsIso ? 'N' : 'E'); }
+    void cell(Int3, bool holdsIso) const { steps->push_back(holdsIso ? 'N' : 'E'); }
+    void maskedCell(Int3) const { steps->push_back('e'); }
 };
 
 struct StepsOptions {
     std::string volume, out, renderer = "reference", size = "512x512";
     float iso = 0, angle = 0, elevation = 0;
     int macroLevels = 3;
+    std::string cellMasks = "off";
 };
 
 template <typename V>
@@ -59,6 +61,7 @@ void writeSteps(const StepsOptions& o, RendererKind kind, const PreparedVolume& 
     RenderParams p;
     p.iso = o.iso;
     p.shading.lit = false;  // no gradient reads among the steps
+    if (parseCellMasks("--cell-masks", o.cellMasks) && usesCellMasks(kind)) p.cellMask = pv.cellMask(o.iso).view;
     CameraParams cam;
     cam.angleDeg = o.angle;
     cam.elevationDeg = o.elevation;
@@ -97,8 +100,9 @@ int steps(const StepsOptions& o) {
         if (!os) throw std::runtime_error(o.out + ": cannot write");
         os << "# octbench steps: " << v->source << " iso " << o.iso << " renderer " << rendererName(kind) << " L "
            << o.macroLevels << " size " << w << 'x' << h << " angle " << o.angle << " elevation " << o.elevation
+           << " cell_masks " << o.cellMasks
            << "\n# per pixel: x y hit steps (m/M leaf test empty/non-empty, n inner node test, E/N cell "
-              "empty/non-empty, - none)\n";
+              "empty/non-empty, e cell a mask stepped over unread, - none)\n";
         withVoxelType(v->type, [&](auto tag) { writeSteps<decltype(tag)>(o, kind, *pv, w, h, os); });
         if (!os) throw std::runtime_error(o.out + ": write failed");
     }
@@ -126,6 +130,7 @@ Command addStepsCommand(CLI::App& app) {
     c->add_option("--macro-levels", o->macroLevels, "macro-cell levels L (cells of 2^(L-1))")
         ->check(CLI::Range(kMinMacroLevels, kMaxMacroLevels))
         ->capture_default_str();
+    addCellMaskOption(c, o->cellMasks);
     return {c, [o] { return steps(*o); }};
 }
 

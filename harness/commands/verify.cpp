@@ -29,6 +29,7 @@ struct VerifyCliOptions {
     float alpha = 0.001f;
     int threads = 0;
     RenderParams knobs;  // the renderers' declared knobs (addRendererParamOptions)
+    std::string cellMasks = "off";
 };
 
 int verify(const VerifyCliOptions& o) {
@@ -50,6 +51,7 @@ int verify(const VerifyCliOptions& o) {
         vo.params.alpha = o.alpha;
         vo.params.isoTest = isoTest;
         applyRendererParams(vo.params, o.knobs);
+        vo.params.cellMasks = parseCellMasks("--cell-masks", o.cellMasks);
         uint64_t step = std::max<uint64_t>(o.rays / 20, 1);
         uint64_t shown = 0;
         const bool tty = isatty(fileno(stderr));
@@ -104,6 +106,7 @@ Command addVerifyCommand(CLI::App& app) {
                   "full macro-cell sequence is compared (1 = opaque first hit)")
         ->capture_default_str();
     c->add_option("--threads", o->threads, "CPU threads (0 = all)")->capture_default_str();
+    addCellMaskOption(c, o->cellMasks);
     addRendererParamOptions(c, o->knobs);
     return {c, [o] { return verify(*o); }};
 }

@@ -9,6 +9,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <map>
+#include <mutex>
 #include <type_traits>
 
 namespace oct {
@@ -57,10 +59,20 @@ public:
         return {double(*lo), double(*hi)};
     }
 
+    CellMaskBuild cellMask(float iso) const override {
+        uint32_t key;
+        std::memcpy(&key, &iso, sizeof key);  // by bits: -0.0 and 0.0 are built apart, NaN is one key
+        std::lock_guard<std::mutex> lock(mMasksMutex);
+        auto it = mMasks.find(key);
+        if (it == mMasks.end()) it = mMasks.emplace(key, buildMask(iso)).first;
+        const MaskWords& m = it->second;
+        return {{m.words.data(), cellMaskBricks(mView.cells())}, iso, m.words.size() * sizeof(uint64_t), m.buildMs};
+    }
+
     PixelResult<float> traceRay(RendererKind kind, const Ray<float>& ray, const RenderParams& p,
                                 std::vector<Int3>* macroCells) const override {
         // Verification rays are given in world space; the camera is unused.
-        SceneT scene{mView, mTree.view(), Camera{}, p};
+        SceneT scene{mView, mTree.view(), Camera{}, withMasks(kind, p)};
         RecordingObserver obs{{}, macroCells};
         return withTraversal(kind, [&](auto traversal) {
             return oct::traceRay<decltype(traversal), float>(scene, ray, macroCells ? &obs : nullptr);
@@ -108,7 +120,7 @@ private:
                 return mTree.view();
             }
         }();
-        auto scene = makeScene<Spec>(mView, tree, s.camera, s.width, s.height, s.render);
+        auto scene = makeScene<Spec>(mView, tree, s.camera, s.width, s.height, withMasks(kind, s.render));
         std::vector<uint32_t> hints;  // the oracle's per-pixel first-hit macro cells: an untimed pre-pass
         if (needsOracleHints(kind)) {
             hints = oracleHints<T>(makeScene(mView, mTree.view(), s.camera, s.width, s.height, s.render), s);
@@ -214,6 +226,34 @@ private:
         return hints;
     }
 
+    // p with the masks of its isovalue where it asks for them and the
+    // renderer reads them; otherwise p without any.
+    RenderParams withMasks(RendererKind kind, RenderParams p) const {
+        p.cellMask = p.cellMasks && usesCellMasks(kind) ? cellMask(p.iso).view : CellMaskView{};
+        return p;
+    }
+
+    struct MaskWords {
+        std::vector<uint64_t> words;
+        double buildMs = 0;
+    };
+    MaskWords buildMask(float iso) const {
+        const auto t0 = std::chrono::steady_clock::now();
+        const Int3 bricks = cellMaskBricks(mView.cells());
+        MaskWords m;
+        m.words.assign(cellMaskWordCount(mView.cells()), 0);
+        const int64_t perSlice = int64_t(bricks.x) * bricks.y;
+        const OctreeView<V> tree = mTree.view();
+        parallelChunks(oct::threadCount(0), bricks.z, 1, [&](int, int64_t z, int64_t) {
+            for (int y = 0; y < bricks.y; ++y)
+                for (int x = 0; x < bricks.x; ++x)
+                    m.words[std::size_t(z * perSlice + int64_t(y) * bricks.x + x)] =
+                        cellMaskWord(mView, tree, Int3{x, y, int(z)}, iso);
+        });
+        m.buildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        return m;
+    }
+
     static int threadCount(const FrameSettings& s) { return oct::threadCount(s.threads); }
 
     // Calls row(thread, y) for every image row, rows shared out among
@@ -242,6 +282,8 @@ private:
     VolumeView<V> mView;
     double mBuildMs = 0;  // before mTree: build() sets it while mTree is initialised
     HostOctree<V> mTree;
+    mutable std::mutex mMasksMutex;
+    mutable std::map<uint32_t, MaskWords> mMasks;  // by the isovalue's bits
 };
 
 }  // namespace

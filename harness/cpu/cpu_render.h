@@ -72,6 +72,16 @@ struct Frame {
     uint64_t imageHash() const;  // FNV-1a 64 of the float RGBA bytes
 };
 
+// One isovalue's occupancy masks (core/cell_mask.h) as built, apart from
+// any frame: where they lie, their size and the build's time (CPU: wall
+// time on every hardware thread; GPU: the build kernel's CUDA events).
+struct CellMaskBuild {
+    CellMaskView view;
+    float iso = 0;
+    uint64_t bytes = 0;
+    double buildMs = 0;
+};
+
 // A volume prepared for rendering at one macro-cell size.
 class PreparedVolume {
 public:
@@ -94,6 +104,12 @@ public:
     virtual const void* octreeNodes() const = 0;
     // Smallest and largest voxel value.
     virtual std::array<double, 2> valueRange() const = 0;
+    // The occupancy masks of isovalue iso (core/cell_mask.h), built on first
+    // use and kept with the volume for every isovalue asked for (1 bit per
+    // cell each); thread-safe. renderCpu and traceRay use them when
+    // RenderParams::cellMasks asks and the renderer reads them
+    // (usesCellMasks).
+    virtual CellMaskBuild cellMask(float iso) const = 0;
 };
 
 }  // namespace oct

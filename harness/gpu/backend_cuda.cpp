@@ -44,6 +44,9 @@ public:
         f.treeCacheNodes = cachedTopNodeCount(mScene.layout());
         f.treeBuildMs = mBuildMs;
         f.uploadMs = mScene.uploadMs();
+        const CellMaskBuild m = mScene.lastCellMask();
+        f.maskBytes = m.bytes;
+        f.maskBuildMs = m.buildMs;
         return f;
     }
 

@@ -5,9 +5,11 @@
 
 #include "gpu/accessors.cuh"  // NodeTexelT
 #include "gpu/cuda_check.h"
+#include "gpu/kernels.h"
 
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 
 namespace oct {
 
@@ -64,6 +66,7 @@ DeviceScene::Impl::~Impl() {
     if (volumeGlobal) check(cudaFree(volumeGlobal), "cudaFree");
     if (nodesLinear) check(cudaFree(nodesLinear), "cudaFree");
     if (work) check(cudaFree(work), "cudaFree");
+    if (maskWords) check(cudaFree(maskWords), "cudaFree");
     if (stream) check(cudaStreamDestroy(stream), "cudaStreamDestroy");
 }
 
@@ -163,5 +166,47 @@ const OctreeLayout& DeviceScene::layout() const { return mImpl->view.layout; }
 uint64_t DeviceScene::volumeBytes() const { return mImpl->volumeBytes; }
 uint64_t DeviceScene::treeBytes() const { return mImpl->treeBytes; }
 double DeviceScene::uploadMs() const { return mImpl->uploadMs; }
+
+CellMaskBuild DeviceScene::lastCellMask() const { return mImpl->maskBuilt ? mImpl->mask : CellMaskBuild{}; }
+
+CellMaskBuild DeviceScene::cellMask(float iso) const {
+    Impl& s = *mImpl;
+    uint32_t key, have;
+    std::memcpy(&key, &iso, sizeof key);  // by bits, as the CPU's cache
+    std::memcpy(&have, &s.mask.iso, sizeof have);
+    if (s.maskBuilt && key == have) return s.mask;
+    const Int3 cells{s.view.dims.x - 1, s.view.dims.y - 1, s.view.dims.z - 1};
+    const uint64_t words = cellMaskWordCount(cells), bytes = words * sizeof(uint64_t);
+    OCT_CUDA_CHECK(cudaSetDevice(s.device));
+    if (!s.maskWords) {
+        size_t freeBytes = 0, totalBytes = 0;
+        OCT_CUDA_CHECK(cudaMemGetInfo(&freeBytes, &totalBytes));
+        if (bytes + kHeadroomBytes > freeBytes)
+            throw GpuError("occupancy masks need " + mib(bytes) + " plus " + mib(kHeadroomBytes) +
+                           " headroom, device has " + mib(freeBytes) + " free of " + mib(totalBytes) +
+                           "; render with --cell-masks off");
+        OCT_CUDA_CHECK(cudaMalloc(&s.maskWords, bytes));
+    }
+    cudaEvent_t start = nullptr, stop = nullptr;
+    OCT_CUDA_CHECK(cudaEventCreate(&start));
+    OCT_CUDA_CHECK(cudaEventCreate(&stop));
+    float ms = 0;
+    try {
+        OCT_CUDA_CHECK(cudaEventRecord(start, s.stream));
+        gpu::launchCellMask(s.view, s.stream, iso, s.maskWords);
+        OCT_CUDA_CHECK(cudaEventRecord(stop, s.stream));
+        OCT_CUDA_CHECK(cudaEventSynchronize(stop));
+        OCT_CUDA_CHECK(cudaEventElapsedTime(&ms, start, stop));
+    } catch (...) {
+        cudaEventDestroy(start);
+        cudaEventDestroy(stop);
+        throw;
+    }
+    cudaEventDestroy(start);
+    cudaEventDestroy(stop);
+    s.mask = {{s.maskWords, cellMaskBricks(cells)}, iso, bytes, double(ms)};
+    s.maskBuilt = true;
+    return s.mask;
+}
 
 }  // namespace oct

@@ -22,6 +22,12 @@ struct DeviceScene::Impl {
     void* nodesLinear = nullptr;
     cudaArray_t nodesArray = nullptr;
 
+    // The occupancy masks of one isovalue at a time (DeviceScene::cellMask),
+    // rebuilt when another is asked for: a cache behind a const scene.
+    mutable uint64_t* maskWords = nullptr;
+    mutable bool maskBuilt = false;
+    mutable CellMaskBuild mask;
+
     uint64_t volumeBytes = 0, treeBytes = 0;
     double uploadMs = 0;  // the constructor's wall time: allocations, copies, texture objects
 

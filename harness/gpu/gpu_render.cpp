@@ -58,6 +58,14 @@ gpu::FrameSpec frameAt(const FrameSettings& fs, float angleDeg) {
     return f;
 }
 
+// p with the scene's masks of its isovalue where it asks for them and the
+// renderer reads them (usesCellMasks); otherwise without any. Built before
+// any frame's timing starts (DeviceScene::cellMask).
+RenderParams withMasks(RendererKind k, const DeviceScene& scene, RenderParams p) {
+    p.cellMask = p.cellMasks && usesCellMasks(k) ? scene.cellMask(p.iso).view : CellMaskView{};
+    return p;
+}
+
 // Renderers without a cooperative mode (dda, march, oracle) ignore the
 // launch's budget: their plain kernel.
 int coopBudgetOf(RendererKind k, const LaunchConfig& l) { return isCooperative(k) ? l.coopBudget : -1; }
@@ -186,6 +194,7 @@ GpuFrame renderFrame(RendererKind kind, const DeviceScene& scene, gpu::FrameSpec
     const DeviceScene::Impl& s = scene.impl();
     OCT_CUDA_CHECK(cudaSetDevice(s.device));
     GpuFrame f;
+    frame.render = withMasks(kind, scene, frame.render);
     f.Frame::kernel = kernelChoice(scene, frame.render, launch, request);
     frame.spec = f.Frame::kernel.key;
     f.kernel = kernelInfo(kind, scene, launch, false, frame.spec);
@@ -241,6 +250,7 @@ TileTimeline recordTileTimes(RendererKind kind, const DeviceScene& scene, const 
     const DeviceScene::Impl& s = scene.impl();
     OCT_CUDA_CHECK(cudaSetDevice(s.device));
     gpu::FrameSpec frame = frameAt(fs, fs.camera.angleDeg);
+    frame.render = withMasks(kind, scene, frame.render);
     frame.spec = kernelChoice(scene, frame.render, launch, fs.kernel).key;
     checkLaunch(kind, launch, kernelInfo(kind, scene, launch, false, frame.spec), frame.width, frame.height);
     TileTimeline t;
@@ -261,10 +271,12 @@ TileTimeline recordTileTimes(RendererKind kind, const DeviceScene& scene, const 
     return t;
 }
 
-FpsResult measureFps(RendererKind kind, const DeviceScene& scene, const FrameSettings& fs, const LaunchConfig& launch,
-                     const FpsSettings& fps) {
+FpsResult measureFps(RendererKind kind, const DeviceScene& scene, const FrameSettings& settings,
+                     const LaunchConfig& launch, const FpsSettings& fps) {
     const DeviceScene::Impl& s = scene.impl();
     OCT_CUDA_CHECK(cudaSetDevice(s.device));
+    FrameSettings fs = settings;
+    fs.render = withMasks(kind, scene, fs.render);
     if (fps.frames < 1) throw GpuError("measureFps: frames must be >= 1");
     const KernelChoice choice = kernelChoice(scene, fs.render, launch, fs.kernel);
     checkLaunch(kind, launch, kernelInfo(kind, scene, launch, false, choice.key), fs.width, fs.height);

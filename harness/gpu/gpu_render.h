@@ -54,6 +54,12 @@ public:
     uint64_t volumeBytes() const;  // as allocated on the device
     uint64_t treeBytes() const;
     double uploadMs() const;  // the constructor's wall time: allocations, copies, texture objects
+    // The occupancy masks of isovalue iso (core/cell_mask.h), built on the
+    // device by gpu/cell_mask.cu when another isovalue (or none) was built
+    // last; throws GpuError when they do not fit.
+    CellMaskBuild cellMask(float iso) const;
+    // The masks built last (bytes 0 when none were).
+    CellMaskBuild lastCellMask() const;
 
     struct Impl;  // CUDA handles: harness/gpu/device_scene.h
     const Impl& impl() const { return *mImpl; }

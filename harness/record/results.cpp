@@ -88,7 +88,9 @@ ResultValues sceneValues(RendererKind kind, const SceneFacts& s) {
             {"volume_bytes", double(s.volumeBytes)},
             {"tree_bytes", double(s.treeBytes)},
             {"tree_build_ms", s.treeBuildMs},
-            {"upload_ms", s.uploadMs}};
+            {"upload_ms", s.uploadMs},
+            {"mask_bytes", double(s.maskBytes)},
+            {"mask_build_ms", s.maskBuildMs}};
 }
 
 ResultValues tileValues(const TileTimeSummary& t) {
@@ -186,6 +188,8 @@ nlohmann::json frameJson(const Frame& f, RendererKind kind, const std::string& d
     // was rendered plainly (off, or a renderer without a cooperative mode).
     j["coop_budget"] = isCooperative(kind) ? s.coopBudget : -1;
     j["shading"] = s.render.shading.lit ? "lit" : "flat";
+    // Occupancy masks (core/cell_mask.h): "on" only where the renderer read them.
+    j["cell_masks"] = s.render.cellMasks && usesCellMasks(kind) ? "on" : "off";
     j["angle"] = s.camera.angleDeg;
     j["elevation"] = s.camera.elevationDeg;
     j["macro_levels"] = macroLevels;

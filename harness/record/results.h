@@ -60,7 +60,7 @@ void kernelChoiceJson(const KernelChoice& c, nlohmann::json& j);
 // kernelChoiceJson, "gpu", "placement", "launch", then kernelValues.
 void kernelFactsJson(const KernelFacts& k, nlohmann::json& j);
 // stack_bytes (of `kind`'s traversal at the tree's depth), tree_depth,
-// volume_bytes, tree_bytes, tree_build_ms, upload_ms.
+// volume_bytes, tree_bytes, tree_build_ms, upload_ms, mask_bytes, mask_build_ms.
 ResultValues sceneValues(RendererKind kind, const SceneFacts& s);
 // A launch timeline's summary flat: tile_span_us, tile_p50_us, tile_p99_us,
 // tile_max_us, sm_busy, tail_share, longest_share (tileTimesJson nests more).

@@ -46,6 +46,7 @@ struct MarchTraversal {
     // It samples the field at fixed steps: no iso test to choose, no cells
     // to record (variants.h samplesField).
     static constexpr bool kSamples = true;
+    static constexpr bool kCellMasks = false;  // samples the field: no cell decisions to read (core/cell_mask.h)
     static constexpr RendererParam kParams[] = {
         RendererParam::makeReal("march_step", "march_step", "sampling step h, in cells along the ray",
                                 &RenderParams::marchStep, 1e-4, 64, true),

@@ -1,0 +1,315 @@
+// Occupancy masks (issue 31, core/cell_mask.h): the words are the corner and
+// leaf tests they stand for, and every renderer decides the same with and
+// without them: per ray the same cells whose cubic is built, in the same
+// order, the same colour, hit point and counters of those cells; per image
+// the same bits, on every voxel type and macro size, the shared volumes too.
+#include "core/cell_mask.h"
+#include "harness/check/verify.h"
+#include "harness/scenes.h"
+#include "tests/shared_data.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+
+using namespace oct;
+
+namespace {
+
+template <typename V>
+std::shared_ptr<HostVolume> makeHost(Int3 dims, VoxelType type, const std::vector<V>& voxels, Vec3<float> sp) {
+    auto v = std::make_shared<HostVolume>();
+    v->dims[0] = dims.x, v->dims[1] = dims.y, v->dims[2] = dims.z;
+    v->spacing[0] = sp.x, v->spacing[1] = sp.y, v->spacing[2] = sp.z;
+    v->type = type;
+    v->source = "mask test";
+    const auto* bytes = reinterpret_cast<const uint8_t*>(voxels.data());
+    v->data.assign(bytes, bytes + voxels.size() * sizeof(V));
+    return v;
+}
+
+// Sparse blobs over an empty background (uint8), non-multiple-of-4 dims.
+std::shared_ptr<HostVolume> blobsU8(Int3 dims, uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::vector<uint8_t> d(std::size_t(dims.x) * dims.y * dims.z, 0);
+    for (int b = 0; b < std::max(1, dims.x * dims.y * dims.z / 400); ++b) {
+        Int3 c{int(rng() % dims.x), int(rng() % dims.y), int(rng() % dims.z)};
+        int r = 1 + int(rng() % 3);
+        for (int z = std::max(0, c.z - r); z <= std::min(dims.z - 1, c.z + r); ++z)
+            for (int y = std::max(0, c.y - r); y <= std::min(dims.y - 1, c.y + r); ++y)
+                for (int x = std::max(0, c.x - r); x <= std::min(dims.x - 1, c.x + r); ++x)
+                    d[(std::size_t(z) * dims.y + y) * dims.x + x] = uint8_t(100 + rng() % 156);
+    }
+    return makeHost(dims, VoxelType::U8, d, {1.0f, 1.3f, 0.6f});
+}
+
+// Float data with NaN, +-Inf, -0.0 and values equal to the isovalue.
+std::shared_ptr<HostVolume> trickyFloat(Int3 dims, uint32_t seed) {
+    std::mt19937 rng(seed);
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    std::vector<float> d(std::size_t(dims.x) * dims.y * dims.z);
+    for (int z = 0; z < dims.z; ++z)
+        for (int y = 0; y < dims.y; ++y)
+            for (int x = 0; x < dims.x; ++x) {
+                const float r = std::sqrt(float((x - dims.x / 2) * (x - dims.x / 2) + (y - dims.y / 2) * (y - dims.y / 2) +
+                                                (z - dims.z / 2) * (z - dims.z / 2)));
+                float v = 6.0f - r;
+                switch (rng() % 40) {
+                case 0: v = nan; break;
+                case 1: v = inf; break;
+                case 2: v = -inf; break;
+                case 3: v = -0.0f; break;
+                case 4: v = 0.0f; break;
+                case 5: v = 2.0f; break;  // the isovalue below
+                default: break;
+                }
+                d[(std::size_t(z) * dims.y + y) * dims.x + x] = v;
+            }
+    return makeHost(dims, VoxelType::F32, d, {1, 1, 1});
+}
+
+std::shared_ptr<HostVolume> rampI16(Int3 dims) {
+    std::vector<int16_t> d(std::size_t(dims.x) * dims.y * dims.z);
+    for (int z = 0; z < dims.z; ++z)
+        for (int y = 0; y < dims.y; ++y)
+            for (int x = 0; x < dims.x; ++x)
+                d[(std::size_t(z) * dims.y + y) * dims.x + x] = int16_t((x * 37 + y * 11 - z * 23) % 200 - 100);
+    return makeHost(dims, VoxelType::I16, d, {1, 1, 1});
+}
+
+// Records the cells whose cubic is built (N), in order, with their events'
+// effect folded into the colour the test compares.
+struct NCellObserver : NullObserver {
+    std::vector<Int3>* cells = nullptr;
+    int masked = 0;
+    void cell(Int3 c, bool holds) {
+        if (holds) cells->push_back(c);
+    }
+    void maskedCell(Int3) { ++masked; }
+};
+
+template <typename V>
+void expectWordsAreTheTests(const PreparedVolume& pv, float iso, const std::string& what) {
+    const HostVolume& hv = pv.volume();
+    VolumeView<V> vol;
+    vol.data = reinterpret_cast<const V*>(hv.data.data());
+    vol.dims = {int(hv.dims[0]), int(hv.dims[1]), int(hv.dims[2])};
+    const OctreeView<V> tree{pv.layout(), static_cast<const MinMax<V>*>(pv.octreeNodes())};
+    const CellMaskBuild m = pv.cellMask(iso);
+    const Int3 cells = vol.cells(), b = m.view.bricks;
+    ASSERT_EQ(b.x, (cells.x + 3) / 4);
+    ASSERT_EQ(m.bytes, uint64_t(b.x) * b.y * b.z * 8);
+    const int shift = pv.layout().macroLevels - 1;
+    uint64_t set = 0;
+    for (int z = 0; z < b.z * 4; ++z)
+        for (int y = 0; y < b.y * 4; ++y)
+            for (int x = 0; x < b.x * 4; ++x) {
+                const Int3 c{x, y, z};
+                const bool bit = (m.view.word(m.view.wordIndex(c)) >> CellMaskView::bitIndex(c)) & 1u;
+                bool want = false;
+                if (x < cells.x && y < cells.y && z < cells.z)
+                    want = holds(tree.node(pv.layout().depth - 1, {x >> shift, y >> shift, z >> shift}), iso) &&
+                           cornersHoldIso(vol.cornerVoxels(c), iso);
+                ASSERT_EQ(bit, want) << what << " cell " << x << " " << y << " " << z;
+                set += bit;
+            }
+    if (maskDecidesLeaves(pv.layout()))  // the leaf test from the words: any of its cells' bits
+        for (int z = 0; z < pv.layout().leaves.z; ++z)
+            for (int y = 0; y < pv.layout().leaves.y; ++y)
+                for (int x = 0; x < pv.layout().leaves.x; ++x) {
+                    const int s = pv.layout().macroSize;
+                    bool any = false;
+                    for (int k = 0; k < s; ++k)
+                        for (int j = 0; j < s; ++j)
+                            for (int i = 0; i < s; ++i) {
+                                const Int3 c{x * s + i, y * s + j, z * s + k};
+                                any = any || ((m.view.word(m.view.wordIndex(c)) >> CellMaskView::bitIndex(c)) & 1u);
+                            }
+                    ASSERT_EQ(m.view.leafBits({x, y, z}, s) != 0, any) << what << " leaf " << x << " " << y << " " << z;
+                }
+    EXPECT_EQ(pv.cellMask(iso).view.words, m.view.words) << what << ": kept, not rebuilt";
+    (void)set;
+}
+
+// Every renderer that reads masks, ray by ray: the N cells in order, the
+// colour and hit point bit for bit, the counters but for cells stepped and
+// leaves (the skipped empty ones). T: float and double rays.
+template <typename V, typename T>
+void expectSameDecisions(const PreparedVolume& pv, float iso, float alpha, uint64_t rays, const std::string& what) {
+    const HostVolume& hv = pv.volume();
+    VolumeView<V> vol;
+    vol.data = reinterpret_cast<const V*>(hv.data.data());
+    vol.dims = {int(hv.dims[0]), int(hv.dims[1]), int(hv.dims[2])};
+    vol.spacing = {float(hv.spacing[0]), float(hv.spacing[1]), float(hv.spacing[2])};
+    const OctreeView<V> tree{pv.layout(), static_cast<const MinMax<V>*>(pv.octreeNodes())};
+    RenderParams plain;
+    plain.iso = iso;
+    plain.alpha = alpha;
+    RenderParams masked = plain;
+    masked.cellMask = pv.cellMask(iso).view;
+    const Scene<VolumeView<V>, OctreeView<V>> a{vol, tree, Camera{}, plain}, b{vol, tree, Camera{}, masked};
+    uint64_t nCells = 0, skipped = 0, fewerSteps = 0, hits = 0;
+    for (RendererKind k : kAllRenderers) {
+        if (!usesCellMasks(k) || needsOracleHints(k)) continue;
+        withTraversal(k, [&](auto t) {
+            using Tr = decltype(t);
+            for (uint64_t i = 0; i < rays; ++i) {
+                const Ray<float> rf = verificationRay(pv, 7, i);
+                const Ray<T> r{vcast<T>(rf.o), vcast<T>(rf.d)};
+                std::vector<Int3> ca, cb;
+                NCellObserver oa, ob;
+                oa.cells = &ca;
+                ob.cells = &cb;
+                const PixelResult<T> pa = oct::traceRay<Tr, T>(a, r, &oa), pb = oct::traceRay<Tr, T>(b, r, &ob);
+                const std::string who = what + " " + Tr::kName + " ray " + std::to_string(i);
+                ASSERT_EQ(ca.size(), cb.size()) << who;
+                for (std::size_t j = 0; j < ca.size(); ++j) ASSERT_EQ(ca[j], cb[j]) << who << " N cell " << j;
+                ASSERT_EQ(std::memcmp(&pa.color, &pb.color, sizeof pa.color), 0) << who;
+                ASSERT_EQ(pa.hit, pb.hit) << who;
+                ASSERT_EQ(std::memcmp(&pa.hitPoint, &pb.hitPoint, sizeof pa.hitPoint), 0) << who;
+                ASSERT_EQ(pa.counters.isoTests, pb.counters.isoTests) << who;
+                ASSERT_EQ(pb.counters.capHits, pa.counters.capHits) << who;  // 0 but for stackless-thesis's cycles
+                ASSERT_EQ(oa.masked, 0) << who;
+                ASSERT_LE(pb.counters.cellsStepped, pa.counters.cellsStepped) << who;
+                ASSERT_LE(pb.counters.macroCellsEntered, pa.counters.macroCellsEntered) << who;
+                nCells += ca.size();
+                skipped += uint64_t(ob.masked);
+                fewerSteps += pa.counters.cellsStepped - pb.counters.cellsStepped;
+                hits += pa.hit;
+            }
+        });
+    }
+    // Not vacuous: the rays built cubics, and the masks skipped cells.
+    EXPECT_GT(nCells, rays) << what;
+    EXPECT_GT(skipped + fewerSteps, 0u) << what;
+    (void)hits;
+}
+
+template <typename F>
+void forVolumes(F&& f) {
+    f(blobsU8({37, 21, 50}, 3), 120.0f, "blobs u8");
+    f(blobsU8({64, 65, 9}, 4), 120.0f, "blobs u8 flat");
+    f(trickyFloat({19, 23, 17}, 5), 2.0f, "float NaN/Inf/-0");
+    f(rampI16({21, 18, 13}), 7.0f, "ramp i16");
+    f(std::make_shared<HostVolume>(makeMarschnerLobb(41)), kMarschnerLobbIso, "marschner-lobb");
+}
+
+}  // namespace
+
+TEST(CellMask, LayoutAndLeafBits) {
+    const CellMaskView v{nullptr, {3, 2, 5}};
+    EXPECT_EQ(v.wordIndex({0, 0, 0}), 0u);
+    EXPECT_EQ(v.wordIndex({4, 0, 0}), 1u);
+    EXPECT_EQ(v.wordIndex({0, 4, 0}), 3u);
+    EXPECT_EQ(v.wordIndex({11, 7, 19}), uint32_t((4 * 2 + 1) * 3 + 2));
+    EXPECT_EQ(CellMaskView::bitIndex({1, 2, 3}), 1 + 8 + 48);
+    EXPECT_EQ(cellMaskBricks({5, 4, 1}).x, 2);
+    EXPECT_EQ(cellMaskBricks({5, 4, 1}).y, 1);
+    EXPECT_EQ(cellMaskWordCount({9, 4, 8}), 6u);
+    // A 2-cell leaf's bits within its brick: the 2x2x2 block at its offset.
+    const uint64_t all = ~uint64_t(0);
+    const CellMaskView w{&all, {1, 1, 1}};
+    EXPECT_EQ(w.leafBits({1, 0, 1}, 2), uint64_t(0x330033) << (2 + 32));
+    EXPECT_EQ(w.leafBits({0, 0, 0}, 4), all);
+}
+
+TEST(CellMask, CornerPredicateMatchesTheFloatComparisons) {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    CellVoxels<float> v{{1, 2, 3, 4, 5, 6, 7, 8}};
+    EXPECT_TRUE(cornersHoldIso(v, 1.0f));
+    EXPECT_TRUE(cornersHoldIso(v, 8.0f));
+    EXPECT_FALSE(cornersHoldIso(v, 8.5f));
+    EXPECT_FALSE(cornersHoldIso(v, 0.5f));
+    EXPECT_TRUE(cornersHoldIso(v, nan));  // no comparison is true: the cubic decides
+    CellVoxels<float> z{{-0.0f, 0.0f, -0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f}};
+    EXPECT_TRUE(cornersHoldIso(z, 0.0f));
+    EXPECT_TRUE(cornersHoldIso(z, -0.0f));
+    CellVoxels<uint8_t> u{{3, 3, 3, 3, 3, 3, 3, 3}};
+    EXPECT_TRUE(cornersHoldIso(u, 3.0f));
+    EXPECT_FALSE(cornersHoldIso(u, 3.0001f));
+}
+
+TEST(CellMask, WordsAreTheLeafAndCornerTests) {
+    forVolumes([](const std::shared_ptr<HostVolume>& v, float iso, const std::string& what) {
+        for (int L = kMinMacroLevels; L <= kMaxMacroLevels; ++L) {
+            auto pv = PreparedVolume::create(v, L);
+            withVoxelType(v->type, [&](auto tag) {
+                expectWordsAreTheTests<decltype(tag)>(*pv, iso, what + " L" + std::to_string(L));
+                expectWordsAreTheTests<decltype(tag)>(*pv, iso + 1.0f, what + " L" + std::to_string(L) + " iso+1");
+            });
+        }
+    });
+}
+
+TEST(CellMask, EveryRendererSameDecisionsRayByRay) {
+    forVolumes([](const std::shared_ptr<HostVolume>& v, float iso, const std::string& what) {
+        for (int L = kMinMacroLevels; L <= kMaxMacroLevels; ++L) {
+            auto pv = PreparedVolume::create(v, L);
+            const std::string w = what + " L" + std::to_string(L);
+            withVoxelType(v->type, [&](auto tag) {
+                using V = decltype(tag);
+                expectSameDecisions<V, float>(*pv, iso, 0.001f, 600, w + " transparent");
+                expectSameDecisions<V, float>(*pv, iso, 1.0f, 300, w + " opaque");
+                if (L == 3) expectSameDecisions<V, double>(*pv, iso, 0.001f, 200, w + " double");
+            });
+        }
+    });
+}
+
+// Whole images through renderCpu, the path render, run and the bench take:
+// every renderer (the oracle and the cooperative mode too), bit for bit.
+TEST(CellMask, ImagesBitIdenticalEveryRenderer) {
+    forVolumes([](const std::shared_ptr<HostVolume>& v, float iso, const std::string& what) {
+        auto pv = PreparedVolume::create(v, 3);
+        for (float alpha : {1.0f, 0.3f}) {
+            FrameSettings s;
+            s.width = s.height = 48;
+            s.camera.angleDeg = 35;
+            s.camera.elevationDeg = 20;
+            s.render.iso = iso;
+            s.render.alpha = alpha;
+            FrameSettings m = s;
+            m.render.cellMasks = true;
+            for (RendererKind k : kAllRenderers) {
+                if (needsOracleHints(k) && alpha < 1.0f) continue;
+                const Frame a = pv->renderCpu(k, s), b = pv->renderCpu(k, m);
+                EXPECT_EQ(a.rgba, b.rgba) << what << " " << rendererName(k) << " alpha " << alpha;
+                EXPECT_EQ(a.counters.sum[RayCounterIndex::isoTests], b.counters.sum[RayCounterIndex::isoTests])
+                    << what << " " << rendererName(k);
+                if (!usesCellMasks(k)) {
+                    EXPECT_EQ(a.counters.sum, b.counters.sum) << rendererName(k) << " reads no masks";
+                }
+            }
+            if (alpha == 1.0f) {
+                m.coopBudget = s.coopBudget = 2;
+                for (RendererKind k : kAllRenderers) {
+                    if (!isCooperative(k)) continue;
+                    EXPECT_EQ(pv->renderCpu(k, s).rgba, pv->renderCpu(k, m).rgba) << what << " coop " << rendererName(k);
+                }
+            }
+        }
+    });
+}
+
+TEST(CellMask, SharedDataEveryVolume) {
+    const std::string dir = dataDirectory();
+    auto sets = loadSharedDatasets(dir);
+    if (sets.empty()) GTEST_SKIP() << dir << " not found: skipping the real-volume tests";
+    for (const auto& [d, v] : sets) {
+        const int L = 2 + int(std::string(d.file).size() % 4);
+        auto pv = PreparedVolume::create(v, L);
+        withVoxelType(v->type, [&](auto tag) {
+            expectSameDecisions<decltype(tag), float>(*pv, d.iso, 0.001f, 300, std::string(d.file) + " L" + std::to_string(L));
+        });
+        FrameSettings s;
+        s.width = s.height = 64;
+        s.render.iso = d.iso;
+        FrameSettings m = s;
+        m.render.cellMasks = true;
+        for (RendererKind k : kAllRenderers)
+            EXPECT_EQ(pv->renderCpu(k, s).rgba, pv->renderCpu(k, m).rgba) << d.file << " " << rendererName(k);
+    }
+}
