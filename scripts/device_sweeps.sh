@@ -9,7 +9,7 @@
 #   SHA=<commit> bash scripts/device_sweeps.sh build test ncu t61 ...
 # with the commit written out here (the host's copy has no usable .git: a
 # $(git rev-parse) evaluated there recorded a stale commit once).
-# Stages: build test tiles quick pair compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad coop knobs big.
+# Stages: build test tiles quick pair compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad coop knobs big masks masksbig.
 # t62 needs a build with the caps: CAPS="0;32;40;48;64;96;128" B=/tmp/b3.
 # The build lives in $B (default /tmp/b2, outside the carried tree, so a warm
 # machine keeps it between calls); "build" is a no-op when it is up to date.
@@ -241,5 +241,28 @@ big)
   bench big512 240 --datasets engine@2048x2048x1024,aneurism@2048 --levels 3 --renderers all --no-counters
   bench big2048 240 --datasets engine@2048x2048x1024,aneurism@2048 --levels 3 --renderers all --no-counters \
     --size 2048x2048 --frames 90 ;;
+masks)
+  # Issue 31 item 2: occupancy masks off against on (core/cell_mask.h), one binary, one call: off is each
+  # renderer's baseline, dda (which never reads them) the plain one. Every shared volume at 512^2, L3, blocks,
+  # with counters and the launch timeline (tile_max_us: the longest warp); spread on the three volumes of the
+  # warp model's cells; engine and aneurism at 2048^2.
+  bench masks512 200 --levels 3 --renderers $EXACT --cell-masks off,on
+  bench masksspread 120 --datasets engine,aneurism,bonsai --levels 3 --renderers $EXACT --cell-masks off,on \
+    --schedules spread --no-counters
+  bench masks2048 150 --datasets engine,aneurism --levels 3 --renderers $EXACT --cell-masks off,on --size 2048x2048 \
+    --frames 90 --no-counters
+  # The masks' timeline on engine at 512^2 (render's summary line per renderer).
+  for m in off on; do
+    timeout 60 "$O" render "$D/engine.nrrd" --iso 80 --renderer all --device gpu --cell-masks $m \
+      --stats "$W/masks-engine-$m.json" > "$W/masks-engine-$m.log" 2>&1
+    echo "render engine masks $m rc=$?"; grep -E 'cell masks|identical|agree|DIFFER' "$W/masks-engine-$m.log"
+  done; pack ;;
+masksbig)
+  # The 2048^3-class volumes (engine 2048x2048x1024, aneurism 2048^3, resampled here) with masks off and on at
+  # 512^2 and 2048^2: mask_bytes and mask_build_ms beside the frame times.
+  bench masksbig512 200 --datasets engine@2048x2048x1024,aneurism@2048 --levels 3 --renderers dda,reference,fullstack,stackless \
+    --cell-masks off,on --no-counters
+  bench masksbig2048 200 --datasets engine@2048x2048x1024,aneurism@2048 --levels 3 --renderers reference,fullstack,stackless \
+    --cell-masks off,on --no-counters --size 2048x2048 --frames 90 ;;
 *) echo "unknown stage $stage"; exit 2 ;;
 esac; done
