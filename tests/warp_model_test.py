@@ -54,7 +54,7 @@ class WarpModel(unittest.TestCase):
         # nested: {m, M} then M's cells N, E; then M and its cell E
         nested = C["ray"] + leaf_enter + nonempty + C["cell"] + leaf_enter + C["cell"]
         self.assertEqual(wm.nested(row0, C)[0], nested)
-        self.assertEqual(wm.flat(row0, C)[1], dict(leaf=2, node=0, enter=2, cell=2, exact=1, search=0, share=0))
+        self.assertEqual(wm.flat(row0, C)[1], dict(leaf=2, node=0, enter=2, cell=2, exact=1, search=0, share=0, skip=0))
         self.assertEqual(wm.flat([""] * 32, C)[0], C["idle"])
         dda = C["ray"] + 2 * C["cell"] + nonempty  # a cell loop alone: the same in both models
         self.assertEqual(wm.flat(["EEN"], C)[0], dda)
@@ -64,6 +64,19 @@ class WarpModel(unittest.TestCase):
         self.assertEqual(s["sum"], nested + C["idle"] + dda)
         self.assertEqual(s["lanes_max"], C["ray"] + leaf_enter + nonempty + C["cell"])  # "MNE" alone
         self.assertEqual(s["lone"], s["lanes_max"])
+
+    def test_masked_cells(self):
+        # e (a cell a mask steps over, --cell-masks on) costs `skip`, not a cell step, and waits on no fetch.
+        masked = ["MeeN", "MNee"] + [""] * 30
+        plain = ["MEEN", "MNEE"] + [""] * 30
+        leaf_enter = C["leaf"] + C["enter"]
+        nonempty = C["cell"] + C["exact"]
+        # iterations {M, M} | {e, N} | {e, e} | {N, e}: a diverged pair pays both kinds, a shared kind once
+        self.assertEqual(wm.flat(masked, C)[0], C["ray"] + leaf_enter + 2 * (C["skip"] + nonempty) + C["skip"])
+        self.assertEqual(wm.flat(plain, C)[0], C["ray"] + leaf_enter + 2 * nonempty + C["cell"])
+        self.assertEqual(wm.flat(masked, C)[1]["skip"], 3)
+        self.assertEqual(wm.fetches(["Mee"] + [""] * 31, ahead=False), 1)  # the leaf step only
+        self.assertEqual(wm.fetches(["MEE"] + [""] * 31, ahead=False), 3)
 
     def test_main_prints_both_models(self):
         out = io.StringIO()
@@ -117,7 +130,7 @@ class WarpModel(unittest.TestCase):
             # flat: {m, M} | {M, N} | {N, E} | {H}
             flat = C["ray"] + leaf_enter + (leaf_enter + nonempty) + nonempty + (nonempty + C["search"])
             self.assertEqual(wm.flat(lanes, C)[0], flat)
-            self.assertEqual(wm.flat(lanes, C)[1], dict(leaf=2, node=0, enter=2, cell=3, exact=3, search=1, share=0))
+            self.assertEqual(wm.flat(lanes, C)[1], dict(leaf=2, node=0, enter=2, cell=3, exact=3, search=1, share=0, skip=0))
             # nested: {m, M}, then lane 1's cells N, E; lane 0's M, then its cells N, H
             nested = C["ray"] + leaf_enter + nonempty + C["cell"] + leaf_enter + nonempty + (nonempty + C["search"])
             self.assertEqual(wm.nested(lanes, C)[0], nested)
