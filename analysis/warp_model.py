@@ -111,6 +111,24 @@ def parse_costs(s):
     return costs
 
 
+def probe_costs(probe_path, steps_path, overrides=""):
+    """The costs of the steps file's renderer as `octbench probe` measured them (cycles per event kind), with
+    --costs' KEY=NUMBER items on top; idle = a ray's setup."""
+    import json
+    with open(probe_path) as f:
+        probe = json.load(f)
+    renderer = steps_header(steps_path)[2]
+    for r in probe.get("renderers", []):
+        if r.get("renderer") == renderer:
+            costs = parse_costs(r["warp_model_costs"])
+            costs["idle"] = costs["ray"]
+            for item in filter(None, overrides.split(",")):
+                key, _, value = item.partition("=")
+                costs[key] = float(value)
+            return costs
+    raise ValueError("%s: no probe of renderer %s" % (probe_path, renderer))
+
+
 def load(path):
     """{(x, y): steps string or ''}, and the image size."""
     rays, w, h = {}, 0, 0
@@ -618,6 +636,9 @@ def main(argv=None):
     ap.add_argument("--costs", default="", help="KEY=NUMBER,... overriding " +
                     ",".join("%s=%g" % kv for kv in DEFAULT_COSTS.items()))
     ap.add_argument("--timeline", help="tile-times CSV of the same view to compare the nested model with")
+    ap.add_argument("--probe", help="`octbench probe --json` of the same view: the costs, in cycles, measured per "
+                    "event on the GPU for the steps file's renderer (its warp_model_costs); the slowest warp is then "
+                    "also given in microseconds at --clock")
     ap.add_argument("--coop", default="", help="comma-separated budgets B >= 0: the cooperative kernel's model "
                     "(core/coop.h) at each, against the nested model")
     a = ap.parse_args(argv)
@@ -630,6 +651,8 @@ def main(argv=None):
             if tw < 1 or th < 1 or tw * th != 32:
                 raise ValueError("--tile: W*H must be 32, got %s" % a.tile)
         costs = parse_costs(a.costs)
+        if a.probe:
+            costs = probe_costs(a.probe, a.steps[0], a.costs)
         if a.frame:
             if a.hide <= 0 or a.issue <= 0 or a.sms < 1 or a.warps_per_sm < 1 or a.clock <= 0:
                 raise ValueError("--frame: --hide, --issue, --sms, --warps-per-sm and --clock must be positive")
@@ -655,6 +678,10 @@ def main(argv=None):
               "p99 %.0f, mean %.0f, sum %.0f; slowest lone ray %.0f" %
               (name, r["max"], r["tile"][0], r["tile"][1], r["lanes_max"],
                ", ".join("%s %d" % kv for kv in r["tally"].items()), r["p99"], r["mean"], r["sum"], r["lone"]))
+    if a.probe:
+        for name in ("nested", "flat"):
+            print("%-6s slowest warp %.0f cycles = %.1f us at %.2f GHz (probe costs)" %
+                  (name, res[name]["max"], res[name]["max"] / (a.clock * 1e3), a.clock))
     print("flat / nested: slowest warp %.3f, p99 %.3f, sum %.3f" %
           (res["flat"]["max"] / res["nested"]["max"], res["flat"]["p99"] / res["nested"]["p99"],
            res["flat"]["sum"] / res["nested"]["sum"]))

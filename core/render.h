@@ -134,10 +134,16 @@ struct Scene {
 // the cell's range holds the isovalue (`octbench steps` records them), and
 // the cells a mask steps over without reading their corners (maskedCell;
 // core/cell_mask.h); renderers use the no-op.
+// The event probe (gpu/probe.cuh) also sees where a ray's setup ends
+// (rayStart) and where a holding cell's exact test has its answer
+// (cellTested), so that the stamps between them part setup, steps, exact
+// tests and shading.
 struct NullObserver {
+    OCT_HOSTDEV void rayStart() {}
     OCT_HOSTDEV void macroCell(Int3) {}
     OCT_HOSTDEV void nodeTest(int /*level*/, bool /*holdsIso*/) {}
     OCT_HOSTDEV void cell(Int3 /*c*/, bool /*holdsIso*/) {}
+    OCT_HOSTDEV void cellTested(bool /*crossing*/) {}
     OCT_HOSTDEV void maskedCell(Int3 /*c*/) {}
 };
 
@@ -251,6 +257,7 @@ struct RayContext {
         } else {  // transparent: every crossing in the cell, front to back
             count = isoRoots(Spec::isoTest(p.isoTest), f, roots);
         }
+        if (observer) observer->cellTested(count > 0);
         OCT_UNROLL for (int i = 0; i < 3; ++i) {  // constant indices: roots[] stays in registers
             if (i >= count) break;
             // A crossing exactly on the face shared with the previous cell
@@ -391,6 +398,7 @@ OCT_HOSTDEV PixelResult<T> traceRay(const SceneT& scene, const Ray<T>& r, Observ
     if (!intersectBox(r, -h, h, T(0), std::numeric_limits<T>::infinity()).hit) return {RGBA{0, 0, 0, 0}, false, {}, {0, 0, 0}};
     RayContext<T, SceneT, Observer> ctx(scene, r, obs);
     ctx.pixel = pixel;
+    if (obs) obs->rayStart();
     if (ctx.grid.hit) Traversal::trace(ctx);
     RayCounters n{};
     if constexpr (SceneT::Spec::kCount) n = ctx.counters;

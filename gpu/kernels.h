@@ -6,6 +6,7 @@
 #include "core/camera.h"
 #include "core/render.h"
 #include "core/spec.h"
+#include "gpu/probe.h"
 #include "gpu/register_caps.h"
 #include "gpu/scene_view.h"
 #include "gpu/tile_time.h"
@@ -68,6 +69,12 @@ struct RendererKernels {
     static void launch(const DeviceSceneView& s, cudaStream_t stream, const FrameSpec& frame, dim3 block,
                        int maxRegisters, float4* out, unsigned long long* counters, unsigned* work,
                        TileTime* times = nullptr);
+    // The event probe (gpu/probe.h): pixel i = (xy[2i], xy[2i+1]) of `frame` traced alone by block i's one
+    // thread, its stamps at stamps[i * kMaxProbeStamps ...] and their count (all it made) at counts[i];
+    // device pointers. The default placement only; frame.spec's kernel where it is an opaque exact lit
+    // one, else the generic kernel (`spec` is set to the one that ran).
+    static void probe(const DeviceSceneView& s, cudaStream_t stream, const FrameSpec& frame, const int* xy, int n,
+                      ProbeStamp* stamps, int* counts, SpecKey& spec);
 };
 
 // The oracle's pre-pass (variants/oracle/oracle.cu): per pixel, the macro

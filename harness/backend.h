@@ -7,9 +7,11 @@
 #include "gpu/error.h"
 #include "gpu/launch_config.h"
 #include "gpu/placement.h"
+#include "gpu/probe.h"
 #include "harness/cpu/cpu_render.h"
 #include "harness/record/tile_times.h"
 
+#include <array>
 #include <memory>
 #include <string>
 #include <utility>
@@ -102,7 +104,13 @@ public:
     // One more timed launch of s's frame that records each warp's (blocks)
     // or tile's (persistent) start and end (harness/record/tile_times.h); writes
     // the records as CSV to csvPath unless it is empty.
-    virtual TileTimeSummary tileTimes(RendererKind kind, const FrameSettings& s, const std::string& csvPath) = 0;
+    // records, when given, gets the raw records (harness/record/tile_times.h tileRegion maps them to pixels).
+    virtual TileTimeSummary tileTimes(RendererKind kind, const FrameSettings& s, const std::string& csvPath,
+                                      std::vector<TileTime>* records = nullptr) = 0;
+    // The event probe (gpu/probe.h): each pixel's ray of s's frame alone, clock64 at every event; `kernel`
+    // gets the kernel that ran. The default placement only; not the oracle.
+    virtual std::vector<ProbedRay> probe(RendererKind kind, const FrameSettings& s,
+                                         const std::vector<std::array<int, 2>>& pixels, std::string* kernel) = 0;
 };
 
 }  // namespace oct

@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
                                                 oct::addRunCommand(app), oct::addVerifyCommand(app),
                                                 oct::addSweepCommand(app), oct::addResampleCommand(app),
                                                 oct::addErrorCommand(app), oct::addStabilityCommand(app),
-                                                oct::addStepsCommand(app)};
+                                                oct::addStepsCommand(app), oct::addProbeCommand(app)};
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -14,6 +14,7 @@
 
 #include <cuda_runtime.h>
 
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 
@@ -293,6 +294,68 @@ TEST(GpuRender, CellMasksMatchCpuWordsAndImages) {
                 EXPECT_TRUE(plain.rgba == masked.rgba) << tag;
 #endif
             }
+        }
+    }
+}
+
+// The event probe (gpu/probe.h): on the GPU each ray's stamps are the very
+// events the renderer's code makes on the CPU (the observer hooks of
+// core/render.h, recorded here by a CPU observer), in order, with and
+// without occupancy masks; the clock only grows along a ray.
+namespace {
+struct KindRecorder : NullObserver {
+    std::string* s = nullptr;
+    int leafLevel = 0;
+    void rayStart() { *s += 'B'; }
+    void nodeTest(int level, bool holds) { *s += level == leafLevel ? (holds ? 'M' : 'm') : 'n'; }
+    void cell(Int3, bool holds) { *s += holds ? 'N' : 'E'; }
+    void cellTested(bool crossing) { *s += crossing ? 'T' : 't'; }
+    void maskedCell(Int3) { *s += 'e'; }
+};
+}  // namespace
+
+TEST(GpuRender, ProbeStampsAreTheCpuEvents) {
+    OCT_REQUIRE_GPU();
+    auto v = std::make_shared<HostVolume>(makeMarschnerLobb(41));
+    auto pv = PreparedVolume::create(v, 3);
+    DeviceScene scene(*pv);
+    FrameSettings s = frame(kMarschnerLobbIso, 33.0f);
+    std::vector<std::array<int, 2>> pixels;
+    for (int i = 0; i < 40; ++i) pixels.push_back({(i * 37) % s.width, (i * 53) % s.height});
+    const VolumeView<float> vol{{}, reinterpret_cast<const float*>(v->data.data()), {41, 41, 41}, {1, 1, 1}};
+    const OctreeView<float> tree{pv->layout(), static_cast<const MinMax<float>*>(pv->octreeNodes())};
+    for (bool masks : {false, true}) {
+        s.render.cellMasks = masks;
+        RenderParams p = s.render;
+        if (masks) p.cellMask = pv->cellMask(p.iso).view;
+        const auto cpuScene = makeScene(vol, tree, s.camera, s.width, s.height, p);
+        for (RendererKind k : kAllRenderers) {
+            if (needsOracleHints(k) || samplesField(k)) continue;
+            std::string ran;
+            const std::vector<ProbedRay> rays = probeRays(k, scene, s, pixels, &ran);
+            ASSERT_EQ(rays.size(), pixels.size());
+            // FMA contraction lets a rare grazing ray decide otherwise on the GPU (the images agree by the
+            // criterion, not bit for bit): at most 2 of the 40 rays may differ.
+            int differ = 0;
+            withTraversal(k, [&](auto t) {
+                for (const ProbedRay& r : rays) {
+                    std::string want = "AA";
+                    KindRecorder rec;
+                    rec.s = &want;
+                    rec.leafLevel = pv->layout().depth - 1;
+                    const PixelResult<float> c = renderPixel<decltype(t), float>(cpuScene, r.x, r.y, &rec);
+                    want += c.hit ? 'H' : 'X';
+                    std::string got;
+                    for (const ProbeStamp& st : r.stamps) got += char(st.kind);
+                    if (got != want && differ++ == 0)
+                        std::printf("probe: %s pixel %d,%d masks %d: GPU %s, CPU %s\n", rendererName(k), r.x, r.y,
+                                    int(masks), got.c_str(), want.c_str());
+                    EXPECT_EQ(r.stampCount, int(r.stamps.size()));
+                    for (std::size_t i = 1; i < r.stamps.size(); ++i)
+                        EXPECT_GE(r.stamps[i].clock, r.stamps[i - 1].clock);
+                }
+            });
+            EXPECT_LE(differ, 2) << rendererName(k) << " masks " << masks;
         }
     }
 }

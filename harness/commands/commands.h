@@ -24,5 +24,6 @@ Command addResampleCommand(CLI::App& app);
 Command addErrorCommand(CLI::App& app);
 Command addStabilityCommand(CLI::App& app);
 Command addStepsCommand(CLI::App& app);
+Command addProbeCommand(CLI::App& app);
 
 }  // namespace oct

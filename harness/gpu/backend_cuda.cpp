@@ -82,10 +82,18 @@ public:
         return t;
     }
 
-    TileTimeSummary tileTimes(RendererKind kind, const FrameSettings& s, const std::string& csvPath) override {
+    TileTimeSummary tileTimes(RendererKind kind, const FrameSettings& s, const std::string& csvPath,
+                              std::vector<TileTime>* records) override {
         TileTimeline t = recordTileTimes(kind, mScene, s, mLaunch);
         if (!csvPath.empty()) writeTileTimesCsv(csvPath, t.records, mLaunch, s.width, s.height);
-        return summariseTileTimes(t.records, t.smCount, t.perBlock);
+        const TileTimeSummary sum = summariseTileTimes(t.records, t.smCount, t.perBlock);
+        if (records) *records = std::move(t.records);
+        return sum;
+    }
+
+    std::vector<ProbedRay> probe(RendererKind kind, const FrameSettings& s,
+                                 const std::vector<std::array<int, 2>>& pixels, std::string* kernel) override {
+        return probeRays(kind, mScene, s, pixels, kernel);
     }
 
 private:

@@ -271,6 +271,51 @@ TileTimeline recordTileTimes(RendererKind kind, const DeviceScene& scene, const 
     return t;
 }
 
+std::vector<ProbedRay> probeRays(RendererKind kind, const DeviceScene& scene, const FrameSettings& fs,
+                                 const std::vector<std::array<int, 2>>& pixels, std::string* ran) {
+    const DeviceScene::Impl& s = scene.impl();
+    OCT_CUDA_CHECK(cudaSetDevice(s.device));
+    if (needsOracleHints(kind)) throw GpuError("the event probe traces lone rays; the oracle needs a frame's hints");
+    if (pixels.empty()) return {};
+    for (const auto& p : pixels)
+        if (p[0] < 0 || p[1] < 0 || p[0] >= fs.width || p[1] >= fs.height)
+            throw GpuError("probe pixel " + std::to_string(p[0]) + "," + std::to_string(p[1]) + " outside the " +
+                           std::to_string(fs.width) + "x" + std::to_string(fs.height) + " image");
+    gpu::FrameSpec frame = frameAt(fs, fs.camera.angleDeg);
+    frame.render = withMasks(kind, scene, frame.render);
+    frame.spec = kernelChoice(scene, frame.render, LaunchConfig{}, fs.kernel).key;
+    const int n = int(pixels.size());
+    std::vector<int> xy;
+    for (const auto& p : pixels) xy.insert(xy.end(), {p[0], p[1]});
+    DeviceBuffer<int> dxy(xy.size()), counts(pixels.size());
+    DeviceBuffer<ProbeStamp> stamps(pixels.size() * std::size_t(kMaxProbeStamps));
+    OCT_CUDA_CHECK(cudaMemcpyAsync(dxy.p, xy.data(), xy.size() * sizeof(int), cudaMemcpyHostToDevice, s.stream));
+    SpecKey spec = frame.spec;
+    withTraversal(kind, [&](auto t) {
+        gpu::RendererKernels<decltype(t)>::probe(s.view, s.stream, frame, dxy.p, n, stamps.p, counts.p, spec);
+    });
+    // Twice: the first run warms the caches as a frame's rays find them warm; the second is kept.
+    withTraversal(kind, [&](auto t) {
+        gpu::RendererKernels<decltype(t)>::probe(s.view, s.stream, frame, dxy.p, n, stamps.p, counts.p, spec);
+    });
+    std::vector<int> c(pixels.size());
+    std::vector<ProbeStamp> all(pixels.size() * std::size_t(kMaxProbeStamps));
+    OCT_CUDA_CHECK(cudaMemcpyAsync(c.data(), counts.p, c.size() * sizeof(int), cudaMemcpyDeviceToHost, s.stream));
+    OCT_CUDA_CHECK(cudaMemcpyAsync(all.data(), stamps.p, all.size() * sizeof(ProbeStamp), cudaMemcpyDeviceToHost,
+                                   s.stream));
+    OCT_CUDA_CHECK(cudaStreamSynchronize(s.stream));
+    std::vector<ProbedRay> out(pixels.size());
+    for (std::size_t i = 0; i < pixels.size(); ++i) {
+        out[i].x = pixels[i][0];
+        out[i].y = pixels[i][1];
+        out[i].stampCount = c[i];
+        const auto first = all.begin() + std::ptrdiff_t(i) * kMaxProbeStamps;
+        out[i].stamps.assign(first, first + std::min(c[i], kMaxProbeStamps));
+    }
+    if (ran) *ran = specName(spec);
+    return out;
+}
+
 FpsResult measureFps(RendererKind kind, const DeviceScene& scene, const FrameSettings& settings,
                      const LaunchConfig& launch, const FpsSettings& fps) {
     const DeviceScene::Impl& s = scene.impl();

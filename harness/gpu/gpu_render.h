@@ -9,10 +9,12 @@
 #include "gpu/error.h"
 #include "gpu/launch_config.h"
 #include "gpu/placement.h"
+#include "gpu/probe.h"
 #include "gpu/register_caps.h"
 #include "gpu/tile_time.h"
 #include "harness/cpu/cpu_render.h"
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
@@ -114,6 +116,14 @@ struct TileTimeline {
 };
 TileTimeline recordTileTimes(RendererKind kind, const DeviceScene& scene, const FrameSettings& s,
                              const LaunchConfig& launch);
+
+// The event probe (gpu/probe.h): each pixel's ray of s's frame traced alone
+// (one thread per block) with clock64 stamped at every event, through the
+// timed kernel's spec where the probe has it (an opaque exact lit one),
+// else the generic kernel; `ran` gets the one that ran. The default
+// placement only; not the oracle (it needs a frame's hints).
+std::vector<ProbedRay> probeRays(RendererKind kind, const DeviceScene& scene, const FrameSettings& s,
+                                 const std::vector<std::array<int, 2>>& pixels, std::string* ran = nullptr);
 
 // The thesis' FPS test (6.1): the dataset turns about y in `frames` steps of
 // stepDeg degrees, starting at s.camera.angleDeg; each frame is one launch

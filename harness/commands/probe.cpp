@@ -1,0 +1,281 @@
+// octbench probe VOLUME --iso V: what each event of a ray costs on the GPU
+// (issue 31 item 1). Chosen pixels' rays (--pixels, or every pixel of the
+// slowest warps of a timed launch, --slowest) are traced alone with clock64
+// stamped at every event (gpu/probe.h), per renderer; the report gives the
+// cycles per event kind (count, median, p90, mean), the slowest ray's
+// breakdown, and the mean costs as analysis/warp_model.py's --costs.
+#include "harness/commands/commands.h"
+#include "harness/options.h"
+#include "harness/record/results.h"
+#include "harness/record/tile_times.h"
+#include "harness/scenes.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace oct {
+
+namespace {
+
+struct ProbeOptions {
+    std::string volume, renderer = "reference", size = "512x512", pixels, json, cellMasks = "off",
+                schedule = "blocks";
+    float iso = 0, angle = 0, elevation = 0;
+    int macroLevels = kDefaultMacroLevels, slowest = 0;
+};
+
+// The event kinds of gpu/probe.h whose cycles are reported, in a ray's order.
+constexpr const char* kKinds = "BnmMEeNtTHX";
+const char* kindName(char k) {
+    switch (k) {
+    case 'B': return "setup";
+    case 'n': return "node";
+    case 'm': return "leaf empty";
+    case 'M': return "leaf non-empty";
+    case 'E': return "cell empty";
+    case 'e': return "cell masked";
+    case 'N': return "cell holds";
+    case 't': return "exact test, no crossing";
+    case 'T': return "exact test, crossing";
+    case 'H': return "shading and finish";
+    case 'X': return "finish, no hit";
+    default: return "?";
+    }
+}
+
+struct KindStats {
+    std::vector<double> cycles;
+    double quantile(double q) const {
+        if (cycles.empty()) return 0;
+        std::vector<double> v = cycles;
+        std::sort(v.begin(), v.end());
+        return v[std::min(v.size() - 1, std::size_t(q * double(v.size() - 1) + 0.5))];
+    }
+    double mean() const {
+        double s = 0;
+        for (double c : cycles) s += c;
+        return cycles.empty() ? 0 : s / double(cycles.size());
+    }
+};
+
+// One ray's events as (kind, cycles since the previous stamp, less the
+// probe's own cost per stamp: the entry stamps' difference).
+struct RayEvents {
+    int x = 0, y = 0;
+    double overhead = 0, total = 0;
+    std::vector<std::pair<char, double>> events;
+};
+
+RayEvents eventsOf(const ProbedRay& r) {
+    RayEvents e;
+    e.x = r.x, e.y = r.y;
+    if (r.stampCount > kMaxProbeStamps)
+        throw std::runtime_error("pixel " + std::to_string(r.x) + "," + std::to_string(r.y) + ": " +
+                                 std::to_string(r.stampCount) + " events, more than the probe keeps (" +
+                                 std::to_string(kMaxProbeStamps) + ")");
+    if (r.stamps.size() < 4 || r.stamps[0].kind != 'A' || r.stamps[1].kind != 'A')
+        throw std::runtime_error("pixel " + std::to_string(r.x) + "," + std::to_string(r.y) + ": malformed stamps");
+    e.overhead = double(r.stamps[1].clock - r.stamps[0].clock);
+    for (std::size_t i = 2; i < r.stamps.size(); ++i) {
+        const double c = double(r.stamps[i].clock - r.stamps[i - 1].clock) - e.overhead;
+        e.events.push_back({char(r.stamps[i].kind), std::max(0.0, c)});
+        e.total += std::max(0.0, c);
+    }
+    return e;
+}
+
+std::vector<std::array<int, 2>> parsePixels(const std::string& s) {
+    std::vector<std::array<int, 2>> out;
+    std::size_t at = 0;
+    while (at < s.size()) {
+        std::size_t end = s.find(';', at);
+        if (end == std::string::npos) end = s.size();
+        const std::string item = s.substr(at, end - at);
+        int x = 0, y = 0;
+        char extra = 0;
+        if (std::sscanf(item.c_str(), "%d,%d%c", &x, &y, &extra) != 2)
+            throw CLI::ValidationError("--pixels", "expected X,Y[;X,Y...], got '" + item + "'");
+        out.push_back({x, y});
+        at = end + 1;
+    }
+    return out;
+}
+
+nlohmann::json reportRenderer(RendererKind kind, const std::vector<ProbedRay>& rays, const std::string& kernel) {
+    std::map<char, KindStats> stats;
+    std::vector<RayEvents> all;
+    for (const ProbedRay& r : rays) all.push_back(eventsOf(r));
+    double overhead = 0;
+    for (const RayEvents& e : all) {
+        overhead += e.overhead / double(all.size());
+        for (const auto& [k, c] : e.events) stats[k].cycles.push_back(c);
+    }
+    std::printf("%s (%s kernel): %zu rays alone, %.0f cycles per stamp subtracted\n", rendererName(kind),
+                kernel.c_str(), all.size(), overhead);
+    std::printf("  %-24s %9s %9s %9s %9s\n", "event", "count", "median", "p90", "mean");
+    nlohmann::json kinds = nlohmann::json::object();
+    for (const char* k = kKinds; *k; ++k) {
+        auto it = stats.find(*k);
+        if (it == stats.end()) continue;
+        const KindStats& s = it->second;
+        std::printf("  %c %-22s %9zu %9.0f %9.0f %9.0f\n", *k, kindName(*k), s.cycles.size(), s.quantile(0.5),
+                    s.quantile(0.9), s.mean());
+        kinds[std::string(1, *k)] = {{"name", kindName(*k)},
+                                     {"count", s.cycles.size()},
+                                     {"median", s.quantile(0.5)},
+                                     {"p90", s.quantile(0.9)},
+                                     {"mean", s.mean()}};
+    }
+    const RayEvents& slow = *std::max_element(all.begin(), all.end(),
+                                              [](const RayEvents& a, const RayEvents& b) { return a.total < b.total; });
+    std::map<char, std::pair<int, double>> breakdown;
+    std::string steps;
+    for (const auto& [k, c] : slow.events) {
+        breakdown[k].first += 1;
+        breakdown[k].second += c;
+        steps += k;
+    }
+    std::printf("  slowest ray: pixel %d,%d, %.0f cycles:", slow.x, slow.y, slow.total);
+    nlohmann::json bj = nlohmann::json::object();
+    for (const char* k = kKinds; *k; ++k) {
+        auto it = breakdown.find(*k);
+        if (it == breakdown.end()) continue;
+        std::printf(" %c %d x = %.0f;", *k, it->second.first, it->second.second);
+        bj[std::string(1, *k)] = {{"count", it->second.first}, {"cycles", it->second.second}};
+    }
+    std::printf("\n");
+    // The warp model's kinds (analysis/warp_model.py), in cycles, from the means.
+    auto mean = [&](char k) { return stats.count(k) ? stats[k].mean() : 0.0; };
+    const double e = mean('E');
+    char costs[512];
+    std::snprintf(costs, sizeof costs,
+                  "leaf=%.0f,enter=%.0f,node=%.0f,cell=%.0f,exact=%.0f,search=%.0f,skip=%.0f,ray=%.0f", mean('m'),
+                  std::max(0.0, mean('M') - mean('m')), mean('n'), e, std::max(0.0, mean('N') + mean('t') - e),
+                  std::max(0.0, mean('T') - mean('t')), mean('e'), mean('B') + mean('H'));
+    std::printf("  warp model costs (cycles): %s\n", costs);
+    nlohmann::json raysJson = nlohmann::json::array();
+    for (const RayEvents& r : all) {
+        std::string s;
+        for (const auto& ev : r.events) s += ev.first;
+        raysJson.push_back({{"x", r.x}, {"y", r.y}, {"cycles", r.total}, {"events", s}});
+    }
+    return {{"renderer", rendererName(kind)},
+            {"kernel", kernel},
+            {"stamp_overhead_cycles", overhead},
+            {"kinds", kinds},
+            {"slowest", {{"x", slow.x}, {"y", slow.y}, {"cycles", slow.total}, {"events", steps}, {"by_kind", bj}}},
+            {"warp_model_costs", costs},
+            {"rays", raysJson}};
+}
+
+int probe(const ProbeOptions& o) {
+    std::vector<RendererKind> kinds = parseRenderers("--renderer", o.renderer);
+    kinds.erase(std::remove_if(kinds.begin(), kinds.end(),
+                               [](RendererKind k) { return needsOracleHints(k) || samplesField(k); }),
+                kinds.end());
+    if (kinds.empty())
+        throw CLI::ValidationError("--renderer", "the probe traces lone rays through cells: not the oracle or march");
+    if (o.pixels.empty() == (o.slowest == 0))
+        throw CLI::ValidationError("--pixels", "give the pixels (--pixels X,Y;...) or --slowest N, one of the two");
+    FrameSettings s;
+    parseSize("--size", o.size, s.width, s.height);
+    s.camera.angleDeg = o.angle;
+    s.camera.elevationDeg = o.elevation;
+    s.render.iso = o.iso;
+    s.render.cellMasks = parseCellMasks("--cell-masks", o.cellMasks);
+    LaunchConfig launch;
+    if (!parseSchedule(o.schedule, launch.schedule) || launch.schedule == Schedule::Persistent)
+        throw CLI::ValidationError("--schedule", "expected blocks or spread, got '" + o.schedule + "'");
+    const std::vector<std::array<int, 2>> given = o.pixels.empty() ? std::vector<std::array<int, 2>>{}
+                                                                    : parsePixels(o.pixels);
+    resolveDevice(Device::Gpu);  // refuses with the reason where there is no usable GPU
+    auto v = std::make_shared<HostVolume>(loadVolumeOrBuiltin(o.volume));
+    auto pv = PreparedVolume::create(v, o.macroLevels);
+    auto session = GpuSession::open(*pv, Placement{}, launch);
+    std::printf("%s, iso %g, %dx%d, angle %g, L%d, cell masks %s, GPU %s\n", v->source.c_str(), o.iso, s.width,
+                s.height, o.angle, o.macroLevels, o.cellMasks.c_str(), session->deviceLabel().c_str());
+    nlohmann::json out;
+    out["volume"] = v->source;
+    out["iso"] = o.iso;
+    out["size"] = o.size;
+    out["angle"] = o.angle;
+    out["macro_levels"] = o.macroLevels;
+    out["cell_masks"] = o.cellMasks;
+    out["provenance"] = provenanceJson();
+    out["renderers"] = nlohmann::json::array();
+    for (RendererKind k : kinds) {
+        std::vector<std::array<int, 2>> pixels = given;
+        nlohmann::json warps = nlohmann::json::array();
+        if (o.slowest > 0) {
+            // The slowest warps of one timed launch (the bench's 16x16 blocks, o.schedule), every pixel of each.
+            std::vector<TileTime> records;
+            const TileTimeSummary sum = session->tileTimes(k, s, "", &records);
+            std::vector<std::size_t> order(records.size());
+            for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+            std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+                return records[a].endNs - records[a].startNs > records[b].endNs - records[b].startNs;
+            });
+            for (std::size_t j = 0; j < order.size() && int(j) < o.slowest; ++j) {
+                const TileTime& r = records[order[j]];
+                const PixelRect p = tileRegion(launch, s.width, s.height, order[j]);
+                if (launch.schedule == Schedule::Spread) {  // the warp's own 32 pixels (spreadPixel)
+                    const unsigned n = spreadWarpCount(unsigned(s.width) * unsigned(s.height));
+                    for (unsigned lane = 0; lane < 32; ++lane) {
+                        const unsigned px = spreadPixel(unsigned(order[j]), lane, n);
+                        if (px < unsigned(s.width) * unsigned(s.height))
+                            pixels.push_back({int(px % unsigned(s.width)), int(px / unsigned(s.width))});
+                    }
+                } else {
+                    for (int y = p.y0; y < p.y1; ++y)
+                        for (int x = p.x0; x < p.x1; ++x) pixels.push_back({x, y});
+                }
+                warps.push_back({{"record", order[j]},
+                                 {"us", double(r.endNs - r.startNs) * 1e-3},
+                                 {"cycles", double(r.endClock - r.startClock)},
+                                 {"x0", p.x0}, {"y0", p.y0}, {"x1", p.x1}, {"y1", p.y1}});
+            }
+            std::printf("%s: the %d slowest warps of one %s launch: %s\n", rendererName(k), o.slowest,
+                        o.schedule.c_str(), tileTimesLine(sum, "warp").c_str());
+        }
+        std::string kernel;
+        const std::vector<ProbedRay> rays = session->probe(k, s, pixels, &kernel);
+        nlohmann::json j = reportRenderer(k, rays, kernel);
+        if (!warps.empty()) j["slowest_warps"] = warps;
+        out["renderers"].push_back(j);
+    }
+    if (!o.json.empty()) writeJson(o.json, out);
+    return 0;
+}
+
+}  // namespace
+
+Command addProbeCommand(CLI::App& app) {
+    auto o = std::make_shared<ProbeOptions>();
+    auto* c = app.add_subcommand(
+        "probe", "GPU: trace chosen pixels' rays alone with clock64 at every event; cycles per event kind");
+    c->add_option("VOLUME", o->volume, "volume file or builtin:marschner-lobb[:N]")->required();
+    c->add_option("--iso", o->iso, "isovalue, in the volume's units")->required();
+    c->add_option("--renderer", o->renderer, "renderer name or all (not oracle or march)")->capture_default_str();
+    c->add_option("--pixels", o->pixels, "pixels to probe: X,Y[;X,Y...]");
+    c->add_option("--slowest", o->slowest,
+                  "probe every pixel of the N slowest warps of one timed launch (16x16 blocks, --schedule)")
+        ->check(CLI::Range(1, 4096));
+    c->add_option("--schedule", o->schedule, "the launch --slowest times: blocks | spread")->capture_default_str();
+    c->add_option("--size", o->size, "image size WxH")->capture_default_str();
+    c->add_option("--angle", o->angle, "orbit angle about y, degrees")->capture_default_str();
+    c->add_option("--elevation", o->elevation, "eye elevation above the orbit plane, degrees")
+        ->check(CLI::Range(-89.0f, 89.0f))
+        ->capture_default_str();
+    c->add_option("--macro-levels", o->macroLevels, "macro-cell levels L (cells of 2^(L-1))")
+        ->check(CLI::Range(kMinMacroLevels, kMaxMacroLevels))
+        ->capture_default_str();
+    addCellMaskOption(c, o->cellMasks);
+    c->add_option("--json", o->json, "write every renderer's report and every ray's events as JSON");
+    return {c, [o] { return probe(*o); }};
+}
+
+}  // namespace oct
