@@ -8,6 +8,7 @@
 #include "harness/check/image_diff.h"
 #include "harness/record/results.h"
 #include "harness/scenes.h"
+#include "core/scene.h"
 #include "harness/record/tile_times.h"
 
 #include <gtest/gtest.h>
