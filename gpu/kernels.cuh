@@ -497,7 +497,7 @@ struct ProbeObserver {
     __device__ void macroCell(Int3) {}
     __device__ void nodeTest(int level, bool holds) { stamp(level == leafLevel ? (holds ? 'M' : 'm') : 'n', holds); }
     __device__ void cell(Int3, bool holds) { stamp(holds ? 'N' : 'E', holds); }
-    __device__ void cellTested(bool crossing) { stamp('T', crossing); }
+    __device__ void cellTested(bool crossing) { stamp(crossing ? 'T' : 't', crossing); }
     __device__ void maskedCell(Int3 c) { stamp('e', unsigned(c.x)); }
 };
 
