@@ -13,7 +13,8 @@ maximum ratio. A benchmark on one side only is listed, never dropped
 silently. The two files must come from the same card (the context's gpu);
 the commits are printed. With --axis AXIS=BASE,NEW (one of the axes above
 but renderer, dataset and iso, e.g. schedule=blocks,spread or
-kernel_request=generic,auto, or coop=-1,2: cooperative slow rays' budget) the two sides
+kernel_request=generic,auto, coop=-1,2: cooperative slow rays' budget, or cell_masks=off,on: occupancy
+masks) the two sides
 are the benchmarks whose AXIS is BASE and NEW, from one file (or from each
 of two), matched by every other axis. Standard library only.
 """
@@ -28,7 +29,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from octbench_results import label_pairs, load  # noqa: E402
 
 AXES = ("renderer", "dataset", "iso", "levels", "block", "reg", "placement", "size", "schedule", "kernel_request",
-        "tree_cache", "coop")
+        "tree_cache", "coop", "cell_masks")
 # Label items that are settings of a benchmark (not its results).
 KNOBS = ("iso_test", "stackless_threshold", "alpha", "ert_alpha", "shading", "march_step", "march_refine",
          "march_skip_empty")

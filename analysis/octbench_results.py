@@ -67,7 +67,7 @@ AXIS_DEFAULTS = {"precache": "off", "kernel_request": "generic", "kernel": "gene
                  "schedule": "blocks", "iso_test": "exact", "alpha": "1", "shading": "lit"}
 STACKLESS_THESIS_THRESHOLD = "0.001"  # stackless-thesis' default threshold (octbench-bench --stackless-thresholds)
 DEFAULTS = {"schedule": AXIS_DEFAULTS["schedule"], "kernel_request": AXIS_DEFAULTS["kernel_request"],
-            "kernel": AXIS_DEFAULTS["kernel"], "tree_cache": "none", "coop": "-1"}
+            "kernel": AXIS_DEFAULTS["kernel"], "tree_cache": "none", "coop": "-1", "cell_masks": "off"}
 # octbench-bench --tree-caches shared caches this many top levels (core/octree.h kCachedTopLevels);
 # the JSON does not record it.
 TREE_CACHE_LEVELS = 3
@@ -301,7 +301,8 @@ def _bench_row(b):
            "reg": "reg{}".format(a["reg_cap"]), "placement": a.get("placement"), "size": a.get("size"),
            "schedule": a["schedule"], "kernel_request": a["kernel_request"], "kernel": a["kernel"],
            "tree_cache": "shared" if a["precache"] == "on" else DEFAULTS["tree_cache"],
-           "coop": pairs.get("coop", DEFAULTS["coop"])}
+           "coop": pairs.get("coop", DEFAULTS["coop"]),
+           "cell_masks": pairs.get("cell_masks", DEFAULTS["cell_masks"])}  # occupancy masks (core/cell_mask.h)
     if "chosen_renderer" in pairs:  # renderer=auto: what its calibration chose (levels: the chosen L)
         row["chosen_renderer"] = pairs["chosen_renderer"]
     return row

@@ -9,7 +9,7 @@
 #   SHA=<commit> bash scripts/device_sweeps.sh build test ncu t61 ...
 # with the commit written out here (the host's copy has no usable .git: a
 # $(git rev-parse) evaluated there recorded a stale commit once).
-# Stages: build test tiles quick pair compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad coop knobs big masks masksbig.
+# Stages: build test tiles quick pair compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad coop knobs big masks masksbig probe.
 # t62 needs a build with the caps: CAPS="0;32;40;48;64;96;128" B=/tmp/b3.
 # The build lives in $B (default /tmp/b2, outside the carried tree, so a warm
 # machine keeps it between calls); "build" is a no-op when it is up to date.
@@ -76,8 +76,10 @@ ncu)
   # One frame of engine (iso 80, 512^2, L3, angle 0) per renderer and kernel
   # (specialised and generic, core/spec.h): the timed kernel profiled, and
   # the same frame's per-ray counters from --stats.
-  for r in ${RENDERERS:-${ALL//,/ }}; do for kern in auto generic; do
-    t=$r-$kern
+  # NCU_MASKS="off on" profiles each with occupancy masks off and on (tags -masksoff, -maskson);
+  # NCU_KERNELS="auto" only the timed kernel the bench runs.
+  for r in ${RENDERERS:-${ALL//,/ }}; do for kern in ${NCU_KERNELS:-auto generic}; do for mk in ${NCU_MASKS:-off}; do
+    t=$r-$kern; [ -n "${NCU_MASKS:-}" ] && t=$t-masks$mk
     # The timed kernel, not the counting one launched first: ncu demangles the
     # generic kernels' Count argument as "(bool)0>(" / "(bool)1>(" (a run at
     # 4f8fb60 with the pattern ">>, 0>(" matched none of them), and the
@@ -86,14 +88,24 @@ ncu)
       --section LaunchStats --section WarpStateStats --section SchedulerStats --section SourceCounters \
       --metrics sm__cycles_active.avg,sm__cycles_elapsed.avg,smsp__thread_inst_executed.sum,smsp__inst_executed.sum \
       -o "$W/ncu-$t" -f "$O" render "$D/engine.nrrd" --iso 80 --renderer "$r" --device gpu --size 512x512 \
-      --kernel $kern --stats "$W/ncu-$t-stats.json" > "$W/ncu-$t.log" 2>&1
+      --kernel $kern --cell-masks $mk --stats "$W/ncu-$t-stats.json" > "$W/ncu-$t.log" 2>&1
     echo "ncu $t rc=$?"
     ncu -i "$W/ncu-$t.ncu-rep" --csv --page details > "$W/ncu-$t-details.csv" 2>/dev/null
     ncu -i "$W/ncu-$t.ncu-rep" --csv --page raw > "$W/ncu-$t-raw.csv" 2>/dev/null
     # Per SASS instruction: executions and stall samples (what the instructions per step are spent on).
     ncu -i "$W/ncu-$t.ncu-rep" --csv --page source --print-source sass > "$W/ncu-$t-sass.csv" 2>"$W/ncu-$t-sass.err"
     tar -czf "$OUT/ncu.tar.gz" -C "$W" $(cd "$W" && ls ncu-*.ncu-rep); pack
-  done; done ;;
+  done; done; done ;;
+probe)
+  # Issue 31 item 1: every pixel of the 4 slowest warps of one timed launch traced alone with clock64 at
+  # every event (octbench probe), every renderer that walks cells, masks off and on, blocks and spread, on the
+  # warp model's three volumes.
+  for v in engine:80 aneurism:80 bonsai:40; do for mk in off on; do for sc in blocks spread; do
+    t=${v%%:*}-$sc-$mk
+    timeout 60 "$O" probe "$D/${v%%:*}.nrrd" --iso ${v##*:} --renderer all --slowest 4 --schedule $sc --cell-masks $mk \
+      --json "$W/probe-$t.json" > "$W/probe-$t.log" 2>&1
+    echo "probe $t rc=$?"
+  done; done; done; pack ;;
 ncuvol)
   # Issue 10: instructions per step on every shared volume (512^2, L3, angle 0), every renderer, both kernel
   # requests: one ncu process per volume and request profiles every timed kernel of `--renderer all` with the

@@ -101,7 +101,7 @@ TEST(BenchCase, NamesAndLabelsFromTheDeclaredKnobs) {
     EXPECT_EQ(bench::caseLabel(m), "renderer=march dataset=aneurism iso=80 levels=3 threads=256 block=16x16 reg=0 "
                                    "schedule=blocks tree_cache=none coop=-1 placement=tex3d-tex2d size=256x256 "
                                    "iso_test=exact march_step=0.0625 march_refine=0 march_skip_empty=0 alpha=1 "
-                                   "shading=lit kernel_request=auto");
+                                   "shading=lit cell_masks=off kernel_request=auto");
     bench::Case t = make("stackless-thesis");
     EXPECT_EQ(bench::caseName(t), "fps/stackless-thesis/aneurism/L3/iso80/256thr/16x16/reg0/tex3d-tex2d/256x256");
     RenderParams& p = t.run.params;
@@ -113,9 +113,14 @@ TEST(BenchCase, NamesAndLabelsFromTheDeclaredKnobs) {
     EXPECT_EQ(bench::caseName(t),
               "fps/stackless-thesis/aneurism/L3/iso80/256thr/16x16/reg0/tex3d-tex2d/256x256/linear/thr0.01/a0.3-ert0.9/flat");
     EXPECT_NE(bench::caseLabel(t).find(" iso_test=linear stackless_threshold=0.01 alpha=0.3 ert_alpha=0.9 "
-                                       "shading=flat kernel_request=auto"),
+                                       "shading=flat cell_masks=off kernel_request=auto"),
               std::string::npos)
         << bench::caseLabel(t);
+    // Occupancy masks: a name part only when on (names of earlier runs unchanged), always in the label.
+    p.cellMasks = true;
+    EXPECT_EQ(bench::caseName(t), "fps/stackless-thesis/aneurism/L3/iso80/256thr/16x16/reg0/tex3d-tex2d/256x256/"
+                                  "linear/thr0.01/a0.3-ert0.9/flat/masks");
+    EXPECT_NE(bench::caseLabel(t).find(" cell_masks=on "), std::string::npos) << bench::caseLabel(t);
     bench::Case r = make("reference");
     r.run.kernel = KernelRequest::Generic;
     EXPECT_EQ(bench::caseName(r), "fps/reference/aneurism/L3/iso80/256thr/16x16/reg0/tex3d-tex2d/256x256/generic");

@@ -77,7 +77,7 @@ RayEvents eventsOf(const ProbedRay& r) {
         throw std::runtime_error("pixel " + std::to_string(r.x) + "," + std::to_string(r.y) + ": " +
                                  std::to_string(r.stampCount) + " events, more than the probe keeps (" +
                                  std::to_string(kMaxProbeStamps) + ")");
-    if (r.stamps.size() < 4 || r.stamps[0].kind != 'A' || r.stamps[1].kind != 'A')
+    if (r.stamps.size() < 3 || r.stamps[0].kind != 'A' || r.stamps[1].kind != 'A')  // a ray that misses the box: A A X
         throw std::runtime_error("pixel " + std::to_string(r.x) + "," + std::to_string(r.y) + ": malformed stamps");
     e.overhead = double(r.stamps[1].clock - r.stamps[0].clock);
     for (std::size_t i = 2; i < r.stamps.size(); ++i) {
