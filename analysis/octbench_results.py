@@ -474,8 +474,9 @@ def find_bench_files(results_dir, skip_dir=None):
         # specialisation study (issue 10: every renderer, specialised and
         # generic), which analysis/tables.py reports.
         # error/ holds issue 12's quality configurations (analysis/error_plot.py);
-        # coop/ the cooperative slow-ray comparison (issue 26, compare_runs.py --axis coop).
-        dirs[:] = sorted(d for d in dirs if d not in ("baseline", "spec", "error", "coop") and
+        # coop/ the cooperative slow-ray comparison (issue 26, compare_runs.py --axis coop);
+        # masks/ the occupancy masks' (issue 31, compare_runs.py --axis cell_masks).
+        dirs[:] = sorted(d for d in dirs if d not in ("baseline", "spec", "error", "coop", "masks") and
                          not (skip_dir and os.path.abspath(os.path.join(root, d)) == skip_dir))
         for f in sorted(files):
             if f.endswith(".json"):
