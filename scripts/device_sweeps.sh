@@ -76,10 +76,10 @@ ncu)
   # One frame of engine (iso 80, 512^2, L3, angle 0) per renderer and kernel
   # (specialised and generic, core/spec.h): the timed kernel profiled, and
   # the same frame's per-ray counters from --stats.
-  # NCU_MASKS="off on" profiles each with occupancy masks off and on (tags -masksoff, -maskson);
-  # NCU_KERNELS="auto" only the timed kernel the bench runs.
+  # NCU_MASKS="off on" profiles each with occupancy masks off and on (as renderers <r>-masksoff and
+  # <r>-maskson for analysis/ncu_summary.py); NCU_KERNELS="auto" only the timed kernel the bench runs.
   for r in ${RENDERERS:-${ALL//,/ }}; do for kern in ${NCU_KERNELS:-auto generic}; do for mk in ${NCU_MASKS:-off}; do
-    t=$r-$kern; [ -n "${NCU_MASKS:-}" ] && t=$t-masks$mk
+    t=$r-$kern; [ -n "${NCU_MASKS:-}" ] && t=$r-masks$mk-$kern
     # The timed kernel, not the counting one launched first: ncu demangles the
     # generic kernels' Count argument as "(bool)0>(" / "(bool)1>(" (a run at
     # 4f8fb60 with the pattern ">>, 0>(" matched none of them), and the
