@@ -348,40 +348,40 @@ private:
     // (Reading each cell's corners one step ahead, f8a1011-040bfbe, was
     // measured at 0.976-0.997 of this loop's FPS per renderer on an H200,
     // with 5-11 more registers: results/h200/README.md.)
-    // kMasked: with the scene's masks (core/cell_mask.h), the cells whose
-    // bit is clear are stepped over without reading their corners (the
-    // decision processCell would make), in a loop of their own, so that a
-    // warp's lanes run their empty runs side by side and meet again at the
-    // next corner fetch; and where the walk's range lies in one brick
-    // (macro cells of at most 4 cells), it ends as soon as no set bit is
-    // left ahead of it (aheadBits: nothing left to process there). `left` is
-    // then no plane event, so the next macro cell's walk starts afresh
-    // (walkMacroCellRun), in the state a continued one would have. The
-    // brick's word is read once per brick.
+    // kMasked: with the scene's masks (core/cell_mask.h), a cell whose bit
+    // is clear is stepped over without reading its corners (the decision
+    // processCell would make); and a walk whose range lies in one brick
+    // (macro cells of at most 4 cells) with no set bit ahead of its first
+    // cell (aheadBits: every cell it can reach there) ends at once: nothing
+    // in it would be processed. `left` is then no plane event, so the next
+    // macro cell's walk starts afresh (walkMacroCellRun), in the state a
+    // continued one would have. The brick's word is read once per brick.
+    // (The empty runs in a loop of their own, with the ahead test at every
+    // cell, measured 0.87-1.00 of this on an H200 at 83c4a98: each masked
+    // step cost 441 cycles instead of 309; results/nvidia-h200/masks/.)
     template <bool kMasked>
     OCT_HOSTDEV bool walkOn(GridWalker<T, true>& w, Event<T>& left) {
         const CellMaskView& mask = scene.params.cellMask;
         if (kMasked && mask.enabled()) {
+            uint32_t at = mask.wordIndex(w.cell);
+            uint64_t word = mask.word(at);
             const bool oneBrick = (w.lo.x >> kMaskBrickLog2) == (w.hi.x >> kMaskBrickLog2) &&
                                   (w.lo.y >> kMaskBrickLog2) == (w.hi.y >> kMaskBrickLog2) &&
                                   (w.lo.z >> kMaskBrickLog2) == (w.hi.z >> kMaskBrickLog2);
-            uint32_t at = ~0u;
-            uint64_t word = 0;
+            if (oneBrick && (word & aheadBits(w.cell, grid.step)) == 0) {
+                left = {-std::numeric_limits<T>::infinity(), 3, 0};  // no plane: a fresh start next
+                return true;
+            }
             for (;;) {
-                for (;;) {  // the empty run
-                    const uint32_t i = mask.wordIndex(w.cell);
-                    if (i != at) at = i, word = mask.word(i);
-                    if (oneBrick && (word & aheadBits(w.cell, grid.step)) == 0) {
-                        left = {-std::numeric_limits<T>::infinity(), 3, 0};  // no plane: a fresh start next
-                        return true;
-                    }
-                    left = w.nextEvent(grid);
-                    if ((word >> CellMaskView::bitIndex(w.cell)) & 1u) break;
+                left = w.nextEvent(grid);
+                const uint32_t i = mask.wordIndex(w.cell);
+                if (i != at) at = i, word = mask.word(i);
+                if ((word >> CellMaskView::bitIndex(w.cell)) & 1u) {
+                    if (!processCell(w.cell, scene.volume.cornerVoxels(w.cell), w.current, left)) return false;
+                } else {
                     ++counters.cellsStepped;
                     if (observer) observer->maskedCell(w.cell);
-                    if (!w.advanceTo(grid, left)) return true;
                 }
-                if (!processCell(w.cell, scene.volume.cornerVoxels(w.cell), w.current, left)) return false;
                 if (!w.advanceTo(grid, left)) return true;
             }
         }
