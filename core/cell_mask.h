@@ -92,26 +92,6 @@ struct CellMaskView {
     }
 };
 
-// The bits of every cell a walk at cell c can still reach inside c's brick:
-// per axis from c's coordinate to the brick's far side in the step's
-// direction (c's alone where the ray has no step on that axis). A cell walk
-// moves monotonically along each axis (core/grid.h), so every cell it visits
-// from c on, until it leaves the brick, lies in that box: when the box holds
-// no set bit, no cell left in the brick is processed. Its own bit included.
-OCT_HOSTDEV OCT_INLINE uint64_t aheadBits(Int3 c, Int3 step) {
-    auto range = [](int at, int s) {  // [first, last] of the reachable coordinates in the brick, 0..3
-        const int a = at & 3;
-        return s > 0 ? Int3{a, 3, 0} : (s < 0 ? Int3{0, a, 0} : Int3{a, a, 0});
-    };
-    const Int3 x = range(c.x, step.x), y = range(c.y, step.y), z = range(c.z, step.z);
-    // x: 4 bits per row, replicated to all 16 rows; y: 4-bit rows of a 16-bit slice, replicated to the
-    // 4 slices; z: whole 16-bit slices.
-    const uint64_t xs = uint64_t((0xFu >> (3 - x.y)) & (0xFu << x.x)) * 0x1111111111111111ull;
-    const uint64_t ys = uint64_t((0xFFFFu >> (4 * (3 - y.y))) & (0xFFFFu << (4 * y.x))) * 0x0001000100010001ull;
-    const uint64_t zs = (~uint64_t(0) >> (16 * (3 - z.y))) & (~uint64_t(0) << (16 * z.x));
-    return xs & ys & zs;
-}
-
 // Whether a tree of this layout's leaf test can be read from the mask
 // (a leaf lies inside one brick).
 OCT_HOSTDEV OCT_INLINE bool maskDecidesLeaves(const OctreeLayout& l) { return l.macroSize <= kMaskBrick; }

@@ -350,28 +350,20 @@ private:
     // with 5-11 more registers: results/h200/README.md.)
     // kMasked: with the scene's masks (core/cell_mask.h), a cell whose bit
     // is clear is stepped over without reading its corners (the decision
-    // processCell would make); and a walk whose range lies in one brick
-    // (macro cells of at most 4 cells) with no set bit ahead of its first
-    // cell (aheadBits: every cell it can reach there) ends at once: nothing
-    // in it would be processed. `left` is then no plane event, so the next
-    // macro cell's walk starts afresh (walkMacroCellRun), in the state a
-    // continued one would have. The brick's word is read once per brick.
-    // (The empty runs in a loop of their own, with the ahead test at every
-    // cell, measured 0.87-1.00 of this on an H200 at 83c4a98: each masked
-    // step cost 441 cycles instead of 309; results/nvidia-h200/masks/.)
+    // processCell would make). The brick's word is read once per brick.
+    // Measured on an H200 (results/nvidia-h200/masks/): this loop 0.98-1.03
+    // of the plain walk per renderer at 512^2 (geomeans over 11 pairs;
+    // reference on spread lanes 1.13); the empty runs in a loop of their own
+    // with a test at every cell for any set bit left ahead (83c4a98) 0.92-0.93,
+    // that test once per walk (7393768) 0.98-1.03 with longer longest warps:
+    // every instruction added to a step lengthens the slow warps more than
+    // the skipped steps shorten them.
     template <bool kMasked>
     OCT_HOSTDEV bool walkOn(GridWalker<T, true>& w, Event<T>& left) {
         const CellMaskView& mask = scene.params.cellMask;
         if (kMasked && mask.enabled()) {
-            uint32_t at = mask.wordIndex(w.cell);
-            uint64_t word = mask.word(at);
-            const bool oneBrick = (w.lo.x >> kMaskBrickLog2) == (w.hi.x >> kMaskBrickLog2) &&
-                                  (w.lo.y >> kMaskBrickLog2) == (w.hi.y >> kMaskBrickLog2) &&
-                                  (w.lo.z >> kMaskBrickLog2) == (w.hi.z >> kMaskBrickLog2);
-            if (oneBrick && (word & aheadBits(w.cell, grid.step)) == 0) {
-                left = {-std::numeric_limits<T>::infinity(), 3, 0};  // no plane: a fresh start next
-                return true;
-            }
+            uint32_t at = ~0u;
+            uint64_t word = 0;
             for (;;) {
                 left = w.nextEvent(grid);
                 const uint32_t i = mask.wordIndex(w.cell);

@@ -216,26 +216,6 @@ TEST(CellMask, LayoutAndLeafBits) {
     EXPECT_EQ(w.leafBits({0, 0, 0}, 4), all);
 }
 
-// aheadBits against the box it stands for, every cell of a brick and every step.
-TEST(CellMask, AheadBitsAreTheMonotoneBox) {
-    for (int sx = -1; sx <= 1; ++sx)
-        for (int sy = -1; sy <= 1; ++sy)
-            for (int sz = -1; sz <= 1; ++sz)
-                for (int c = 0; c < 64; ++c) {
-                    const Int3 at{8 + (c & 3), 4 + ((c >> 2) & 3), 12 + (c >> 4)};  // any brick: its offset counts
-                    uint64_t want = 0;
-                    for (int b = 0; b < 64; ++b) {
-                        const int p[3] = {b & 3, (b >> 2) & 3, b >> 4}, q[3] = {c & 3, (c >> 2) & 3, c >> 4};
-                        const int st[3] = {sx, sy, sz};
-                        bool in = true;
-                        for (int a = 0; a < 3; ++a)
-                            in = in && (st[a] > 0 ? p[a] >= q[a] : st[a] < 0 ? p[a] <= q[a] : p[a] == q[a]);
-                        if (in) want |= uint64_t(1) << b;
-                    }
-                    ASSERT_EQ(aheadBits(at, {sx, sy, sz}), want) << c << " step " << sx << sy << sz;
-                }
-}
-
 TEST(CellMask, CornerPredicateMatchesTheFloatComparisons) {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     CellVoxels<float> v{{1, 2, 3, 4, 5, 6, 7, 8}};
