@@ -4,7 +4,8 @@
 # on: every exact traversal's cells (E/N) per pixel are the reference's, and
 # the dda's non-empty cells are the reference's too (a non-empty cell lies in
 # a non-empty macro cell); the warp model reads the files; bad renderers are
-# refused. CPU only. Usage: steps_cli_test.sh path/to/octbench path/to/warp_model.py
+# refused; with --cell-masks on the same steps, E stepped over unread as e; `octbench probe`'s input
+# refusals. CPU only. Usage: steps_cli_test.sh path/to/octbench path/to/warp_model.py
 set -u
 bin=$1 model=$2
 tmp=$(mktemp -d)
@@ -58,4 +59,43 @@ for r in march oracle all; do
     echo "ok: --renderer $r refused: $(head -1 "$tmp/bad.log")"
   fi
 done
+# --cell-masks on (core/cell_mask.h): the same pixels, hits and non-empty cells, every E an e (a cell the
+# mask steps over unread), no leaf test changed on this (NaN-free) volume; dda reads no masks.
+for r in reference fullstack dda; do
+  "$bin" steps $ml --iso 0.5 --renderer $r --size 32x16 --angle 30 --elevation 20 --macro-levels 2 --cell-masks on \
+    --out "$tmp/$r-masks.txt" >"$tmp/$r-masks.log" 2>&1 || { echo "FAIL: steps --cell-masks on $r"; fail=1; }
+done
+if /usr/bin/python3 - "$tmp" <<'PY'
+import sys
+d = sys.argv[1]
+def rows(name):
+    lines = open(f"{d}/{name}.txt").read().splitlines()
+    return lines[0], {tuple(l.split()[:2]): tuple(l.split()[2:]) for l in lines[2:]}
+for r in ("reference", "fullstack", "dda"):
+    h, plain = rows(r)
+    hm, masked = rows(r + "-masks")
+    assert hm.endswith("cell_masks on") and h.endswith("cell_masks off"), (h, hm)
+    assert plain.keys() == masked.keys()
+    for p, (hit, s) in plain.items():
+        want = s if r == "dda" else s.replace("E", "e")
+        assert masked[p] == (hit, want), (r, p, s, masked[p])
+    assert r == "dda" or any("e" in s for _, s in masked.values()), r
+PY
+then echo "ok: --cell-masks on: the same steps, E stepped over unread as e (dda: unchanged)"; else echo "FAIL: masked steps"; fail=1; fi
+# octbench probe (GPU only): its input refused before any GPU is looked for (CLI11's validation exit
+# code), then, on a machine without one, the GPU's absence named.
+probe() { "$bin" probe $ml --iso 0.5 "$@" >"$tmp/probe.log" 2>&1; }
+refused() {  # refused WHAT PATTERN ARGS...: probe ARGS must fail, saying PATTERN
+  local what=$1 pat=$2; shift 2
+  if probe "$@"; then echo "FAIL: probe $what accepted"; fail=1
+  elif grep -q -- "$pat" "$tmp/probe.log"; then echo "ok: probe $what refused: $(head -1 "$tmp/probe.log")"
+  else echo "FAIL: probe $what"; cat "$tmp/probe.log"; fail=1; fi
+}
+refused "--pixels 1,2,3" "X,Y" --pixels 1,2,3
+refused "without pixels" "one of the two"
+refused "--renderer march" "not the oracle or march" --renderer march --pixels 1,1
+refused "--schedule persistent" "blocks or spread" --schedule persistent --slowest 1
+if probe --pixels 1,1; then echo "ok: probe ran (a GPU is here)"
+elif grep -qi "gpu" "$tmp/probe.log"; then echo "ok: probe without a GPU: $(head -1 "$tmp/probe.log")"
+else echo "FAIL: probe --pixels 1,1"; cat "$tmp/probe.log"; fail=1; fi
 exit $fail

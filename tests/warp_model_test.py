@@ -78,6 +78,37 @@ class WarpModel(unittest.TestCase):
         self.assertEqual(wm.fetches(["Mee"] + [""] * 31, ahead=False), 1)  # the leaf step only
         self.assertEqual(wm.fetches(["MEE"] + [""] * 31, ahead=False), 3)
 
+    def test_probe_costs(self):
+        # --probe: the costs, in cycles, of the steps file's renderer from `octbench probe --json`, --costs on
+        # top, idle = the ray's cost; the slowest warp is then also printed in microseconds.
+        import json
+        lines = open(self.path).read().splitlines()
+        lines[0] = "# octbench steps: /d/engine.nrrd iso 80 renderer reference L 3 size 32x3 angle 0"
+        with open(self.path, "w") as f:
+            f.write("\n".join(lines) + "\n")
+        probe = tempfile.NamedTemporaryFile("w", suffix=".json", delete=False)
+        json.dump({"renderers": [{"renderer": "fullstack", "warp_model_costs": "leaf=1,cell=1"},
+                                 {"renderer": "reference", "warp_model_costs":
+                                  "leaf=700,enter=20,node=0,cell=650,exact=200,search=1500,skip=0,ray=3700"}]}, probe)
+        probe.close()
+        try:
+            c = wm.probe_costs(probe.name, self.path, "skip=300")
+            self.assertEqual((c["leaf"], c["enter"], c["cell"], c["search"], c["skip"], c["idle"]),
+                             (700, 20, 650, 1500, 300, 3700))
+            out = io.StringIO()
+            with redirect_stdout(out):
+                self.assertEqual(wm.main([self.path, "--tile", "32x1", "--probe", probe.name, "--clock", "2"]), 0)
+            self.assertIn("cycles = ", out.getvalue())
+            self.assertIn("us at 2.00 GHz (probe costs)", out.getvalue())
+            other = steps_file([{0: "ME"}])
+            try:
+                with self.assertRaises(ValueError):  # no renderer in its header: no probe of it
+                    wm.probe_costs(probe.name, other)
+            finally:
+                os.unlink(other)
+        finally:
+            os.unlink(probe.name)
+
     def test_main_prints_both_models(self):
         out = io.StringIO()
         with redirect_stdout(out):
