@@ -75,8 +75,9 @@ DATA_ARGS=(); [ -n "$DATA" ] && DATA_ARGS=(--data "$DATA")
 
 # stage NAME SHARDS SECONDS_PER_SHARD FLAGS...: the stage's benchmarks in SHARDS shards, each skipped when
 # its done-marker exists; SECONDS is the expected length of one shard on an H100/H200 (--quick's: measured
-# on an H200 at 8a9e21b, 12 s for the whole quick study; the full study's: estimates from the rates of the
-# H200 run of 040bfbe).
+# on an H200 at 8a9e21b, 12 s for the whole quick study; the full study's: measured on an H100 at 3697531,
+# 429 s for all 13 shards, the fps (10 s) and blocks (80-90 s) shards as timed there and the rest of that
+# total shared out by each stage's timed frames, ../shared/gpu-runs/3697531/RUN.md).
 FAILED=0
 stage() {
   local name=$1 shards=$2 secs=$3 i json; shift 3
@@ -112,15 +113,15 @@ if [ $QUICK = 1 ]; then
   stage scaled 1 2 "${Q[@]}" $K --levels 3 --datasets engine,engine@512,engine@1024 --renderers dda,reference,fullstack,oracle
 else
   THESIS=engine,cranium@512x512x174,engine@1004x525x439
-  stage fps 4 120 --levels 3 --renderers all
-  stage levels 2 120 $K --levels 2,3,4,5 --datasets $THESIS --kernels generic
-  stage blocks 2 150 $K --levels 3 --datasets $THESIS --kernels generic \
+  stage fps 4 10 --levels 3 --renderers all
+  stage levels 2 30 $K --levels 2,3,4,5 --datasets $THESIS --kernels generic
+  stage blocks 2 85 $K --levels 3 --datasets $THESIS --kernels generic \
     --blocks 32x1,8x4,8x8,16x8,16x16,32x16,32x2,16x4,4x16,2x32,64x4,32x8,8x32
-  stage cache 1 120 $K --levels 3 --datasets $THESIS --renderers dda,reference,fullstack,stackless --tree-caches none,shared
-  stage sched 2 150 $K --levels 3 --renderers reference,fullstack,parentstore,skipstore,stackless,oracle \
+  stage cache 1 12 $K --levels 3 --datasets $THESIS --renderers dda,reference,fullstack,stackless --tree-caches none,shared
+  stage sched 2 55 $K --levels 3 --renderers reference,fullstack,parentstore,skipstore,stackless,oracle \
     --kernels generic --schedules blocks,persistent,spread --coops -1,2
-  stage size2048 1 150 --frames 90 $K --levels 3 --datasets engine,aneurism --size 2048x2048
-  stage scaled 1 150 $K --levels 3 --datasets engine,engine@512,engine@1024,aneurism,aneurism@512,aneurism@1024 \
+  stage size2048 1 10 --frames 90 $K --levels 3 --datasets engine,aneurism --size 2048x2048
+  stage scaled 1 25 $K --levels 3 --datasets engine,engine@512,engine@1024,aneurism,aneurism@512,aneurism@1024 \
     --renderers dda,reference,fullstack,stackless,oracle --schedules blocks,spread
 fi
 [ $DRY = 1 ] && { echo "dry run: nothing measured"; exit 0; }
