@@ -14,7 +14,8 @@
 #   octbench          main.cpp: the wiring; octbench-bench: bench/bench.cpp
 add_library(octbench_harness STATIC cpu/cpu_render.cpp check/error_metrics.cpp scenes.cpp record/sweep.cpp
             check/verify.cpp data_dir.cpp check/stability.cpp check/stability_cases_rays.cpp
-            check/stability_cases_volumes.cpp check/stability_cases_masks.cpp record/tile_times.cpp)
+            check/stability_cases_volumes.cpp check/stability_cases_masks.cpp record/tile_times.cpp
+            record/probe_report.cpp)
 target_link_libraries(octbench_harness PUBLIC octbench_io octbench_core nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_options(octbench_harness PRIVATE ${OCTBENCH_WARNINGS})
 # The fallback of repositoryRoot() (data_dir.h) where the executable is not

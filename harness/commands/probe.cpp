@@ -6,6 +6,7 @@
 // breakdown, and the mean costs as analysis/warp_model.py's --costs.
 #include "harness/commands/commands.h"
 #include "harness/options.h"
+#include "harness/record/probe_report.h"
 #include "harness/record/results.h"
 #include "harness/record/tile_times.h"
 #include "harness/scenes.h"
@@ -28,66 +29,6 @@ struct ProbeOptions {
     int macroLevels = kDefaultMacroLevels, slowest = 0;
 };
 
-// The event kinds of gpu/probe.h whose cycles are reported, in a ray's order.
-constexpr const char* kKinds = "BnmMEeNtTHX";
-const char* kindName(char k) {
-    switch (k) {
-    case 'B': return "setup";
-    case 'n': return "node";
-    case 'm': return "leaf empty";
-    case 'M': return "leaf non-empty";
-    case 'E': return "cell empty";
-    case 'e': return "cell masked";
-    case 'N': return "cell holds";
-    case 't': return "exact test, no crossing";
-    case 'T': return "exact test, crossing";
-    case 'H': return "shading and finish";
-    case 'X': return "finish, no hit";
-    default: return "?";
-    }
-}
-
-struct KindStats {
-    std::vector<double> cycles;
-    double quantile(double q) const {
-        if (cycles.empty()) return 0;
-        std::vector<double> v = cycles;
-        std::sort(v.begin(), v.end());
-        return v[std::min(v.size() - 1, std::size_t(q * double(v.size() - 1) + 0.5))];
-    }
-    double mean() const {
-        double s = 0;
-        for (double c : cycles) s += c;
-        return cycles.empty() ? 0 : s / double(cycles.size());
-    }
-};
-
-// One ray's events as (kind, cycles since the previous stamp, less the
-// probe's own cost per stamp: the entry stamps' difference).
-struct RayEvents {
-    int x = 0, y = 0;
-    double overhead = 0, total = 0;
-    std::vector<std::pair<char, double>> events;
-};
-
-RayEvents eventsOf(const ProbedRay& r) {
-    RayEvents e;
-    e.x = r.x, e.y = r.y;
-    if (r.stampCount > kMaxProbeStamps)
-        throw std::runtime_error("pixel " + std::to_string(r.x) + "," + std::to_string(r.y) + ": " +
-                                 std::to_string(r.stampCount) + " events, more than the probe keeps (" +
-                                 std::to_string(kMaxProbeStamps) + ")");
-    if (r.stamps.size() < 3 || r.stamps[0].kind != 'A' || r.stamps[1].kind != 'A')  // a ray that misses the box: A A X
-        throw std::runtime_error("pixel " + std::to_string(r.x) + "," + std::to_string(r.y) + ": malformed stamps");
-    e.overhead = double(r.stamps[1].clock - r.stamps[0].clock);
-    for (std::size_t i = 2; i < r.stamps.size(); ++i) {
-        const double c = double(r.stamps[i].clock - r.stamps[i - 1].clock) - e.overhead;
-        e.events.push_back({char(r.stamps[i].kind), std::max(0.0, c)});
-        e.total += std::max(0.0, c);
-    }
-    return e;
-}
-
 std::vector<std::array<int, 2>> parsePixels(const std::string& s) {
     std::vector<std::array<int, 2>> out;
     std::size_t at = 0;
@@ -105,71 +46,28 @@ std::vector<std::array<int, 2>> parsePixels(const std::string& s) {
     return out;
 }
 
+// Prints one renderer's report (harness/record/probe_report.h) and returns it as JSON.
 nlohmann::json reportRenderer(RendererKind kind, const std::vector<ProbedRay>& rays, const std::string& kernel) {
-    std::map<char, KindStats> stats;
-    std::vector<RayEvents> all;
-    for (const ProbedRay& r : rays) all.push_back(eventsOf(r));
-    double overhead = 0;
-    for (const RayEvents& e : all) {
-        overhead += e.overhead / double(all.size());
-        for (const auto& [k, c] : e.events) stats[k].cycles.push_back(c);
-    }
+    const ProbeReport r = summariseProbe(rays);
     std::printf("%s (%s kernel): %zu rays alone, %.0f cycles per stamp subtracted\n", rendererName(kind),
-                kernel.c_str(), all.size(), overhead);
+                kernel.c_str(), r.rays.size(), r.overhead);
     std::printf("  %-24s %9s %9s %9s %9s\n", "event", "count", "median", "p90", "mean");
-    nlohmann::json kinds = nlohmann::json::object();
-    for (const char* k = kKinds; *k; ++k) {
-        auto it = stats.find(*k);
-        if (it == stats.end()) continue;
-        const KindStats& s = it->second;
-        std::printf("  %c %-22s %9zu %9.0f %9.0f %9.0f\n", *k, kindName(*k), s.cycles.size(), s.quantile(0.5),
-                    s.quantile(0.9), s.mean());
-        kinds[std::string(1, *k)] = {{"name", kindName(*k)},
-                                     {"count", s.cycles.size()},
-                                     {"median", s.quantile(0.5)},
-                                     {"p90", s.quantile(0.9)},
-                                     {"mean", s.mean()}};
+    for (const char* k = kProbeKinds; *k; ++k) {
+        auto it = r.kinds.find(*k);
+        if (it == r.kinds.end()) continue;
+        const ProbeKindStats& st = it->second;
+        std::printf("  %c %-22s %9zu %9.0f %9.0f %9.0f\n", *k, probeKindName(*k), st.count, st.median, st.p90, st.mean);
     }
-    const RayEvents& slow = *std::max_element(all.begin(), all.end(),
-                                              [](const RayEvents& a, const RayEvents& b) { return a.total < b.total; });
-    std::map<char, std::pair<int, double>> breakdown;
-    std::string steps;
-    for (const auto& [k, c] : slow.events) {
-        breakdown[k].first += 1;
-        breakdown[k].second += c;
-        steps += k;
-    }
-    std::printf("  slowest ray: pixel %d,%d, %.0f cycles:", slow.x, slow.y, slow.total);
-    nlohmann::json bj = nlohmann::json::object();
-    for (const char* k = kKinds; *k; ++k) {
-        auto it = breakdown.find(*k);
-        if (it == breakdown.end()) continue;
-        std::printf(" %c %d x = %.0f;", *k, it->second.first, it->second.second);
-        bj[std::string(1, *k)] = {{"count", it->second.first}, {"cycles", it->second.second}};
-    }
-    std::printf("\n");
-    // The warp model's kinds (analysis/warp_model.py), in cycles, from the means.
-    auto mean = [&](char k) { return stats.count(k) ? stats[k].mean() : 0.0; };
-    const double e = mean('E');
-    char costs[512];
-    std::snprintf(costs, sizeof costs,
-                  "leaf=%.0f,enter=%.0f,node=%.0f,cell=%.0f,exact=%.0f,search=%.0f,skip=%.0f,ray=%.0f", mean('m'),
-                  std::max(0.0, mean('M') - mean('m')), mean('n'), e, std::max(0.0, mean('N') + mean('t') - e),
-                  std::max(0.0, mean('T') - mean('t')), mean('e'), mean('B') + mean('H'));
-    std::printf("  warp model costs (cycles): %s\n", costs);
-    nlohmann::json raysJson = nlohmann::json::array();
-    for (const RayEvents& r : all) {
-        std::string s;
-        for (const auto& ev : r.events) s += ev.first;
-        raysJson.push_back({{"x", r.x}, {"y", r.y}, {"cycles", r.total}, {"events", s}});
-    }
-    return {{"renderer", rendererName(kind)},
-            {"kernel", kernel},
-            {"stamp_overhead_cycles", overhead},
-            {"kinds", kinds},
-            {"slowest", {{"x", slow.x}, {"y", slow.y}, {"cycles", slow.total}, {"events", steps}, {"by_kind", bj}}},
-            {"warp_model_costs", costs},
-            {"rays", raysJson}};
+    std::map<char, std::pair<int, double>> by;
+    for (const auto& [k, c] : r.slowest.events) by[k].first += 1, by[k].second += c;
+    std::printf("  slowest ray: pixel %d,%d, %.0f cycles:", r.slowest.x, r.slowest.y, r.slowest.total);
+    for (const char* k = kProbeKinds; *k; ++k)
+        if (by.count(*k)) std::printf(" %c %d x = %.0f;", *k, by[*k].first, by[*k].second);
+    std::printf("\n  warp model costs (cycles): %s\n", r.warpModelCosts.c_str());
+    nlohmann::json j = probeReportJson(r);
+    j["renderer"] = rendererName(kind);
+    j["kernel"] = kernel;
+    return j;
 }
 
 int probe(const ProbeOptions& o) {
