@@ -1,7 +1,7 @@
 // The event probe (issue 31 item 1): chosen pixels' rays traced alone, one
 // thread per block, with the SM's clock64 stamped at every event the
 // renderer's own code reaches (the observer hooks of core/render.h). Plain
-// data shared by the kernel (gpu/kernels.cuh) and the host
+// data shared by the kernel (gpu/probe.cuh) and the host
 // (harness/gpu/gpu_render.cpp, `octbench probe`); no CUDA.
 //
 // Kinds, in a ray's order: A the kernel's entry (twice, back to back: the
