@@ -31,7 +31,9 @@
 #include "core/octree.h"
 #include "core/volume.h"
 
+#include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 namespace oct {
 
@@ -142,6 +144,26 @@ OCT_HOSTDEV uint64_t cellMaskWord(const Vol& vol, const Tree& tree, Int3 b, floa
         OCT_UNROLL for (int s = 0; s < 25; ++s) a[s] = n[s];
     }
     return w;
+}
+
+// The words of brick slice bz (bricks (x, y, bz), x fastest) into
+// words[bz * bricks.x * bricks.y ...]: the host builds' loop
+// (PreparedVolume::cellMask over slices in parallel, the stability suite's
+// TestVolume); the device runs cellMaskWord per brick (gpu/cell_mask.cu).
+template <typename Vol, typename Tree>
+void cellMaskSlice(const Vol& vol, const Tree& tree, float iso, int bz, uint64_t* words) {
+    const Int3 b = cellMaskBricks(vol.cells());
+    uint64_t* out = words + uint64_t(bz) * uint64_t(b.x) * uint64_t(b.y);
+    for (int y = 0; y < b.y; ++y)
+        for (int x = 0; x < b.x; ++x) out[std::size_t(y) * std::size_t(b.x) + std::size_t(x)] = cellMaskWord(vol, tree, Int3{x, y, bz}, iso);
+}
+
+// The key masks are kept by: the isovalue's bits (-0.0 and +0.0 apart, every
+// NaN of one pattern one key), as every cache of them compares.
+inline uint32_t cellMaskKey(float iso) {
+    uint32_t k;
+    std::memcpy(&k, &iso, sizeof k);
+    return k;
 }
 
 }  // namespace oct

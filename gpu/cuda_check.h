@@ -23,3 +23,22 @@ namespace oct::gpu {
         cudaError_t octCudaErr_ = (expr);                                                      \
         if (octCudaErr_ != cudaSuccess) ::oct::gpu::throwCudaError(octCudaErr_, #expr, __FILE__, __LINE__); \
     } while (0)
+
+namespace oct::gpu {
+
+// A CUDA event owned for its scope (timing a launch: record two, then elapsedMs).
+struct CudaEvent {
+    cudaEvent_t e = nullptr;
+    CudaEvent() { OCT_CUDA_CHECK(cudaEventCreate(&e)); }
+    ~CudaEvent() { cudaEventDestroy(e); }
+    CudaEvent(const CudaEvent&) = delete;
+    CudaEvent& operator=(const CudaEvent&) = delete;
+};
+
+inline float elapsedMs(const CudaEvent& a, const CudaEvent& b) {
+    float ms = 0;
+    OCT_CUDA_CHECK(cudaEventElapsedTime(&ms, a.e, b.e));
+    return ms;
+}
+
+}  // namespace oct::gpu

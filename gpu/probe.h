@@ -8,8 +8,9 @@
 // probe's own cost per stamp), B the ray's setup done (camera ray, box and
 // grid set-up), n an inner node's test, m / M a leaf test that excludes /
 // admits the isovalue, E / N a cell whose corners exclude / hold it (after
-// its corners were read), e a cell a mask stepped over unread, T a holding
-// cell's exact test done (its cubic solved; crossing or not), H / X the ray
+// its corners were read), e a cell a mask stepped over unread, t / T a
+// holding cell's exact test done (its cubic solved) without / with a
+// crossing, H / X the ray
 // finished with / without a hit (the crossing's shading lies before H).
 // A stamp's cycles are those since the previous stamp: what it took to get
 // from the last decision to this one.

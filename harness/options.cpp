@@ -195,6 +195,14 @@ void addRendererParamOptions(CLI::App* c, RenderParams& knobs) {
         }
 }
 
+void addViewOptions(CLI::App* c, std::string& size, float& angle, float& elevation) {
+    c->add_option("--size", size, "image size WxH")->capture_default_str();
+    c->add_option("--angle", angle, "orbit angle about y, degrees")->capture_default_str();
+    c->add_option("--elevation", elevation, "eye elevation above the orbit plane, degrees")
+        ->check(CLI::Range(-89.0f, 89.0f))
+        ->capture_default_str();
+}
+
 void addCellMaskOption(CLI::App* c, std::string& m) {
     c->add_option("--cell-masks", m,
                   "on: one bit per cell, per isovalue, says which cells' corners hold it (core/cell_mask.h); "

@@ -72,6 +72,10 @@ const char* kernelRequestName(KernelRequest r);
 // copies them into the RenderParams a render uses.
 void addRendererParamOptions(CLI::App* c, RenderParams& knobs);
 
+// --size WxH, --angle DEG, --elevation DEG (-89..89): the image and orbit
+// camera of render, run, steps and probe.
+void addViewOptions(CLI::App* c, std::string& size, float& angle, float& elevation);
+
 // --cell-masks off|on (core/cell_mask.h, issue 31): RenderParams::cellMasks.
 // Default off: the thesis' variants as the thesis had them.
 void addCellMaskOption(CLI::App* c, std::string& m);

@@ -136,17 +136,12 @@ public:
     // The occupancy masks of isovalue iso (core/cell_mask.h), built by the
     // renderers' own cellMaskWord on first use and kept; thread-safe.
     CellMaskView cellMask(float iso) const {
-        uint32_t key;
-        std::memcpy(&key, &iso, sizeof key);
         std::lock_guard<std::mutex> lock(mMasks->mutex);
-        std::vector<uint64_t>& w = mMasks->words[key];
+        std::vector<uint64_t>& w = mMasks->words[cellMaskKey(iso)];
         const Int3 cells{mDims.x - 1, mDims.y - 1, mDims.z - 1}, b = cellMaskBricks(cells);
         if (w.empty()) {
             w.resize(cellMaskWordCount(cells));
-            for (int z = 0; z < b.z; ++z)
-                for (int y = 0; y < b.y; ++y)
-                    for (int x = 0; x < b.x; ++x)
-                        w[(std::size_t(z) * b.y + y) * b.x + x] = cellMaskWord(view(), mTree->view(), Int3{x, y, z}, iso);
+            for (int z = 0; z < b.z; ++z) cellMaskSlice(view(), mTree->view(), iso, z, w.data());
         }
         return {w.data(), b};
     }

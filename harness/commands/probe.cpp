@@ -163,11 +163,7 @@ Command addProbeCommand(CLI::App& app) {
                   "probe every pixel of the N slowest warps of one timed launch (16x16 blocks, --schedule)")
         ->check(CLI::Range(1, 4096));
     c->add_option("--schedule", o->schedule, "the launch --slowest times: blocks | spread")->capture_default_str();
-    c->add_option("--size", o->size, "image size WxH")->capture_default_str();
-    c->add_option("--angle", o->angle, "orbit angle about y, degrees")->capture_default_str();
-    c->add_option("--elevation", o->elevation, "eye elevation above the orbit plane, degrees")
-        ->check(CLI::Range(-89.0f, 89.0f))
-        ->capture_default_str();
+    addViewOptions(c, o->size, o->angle, o->elevation);
     c->add_option("--macro-levels", o->macroLevels, "macro-cell levels L (cells of 2^(L-1))")
         ->check(CLI::Range(kMinMacroLevels, kMaxMacroLevels))
         ->capture_default_str();

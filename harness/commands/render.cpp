@@ -314,13 +314,7 @@ int renderVolume(const RenderOptions& o) {
     return 0;
 }
 
-void addFrameOptions(CLI::App* c, RenderOptions& o) {
-    c->add_option("--size", o.size, "image size WxH")->capture_default_str();
-    c->add_option("--angle", o.angle, "orbit angle about y, degrees")->capture_default_str();
-    c->add_option("--elevation", o.elevation, "eye elevation above the orbit plane, degrees")
-        ->check(CLI::Range(-89.0f, 89.0f))
-        ->capture_default_str();
-}
+void addFrameOptions(CLI::App* c, RenderOptions& o) { addViewOptions(c, o.size, o.angle, o.elevation); }
 
 Command addRenderCommand(CLI::App& app) {
     auto o = std::make_shared<RenderOptions>();

@@ -122,11 +122,7 @@ Command addStepsCommand(CLI::App& app) {
     c->add_option("--iso", o->iso, "isovalue, in the volume's units")->required();
     c->add_option("--out", o->out, "the steps file to write (text, one line per pixel)")->required();
     c->add_option("--renderer", o->renderer, "renderer name (not oracle or march)")->capture_default_str();
-    c->add_option("--size", o->size, "image size WxH")->capture_default_str();
-    c->add_option("--angle", o->angle, "orbit angle about y, degrees")->capture_default_str();
-    c->add_option("--elevation", o->elevation, "eye elevation above the orbit plane, degrees")
-        ->check(CLI::Range(-89.0f, 89.0f))
-        ->capture_default_str();
+    addViewOptions(c, o->size, o->angle, o->elevation);
     c->add_option("--macro-levels", o->macroLevels, "macro-cell levels L (cells of 2^(L-1))")
         ->check(CLI::Range(kMinMacroLevels, kMaxMacroLevels))
         ->capture_default_str();

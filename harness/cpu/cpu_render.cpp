@@ -60,8 +60,7 @@ public:
     }
 
     CellMaskBuild cellMask(float iso) const override {
-        uint32_t key;
-        std::memcpy(&key, &iso, sizeof key);  // by bits: -0.0 and 0.0 are built apart, NaN is one key
+        const uint32_t key = cellMaskKey(iso);
         std::lock_guard<std::mutex> lock(mMasksMutex);
         auto it = mMasks.find(key);
         if (it == mMasks.end()) it = mMasks.emplace(key, buildMask(iso)).first;
@@ -239,16 +238,11 @@ private:
     };
     MaskWords buildMask(float iso) const {
         const auto t0 = std::chrono::steady_clock::now();
-        const Int3 bricks = cellMaskBricks(mView.cells());
         MaskWords m;
         m.words.assign(cellMaskWordCount(mView.cells()), 0);
-        const int64_t perSlice = int64_t(bricks.x) * bricks.y;
         const OctreeView<V> tree = mTree.view();
-        parallelChunks(oct::threadCount(0), bricks.z, 1, [&](int, int64_t z, int64_t) {
-            for (int y = 0; y < bricks.y; ++y)
-                for (int x = 0; x < bricks.x; ++x)
-                    m.words[std::size_t(z * perSlice + int64_t(y) * bricks.x + x)] =
-                        cellMaskWord(mView, tree, Int3{x, y, int(z)}, iso);
+        parallelChunks(oct::threadCount(0), cellMaskBricks(mView.cells()).z, 1, [&](int, int64_t z, int64_t) {
+            cellMaskSlice(mView, tree, iso, int(z), m.words.data());
         });
         m.buildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         return m;

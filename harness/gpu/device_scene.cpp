@@ -9,7 +9,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 
 namespace oct {
 
@@ -171,10 +170,7 @@ CellMaskBuild DeviceScene::lastCellMask() const { return mImpl->maskBuilt ? mImp
 
 CellMaskBuild DeviceScene::cellMask(float iso) const {
     Impl& s = *mImpl;
-    uint32_t key, have;
-    std::memcpy(&key, &iso, sizeof key);  // by bits, as the CPU's cache
-    std::memcpy(&have, &s.mask.iso, sizeof have);
-    if (s.maskBuilt && key == have) return s.mask;
+    if (s.maskBuilt && cellMaskKey(iso) == cellMaskKey(s.mask.iso)) return s.mask;
     const Int3 cells{s.view.dims.x - 1, s.view.dims.y - 1, s.view.dims.z - 1};
     const uint64_t words = cellMaskWordCount(cells), bytes = words * sizeof(uint64_t);
     OCT_CUDA_CHECK(cudaSetDevice(s.device));
@@ -187,24 +183,12 @@ CellMaskBuild DeviceScene::cellMask(float iso) const {
                            "; render with --cell-masks off");
         OCT_CUDA_CHECK(cudaMalloc(&s.maskWords, bytes));
     }
-    cudaEvent_t start = nullptr, stop = nullptr;
-    OCT_CUDA_CHECK(cudaEventCreate(&start));
-    OCT_CUDA_CHECK(cudaEventCreate(&stop));
-    float ms = 0;
-    try {
-        OCT_CUDA_CHECK(cudaEventRecord(start, s.stream));
-        gpu::launchCellMask(s.view, s.stream, iso, s.maskWords);
-        OCT_CUDA_CHECK(cudaEventRecord(stop, s.stream));
-        OCT_CUDA_CHECK(cudaEventSynchronize(stop));
-        OCT_CUDA_CHECK(cudaEventElapsedTime(&ms, start, stop));
-    } catch (...) {
-        cudaEventDestroy(start);
-        cudaEventDestroy(stop);
-        throw;
-    }
-    cudaEventDestroy(start);
-    cudaEventDestroy(stop);
-    s.mask = {{s.maskWords, cellMaskBricks(cells)}, iso, bytes, double(ms)};
+    gpu::CudaEvent start, stop;
+    OCT_CUDA_CHECK(cudaEventRecord(start.e, s.stream));
+    gpu::launchCellMask(s.view, s.stream, iso, s.maskWords);
+    OCT_CUDA_CHECK(cudaEventRecord(stop.e, s.stream));
+    OCT_CUDA_CHECK(cudaEventSynchronize(stop.e));
+    s.mask = {{s.maskWords, cellMaskBricks(cells)}, iso, bytes, double(gpu::elapsedMs(start, stop))};
     s.maskBuilt = true;
     return s.mask;
 }

@@ -28,19 +28,8 @@ struct DeviceBuffer {
     DeviceBuffer& operator=(const DeviceBuffer&) = delete;
 };
 
-struct CudaEvent {
-    cudaEvent_t e = nullptr;
-    CudaEvent() { OCT_CUDA_CHECK(cudaEventCreate(&e)); }
-    ~CudaEvent() { cudaEventDestroy(e); }
-    CudaEvent(const CudaEvent&) = delete;
-    CudaEvent& operator=(const CudaEvent&) = delete;
-};
-
-float elapsedMs(const CudaEvent& a, const CudaEvent& b) {
-    float ms = 0;
-    OCT_CUDA_CHECK(cudaEventElapsedTime(&ms, a.e, b.e));
-    return ms;
-}
+using gpu::CudaEvent;
+using gpu::elapsedMs;
 
 // Counters do not depend on the launch shape, so the counting kernel (no
 // register cap) always runs in 16x16 blocks, which it can always launch.
