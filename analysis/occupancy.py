@@ -3,7 +3,7 @@
 
     analysis/occupancy.py --device sm_90 --threads 256 --regs 122 [--smem 0]
     analysis/occupancy.py --thesis [--csv OUT.csv]
-    analysis/occupancy.py --bench results/h100-80gb-hbm3/bench-L3.json [--md OUT.md] [--csv OUT.csv]
+    analysis/occupancy.py --bench results/nvidia-h100-80gb-hbm3/bench-L3.json [--md OUT.md] [--csv OUT.csv]
 
 Occupancy is "the ratio of the number of active warps per multiprocessor to the
 maximum number of active warps" (thesis 3.1.3). A multiprocessor holds as many

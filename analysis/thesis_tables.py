@@ -2,7 +2,7 @@
 """The thesis comparison (issue #11): tables 6.1-6.6, the internal measurements,
 the occupancy tables, plots and the claims table, from stored results alone.
 
-    /usr/bin/python3 analysis/thesis_tables.py results/h100-80gb-hbm3 [--out DIR] [--check] [--require-plots]
+    /usr/bin/python3 analysis/thesis_tables.py results/nvidia-h100-80gb-hbm3 [--out DIR] [--check] [--require-plots]
 
 Reads every Google Benchmark JSON file under RESULTS_DIR (octbench-bench
 output or analysis/merge_results.py output; other JSON, such as agreement/,

@@ -12,7 +12,7 @@ py=/usr/bin/python3
 [ -x "$py" ] || py=python3
 status=0
 found=0
-for dir in results/*/; do
+for dir in results/*/ results/*/run-*/; do  # run-<commit>/: an earlier run on that card (results/README.md)
   [ -d "${dir}thesis" ] || continue
   found=1
   "$py" analysis/thesis_tables.py "${dir%/}" --check "$@" || status=1

@@ -55,7 +55,7 @@ SETS="bucky:128 tooth:160 engine:80 bonsai:40 aneurism:80 headsq:500 headsq:1150
 K4=dda,reference,fullstack,stackless; K5=$K4,oracle
 ALL=dda,reference,fullstack,parentstore,skipstore,stackless,stackless-thesis,oracle
 EXACT=dda,reference,fullstack,parentstore,skipstore,stackless,oracle
-# The thesis' datasets: engine as shipped and the two stand-ins (results/h100-80gb-hbm3/README.md, table 6.1).
+# The thesis' datasets: engine as shipped and the two stand-ins (results/nvidia-h100-80gb-hbm3/README.md, table 6.1).
 THESIS=engine,cranium@512x512x174,engine@1004x525x439
 # octbench error's configurations (harness/commands/error.cpp), for their GPU
 # times at its image size (analysis/error_plot.py matches them by label).

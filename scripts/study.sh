@@ -10,12 +10,15 @@
 # written when the shard ends and marked done, so an interrupted study
 # resumes where it stopped (the same command again), redoing at most the
 # shard in progress and losing no finished row. A progress line per shard
-# says what runs and how long it is expected to take (H100/H200 figures).
+# says what runs and how long it took where it was measured (the full study
+# on an H100, the quick one on an H200, both at 3697531).
 # The analysis then merges each stage's shards (analysis/merge_results.py)
 # and regenerates the tables (analysis/tables.py, analysis/thesis_tables.py,
 # analysis/compare_runs.py, analysis/scaling.py); every result file holds
 # the card, driver and commit (the bench's provenance context), and the
 # folder's STUDY.md says which command, card, driver and commit made it.
+# Last, cards.md (analysis/cards.py): this card beside every committed card
+# under results/, FPS at 512x512 and G rays/s at 2048x2048 with each commit.
 # Exit status: 0 done; 1 a shard failed (rerun to retry it); 2 a bad option;
 # 4 measured, but an analysis step failed (analysis.log says which).
 set -euo pipefail
@@ -25,8 +28,9 @@ usage() {
   cat <<'EOF'
 usage: scripts/study.sh [--out DIR] [--quick] [--build DIR] [--data DIR] [--dry-run] [--help]
 
-  --out DIR    where the results go (default: results/<gpu-name>/, e.g. results/nvidia-h100-80gb-hbm3/)
-  --quick      a short study: 4 volumes, 90-frame orbits, fewer axes (12 s on an H200)
+  --out DIR    where the results go (default: results/<gpu-slug>/, the GPU's name in lower case with each
+               run of other characters than a-z0-9 one '-', e.g. results/nvidia-h100-80gb-hbm3/)
+  --quick      a short study: 4 volumes, 90-frame orbits, fewer axes (13 s on an H200; the full one 429 s on an H100)
   --build DIR  the build folder holding harness/octbench-bench (default: build/, made by scripts/build.sh)
   --data DIR   the datasets (default: $OCTBENCH_DATA, else ../shared/data)
   --dry-run    print the stages and their commands, run nothing
@@ -40,7 +44,8 @@ Stages (each octbench-bench in shards; rerun the same command to resume):
   sched     schedules (blocks, persistent, spread) and cooperative slow rays (--coops -1,2)
   size2048  the throughput regime: 2048x2048, 90 frames
   scaled    engine and aneurism as shipped and resampled to 512 and 1024 on the longest side
-Then: tables.md, thesis/ (tables, plots, claims), schedules.md, scaling.md, STUDY.md in the folder.
+Then: tables.md, thesis/ (tables, plots, claims), coop.md, schedules.md, scaling.md, STUDY.md and
+cards.md (this card beside every committed card under results/) in the folder.
 EOF
 }
 
@@ -74,17 +79,18 @@ OUTDIR=$(cd "$OUTDIR" && pwd)
 DATA_ARGS=(); [ -n "$DATA" ] && DATA_ARGS=(--data "$DATA")
 
 # stage NAME SHARDS SECONDS_PER_SHARD FLAGS...: the stage's benchmarks in SHARDS shards, each skipped when
-# its done-marker exists; SECONDS is the expected length of one shard on an H100/H200 (--quick's: measured
-# on an H200 at 8a9e21b, 12 s for the whole quick study; the full study's: measured on an H100 at 3697531,
-# 429 s for all 13 shards, the fps (10 s) and blocks (80-90 s) shards as timed there and the rest of that
-# total shared out by each stage's timed frames, ../shared/gpu-runs/3697531/RUN.md).
+# its done-marker exists; SECONDS is one shard's length as measured at 3697531 (../shared/gpu-runs/3697531/:
+# RUN.md; each shard's start is its merged file's context, octbench_shards): the full study on an H100
+# 80GB HBM3, 429 s for all 13 shards (fps 10 s each, levels 31, blocks 88, cache 12, sched 53, size2048 6,
+# scaled the remaining 27 s, the analysis included); --quick on an H200, 13 s (fps 2 each, levels 2,
+# sched 2, size2048 1, scaled the remaining 4). MEASURED names the card in the progress line.
 FAILED=0
 stage() {
   local name=$1 shards=$2 secs=$3 i json; shift 3
   for ((i = 0; i < shards; ++i)); do
     json=$OUTDIR/shards/$name-$i-of-$shards.json
     if [ -f "$json.done" ]; then echo "[$name $((i + 1))/$shards] done already"; continue; fi
-    echo "[$name $((i + 1))/$shards] about ${secs} s: octbench-bench $* --shard $i/$shards"
+    echo "[$name $((i + 1))/$shards] about ${secs} s (measured on $MEASURED): octbench-bench $* --shard $i/$shards"
     [ $DRY = 1 ] && continue
     if "$BENCH" "${DATA_ARGS[@]}" "$@" --shard "$i/$shards" --benchmark_out="$json.part" \
          --benchmark_out_format=json > "$OUTDIR/shards/$name-$i-of-$shards.log" 2>&1; then
@@ -100,28 +106,29 @@ if [ $DRY = 0 ]; then
   [ -x "$BENCH" ] || { echo "study.sh: no $BENCH (build first: bash scripts/build.sh, on a machine with nvcc)" >&2; exit 1; }
   "$BENCH" --octbench-help > /dev/null || { echo "study.sh: $BENCH does not run" >&2; exit 1; }
 fi
-echo "study: $( [ $QUICK = 1 ] && echo quick || echo full ) study into $OUTDIR"
+if [ $QUICK = 1 ]; then MEASURED="an H200 at 3697531" TOTAL=13; else MEASURED="an H100 at 3697531" TOTAL=429; fi
+echo "study: $( [ $QUICK = 1 ] && echo quick || echo full ) study into $OUTDIR ($TOTAL s in all measured on $MEASURED)"
 K=--no-counters
 if [ $QUICK = 1 ]; then
   Q=(--frames 90 --warmup 5)
   SETS=engine,aneurism,bonsai,headsq
-  stage fps 2 3 "${Q[@]}" $K --levels 3 --datasets $SETS --renderers all
+  stage fps 2 2 "${Q[@]}" $K --levels 3 --datasets $SETS --renderers all
   stage levels 1 2 "${Q[@]}" $K --levels 2,3,4,5 --datasets engine --renderers dda,reference,fullstack,stackless --kernels generic
-  stage sched 1 4 "${Q[@]}" $K --levels 3 --datasets engine,aneurism --renderers reference,fullstack,stackless \
+  stage sched 1 2 "${Q[@]}" $K --levels 3 --datasets engine,aneurism --renderers reference,fullstack,stackless \
     --kernels generic --schedules blocks,persistent,spread --coops -1,2
   stage size2048 1 1 --frames 20 --warmup 2 $K --levels 3 --datasets engine --renderers dda,reference,fullstack --size 2048x2048
-  stage scaled 1 2 "${Q[@]}" $K --levels 3 --datasets engine,engine@512,engine@1024 --renderers dda,reference,fullstack,oracle
+  stage scaled 1 4 "${Q[@]}" $K --levels 3 --datasets engine,engine@512,engine@1024 --renderers dda,reference,fullstack,oracle
 else
   THESIS=engine,cranium@512x512x174,engine@1004x525x439
   stage fps 4 10 --levels 3 --renderers all
-  stage levels 2 30 $K --levels 2,3,4,5 --datasets $THESIS --kernels generic
-  stage blocks 2 85 $K --levels 3 --datasets $THESIS --kernels generic \
+  stage levels 2 31 $K --levels 2,3,4,5 --datasets $THESIS --kernels generic
+  stage blocks 2 88 $K --levels 3 --datasets $THESIS --kernels generic \
     --blocks 32x1,8x4,8x8,16x8,16x16,32x16,32x2,16x4,4x16,2x32,64x4,32x8,8x32
   stage cache 1 12 $K --levels 3 --datasets $THESIS --renderers dda,reference,fullstack,stackless --tree-caches none,shared
-  stage sched 2 55 $K --levels 3 --renderers reference,fullstack,parentstore,skipstore,stackless,oracle \
+  stage sched 2 53 $K --levels 3 --renderers reference,fullstack,parentstore,skipstore,stackless,oracle \
     --kernels generic --schedules blocks,persistent,spread --coops -1,2
-  stage size2048 1 10 --frames 90 $K --levels 3 --datasets engine,aneurism --size 2048x2048
-  stage scaled 1 25 $K --levels 3 --datasets engine,engine@512,engine@1024,aneurism,aneurism@512,aneurism@1024 \
+  stage size2048 1 6 --frames 90 $K --levels 3 --datasets engine,aneurism --size 2048x2048
+  stage scaled 1 27 $K --levels 3 --datasets engine,engine@512,engine@1024,aneurism,aneurism@512,aneurism@1024 \
     --renderers dda,reference,fullstack,stackless,oracle --schedules blocks,spread
 fi
 [ $DRY = 1 ] && { echo "dry run: nothing measured"; exit 0; }
@@ -161,8 +168,12 @@ print(c.get("octbench_git_sha", "unknown") + (" (dirty)" if c.get("octbench_git_
   echo "Made by \`scripts/study.sh $( [ $QUICK = 1 ] && echo --quick )\` on $(date -u +%F), card ${card%%,*}, driver${card#*,},"
   echo "commit $commit (the binary's). Every bench JSON carries the same in its context (gpu, cuda_driver,"
   echo "octbench_git_sha). Shards are in shards/; the merged files are bench-STAGE.json; tables.md,"
-  echo "coop.md, schedules.md, scaling.md and thesis/ are regenerated from them."
+  echo "coop.md, schedules.md, scaling.md and thesis/ are regenerated from them; cards.md puts this card"
+  echo "beside every committed card under results/ (analysis/cards.py)."
 } > "$OUTDIR/STUDY.md"
+# The last analysis step: this card beside the committed ones (results/*/), FPS at 512x512 and G rays/s at
+# 2048x2048 per renderer and volume, each column with its commit.
+analyse - $PY "$R/analysis/cards.py" "$OUTDIR" --out "$OUTDIR/cards.md"
 if [ $FAILED = 1 ]; then echo "study: some shards failed (the same command again retries them): $OUTDIR"; exit 1; fi
 if [ $ANALYSIS_FAILED = 1 ]; then echo "study: measured; some analysis steps failed (analysis.log): $OUTDIR"; exit 4; fi
-echo "study: done: $OUTDIR"
+echo "study: done: $OUTDIR (cards.md: this card beside the committed ones)"

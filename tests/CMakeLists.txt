@@ -81,6 +81,9 @@ add_test(NAME compare_runs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME scaling COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scaling_test.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# analysis/cards.py (issue 33 item 5): every card beside the others, and results/cards.md regenerable.
+add_test(NAME cards COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cards_test.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME tile_map COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tile_map_test.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 

@@ -27,7 +27,7 @@ import occupancy as occ  # noqa: E402
 import octbench_results as obr  # noqa: E402
 
 VALUES = occ.load_thesis_values()
-BENCH = os.path.join(ROOT, "results", "h100-80gb-hbm3", "bench-L3.json")
+BENCH = os.path.join(ROOT, "results", "nvidia-h100-80gb-hbm3", "bench-L3.json")
 THESIS_TEXT = os.path.normpath(os.path.join(ROOT, VALUES["text_file"]))
 STACKS = {v["variant"]: v for v in VALUES["stack_bytes_depth10"]["values"]}
 CC13_RULES = ("sm_13", "sm_13-thesis")
@@ -187,7 +187,7 @@ class Sm90(unittest.TestCase):
         self.assertEqual(o.shared_per_block, 2048)  # 1000 + 1024 in 128 B units
 
     def test_runtime_reported_occupancy_of_our_kernels(self):
-        # results/h100-80gb-hbm3/bench-L3.json: cudaOccupancyMaxActiveBlocksPerMultiprocessor
+        # results/nvidia-h100-80gb-hbm3/bench-L3.json: cudaOccupancyMaxActiveBlocksPerMultiprocessor
         # per kernel (25% at 122 and 127 registers, 12.5% at 129..153).
         if not os.path.exists(BENCH):
             self.skipTest(BENCH + " absent")

@@ -158,7 +158,7 @@ class Parsing(Temp):
             self.assertEqual((f["block"], f["reg"], f["schedule"]), want, launch)
 
     def test_committed_results_read_as_generic(self):
-        rows, _ = obr.load(os.path.join(ROOT, "results", "h100-80gb-hbm3", "bench-L3.json"))
+        rows, _ = obr.load(os.path.join(ROOT, "results", "nvidia-h100-80gb-hbm3", "bench-L3.json"))
         self.assertTrue(rows)
         self.assertEqual({(r["kernel_request"], r["kernel"], r["tree_cache"]) for r in rows},
                          {("generic", "generic", "none")})

@@ -367,6 +367,10 @@ class Files(unittest.TestCase):
         results = os.path.join(ROOT, "results")
         cards = sorted(c for c in os.listdir(results) if os.path.isdir(os.path.join(results, c, "thesis")))
         self.assertTrue(cards, "no results/<card>/thesis folder")
+        # An earlier run kept whole in results/<card>/run-<commit>/ (results/README.md) has its own thesis/.
+        cards += sorted(os.path.join(c, r) for c in os.listdir(results) if os.path.isdir(os.path.join(results, c))
+                        for r in os.listdir(os.path.join(results, c))
+                        if r.startswith("run-") and os.path.isdir(os.path.join(results, c, r, "thesis")))
         for c in cards:
             p = subprocess.run([sys.executable, os.path.join(ROOT, "analysis", "thesis_tables.py"),
                                 os.path.join(results, c), "--check"], capture_output=True, text=True)
