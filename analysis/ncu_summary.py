@@ -338,10 +338,13 @@ def to_microseconds(v, unit):
 def per_step(thread_inst, stats):
     """(rays, {counter: per-ray mean}, instructions per cell step, per traversal step) of one frame's
     `render --stats` entry and its kernel's thread instructions, by the formulas above."""
-    per = stats.get("per_ray") if stats and isinstance(stats.get("per_ray"), dict) else {}
+    # A row (harness/record/results.h runRow) holds "<counter>_per_ray" flat; files written before it
+    # nest them under "per_ray".
+    nested = stats.get("per_ray") if stats and isinstance(stats.get("per_ray"), dict) else None
     w, h = (number(stats.get("width")), number(stats.get("height"))) if stats else (None, None)
     rays = w * h if w and h else None
-    c = {k: number(per.get(k)) for k in COUNTERS}
+    c = {k: number(nested.get(k)) if nested is not None else number(stats.get(k + "_per_ray")) if stats else None
+         for k in COUNTERS}
     per_cell = per_traversal = None
     if thread_inst is not None and rays:
         if c["cells_stepped"]:

@@ -349,24 +349,30 @@ def _launch_fields(launch):
     return {"block": parts[1] if len(parts) > 1 else "-", "reg": reg, "schedule": schedule, "coop": coop}
 
 
+def _axes(r):
+    """A render/sweep row's axes: its "spec" (harness/record/results.h specJson) where it has one, the flat
+    keys of files written before it otherwise; a CPU row has no placement ("cpu") and no launch ("-")."""
+    a = dict(r.get("spec") or r)
+    if r.get("device") == "cpu" or "spec" not in r and "placement" not in r:
+        a["placement"], a["launch"] = "cpu", None
+    a.setdefault("placement", r.get("placement", r.get("device", "cpu")))
+    return a
+
+
+def _row(r, dataset, fps):
+    a = _axes(r)
+    return {"renderer": a["renderer"], "dataset": _stem(dataset), "iso": _g(a["iso"]), "levels": a["macro_levels"],
+            **_launch_fields(a.get("launch")), "placement": a["placement"], "size": f"{a['width']}x{a['height']}",
+            **_kernel_fields({**r, **{k: a[k] for k in ("kernel_request", "tree_cache") if k in a}}), "fps": fps,
+            "raw": r}
+
+
 def _render(j):
-    rows = []
-    for r in j["renderers"]:
-        rows.append({"renderer": r["renderer"], "dataset": _stem(j["volume"]), "iso": _g(r["iso"]),
-                     "levels": r["macro_levels"], **_launch_fields(r.get("launch")),
-                     "placement": r.get("placement", "cpu"), "size": f"{r['width']}x{r['height']}",
-                     **_kernel_fields(r), "fps": None, "raw": r})
-    return rows, j.get("provenance", {})
+    return [_row(r, j["volume"], None) for r in j["renderers"]], j.get("provenance", {})
 
 
 def _sweep(lines):
-    rows = []
-    for r in lines:
-        rows.append({"renderer": r["renderer"], "dataset": _stem(r["volume"]), "iso": _g(r["iso"]),
-                     "levels": r["macro_levels"], **_launch_fields(r.get("launch")),
-                     "placement": r.get("placement", r.get("device", "cpu")),
-                     "size": f"{r['width']}x{r['height']}", **_kernel_fields(r), "fps": r.get("fps_avg"), "raw": r})
-    return rows, (lines[0].get("provenance", {}) if lines else {})
+    return [_row(r, r["volume"], r.get("fps_avg")) for r in lines], (lines[0].get("provenance", {}) if lines else {})
 
 
 def _truncated_bench(text):

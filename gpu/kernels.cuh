@@ -1,6 +1,8 @@
-// The render kernel: a thin wrapper around oct::renderPixel, the very
-// function the CPU loop runs (STYLE.md, NanoVDB's ex_raytrace_iso_surface),
-// and the per-renderer launch entry. A renderer's .cu file is one line:
+// The render kernels: thin wrappers around oct::renderPixel, the very
+// function the CPU loop runs (STYLE.md, NanoVDB's ex_raytrace_iso_surface);
+// their launch is gpu/launch.cuh, their timeline policy gpu/timeline.cuh,
+// the probe's kernel gpu/probe.cuh, all included from here. A renderer's
+// .cu file is one line:
 //
 //   // variants/fullstack/fullstack.cu
 //   #include "gpu/kernels.cuh"
@@ -23,6 +25,7 @@
 #include "gpu/cuda_check.h"
 #include "gpu/kernels.h"
 #include "gpu/launch_config.h"
+#include "gpu/timeline.cuh"
 
 #include <algorithm>
 #include <iterator>
@@ -85,28 +88,6 @@ __device__ __forceinline__ void withBlockScene(const SceneT& scene, F&& f) {
     }
 }
 
-// The span of one unit of work when the launch records them (times != null,
-// gpu/tile_time.h; harness/record/tile_times.h summarises): lane 0 stamps the start
-// before the work and the end after the whole warp is done. Nothing is held
-// in registers across the work: the start goes to memory at once.
-__device__ __forceinline__ unsigned long long globalTimerNs() {
-    unsigned long long t;
-    asm volatile("mov.u64 %0, %%globaltimer;" : "=l"(t));
-    return t;
-}
-__device__ __forceinline__ void stampStart(TileTime* rec, unsigned block) {
-    unsigned sm;
-    asm volatile("mov.u32 %0, %%smid;" : "=r"(sm));
-    rec->startClock = (unsigned long long)clock64();
-    rec->startNs = globalTimerNs();
-    rec->sm = sm;
-    rec->block = block;
-}
-__device__ __forceinline__ void stampEnd(TileTime* rec) {
-    rec->endNs = globalTimerNs();
-    rec->endClock = (unsigned long long)clock64();
-}
-
 // The pixel of this thread. Tiled (spreadWarps == 0): pixel (x, y) from the
 // block's position and the run-time block shape. Spread (spreadWarps = n =
 // ceil(width * height / 32), whole warps per block; Schedule::Spread): lane l
@@ -132,16 +113,16 @@ __device__ __forceinline__ void storePixel(float4* __restrict__ out, int w, int 
 }
 
 // One thread per pixel (threadPixel). Threads past the image only join the
-// counting. With `times`, each warp's span is record block * warpsPerBlock + warp.
+// counting.
 template <typename Traversal, typename SceneT, bool Count>
 __device__ __forceinline__ void renderThread(const SceneT& blockScene, float4* __restrict__ out,
-                                             unsigned long long* __restrict__ counters, TileTime* times,
+                                             unsigned long long* __restrict__ counters, WarpTimeline timeline,
                                              unsigned spreadWarps) {
   const int tid = int(threadIdx.y * blockDim.x + threadIdx.x);
   const int threads = int(blockDim.x * blockDim.y);
   const unsigned blockId = blockIdx.y * gridDim.x + blockIdx.x;
   const unsigned record = blockId * unsigned((threads + 31) / 32) + unsigned(tid >> 5);
-  if (times != nullptr && (tid & 31) == 0) stampStart(times + record, blockId);
+  timeline.start(record, blockId);
   withBlockScene(blockScene, [&](const auto& scene) {
     const int w = scene.camera.width, h = scene.camera.height;
     int x, y;
@@ -155,11 +136,8 @@ __device__ __forceinline__ void renderThread(const SceneT& blockScene, float4* _
     }
     if constexpr (Count) accumulateCounters(n, hit, counters);
   });
-  if (times != nullptr) {
-      const int lanes = min(32, threads - (tid & ~31));  // the last warp may be partial
-      __syncwarp(lanes == 32 ? 0xffffffffu : (1u << lanes) - 1u);
-      if ((tid & 31) == 0) stampEnd(times + record);
-  }
+  const int lanes = min(32, threads - (tid & ~31));  // the last warp may be partial
+  timeline.end(record, lanes == 32 ? 0xffffffffu : (1u << lanes) - 1u);
 }
 
 // Cooperative slow rays (core/coop.h; LaunchConfig::coopBudget): the pixels
@@ -174,13 +152,13 @@ __device__ __forceinline__ void renderThread(const SceneT& blockScene, float4* _
 constexpr int kCoopMaxRegisters = 128;
 
 template <typename Traversal, typename SceneT>
-__global__ void __maxnreg__(kCoopMaxRegisters) renderKernelCoop(const SceneT scene, float4* __restrict__ out, TileTime* times, unsigned spreadWarps,
+__global__ void __maxnreg__(kCoopMaxRegisters) renderKernelCoop(const SceneT scene, float4* __restrict__ out, WarpTimeline timeline, unsigned spreadWarps,
                                  unsigned budget) {
     const int tid = int(threadIdx.y * blockDim.x + threadIdx.x);
     const int lane = tid & 31;
     const unsigned blockId = blockIdx.y * gridDim.x + blockIdx.x;
     const unsigned record = blockId * unsigned(blockDim.x * blockDim.y / 32) + unsigned(tid >> 5);
-    if (times != nullptr && lane == 0) stampStart(times + record, blockId);
+    timeline.start(record, blockId);
     const int w = scene.camera.width, h = scene.camera.height;
     int x, y;
     threadPixel(w, h, spreadWarps, x, y);
@@ -210,18 +188,15 @@ __global__ void __maxnreg__(kCoopMaxRegisters) renderKernelCoop(const SceneT sce
             if (writes && !deferred) storePixel(out, w, x, y, r.pixel.color);
         }
     }
-    if (times != nullptr) {
-        __syncwarp();
-        if (lane == 0) stampEnd(times + record);
-    }
+    timeline.end(record);
 }
 
 // The uncapped kernels (timed, and counting): no register attribute at all,
 // so ptxas allocates as it would for any kernel.
 template <typename Traversal, typename SceneT, bool Count>
 __global__ void renderKernel(const SceneT scene, float4* __restrict__ out, unsigned long long* __restrict__ counters,
-                             TileTime* times, unsigned spreadWarps) {
-    renderThread<Traversal, SceneT, Count>(scene, out, counters, times, spreadWarps);
+                             WarpTimeline timeline, unsigned spreadWarps) {
+    renderThread<Traversal, SceneT, Count>(scene, out, counters, timeline, spreadWarps);
 }
 
 // A capped timed kernel (thesis 6.1.2). __maxnreg__ caps registers per kernel
@@ -231,8 +206,8 @@ __global__ void renderKernel(const SceneT scene, float4* __restrict__ out, unsig
 template <typename Traversal, typename SceneT, int MaxRegisters>
 __global__ void __maxnreg__(MaxRegisters)
     renderKernelCapped(const SceneT scene, float4* __restrict__ out, unsigned long long* __restrict__ counters,
-                       TileTime* times, unsigned spreadWarps) {
-    renderThread<Traversal, SceneT, false>(scene, out, counters, times, spreadWarps);
+                       WarpTimeline timeline, unsigned spreadWarps) {
+    renderThread<Traversal, SceneT, false>(scene, out, counters, timeline, spreadWarps);
 }
 
 // Persistent warps (Aila & Laine, "Understanding the efficiency of ray
@@ -242,14 +217,14 @@ __global__ void __maxnreg__(MaxRegisters)
 // assigned block does: the SMs stay busy while the slow tiles finish, which
 // at 512x512 (about one wave of threads) is most of a frame. work[0] is the
 // next tile, work[1] counts finished warps; the last warp resets both, so
-// the next launch on the stream starts from zero with no memset. With
-// `times`, each tile's span is record `tile`.
+// the next launch on the stream starts from zero with no memset. The
+// timeline records each tile's span as record `tile`.
 // The tile shape, kTileW x kTileH, is in gpu/launch_config.h (the host
 // sizes the per-tile records by it).
 
 template <typename Traversal, typename SceneT>
 __device__ __forceinline__ void persistentTiles(const SceneT& blockScene, float4* __restrict__ out,
-                                                unsigned* __restrict__ work, TileTime* times) {
+                                                unsigned* __restrict__ work, WarpTimeline timeline) {
   withBlockScene(blockScene, [&](const auto& scene) {
     const int w = scene.camera.width, h = scene.camera.height;
     const unsigned tilesX = unsigned(w + kTileW - 1) / unsigned(kTileW);
@@ -260,8 +235,7 @@ __device__ __forceinline__ void persistentTiles(const SceneT& blockScene, float4
         if (lane == 0) tile = atomicAdd(&work[0], 1u);
         tile = __shfl_sync(0xffffffffu, tile, 0);
         if (tile >= tiles) break;
-        if (times != nullptr && lane == 0)
-            stampStart(times + tile, blockIdx.x * (blockDim.x / 32u) + threadIdx.x / 32u);
+        timeline.start(tile, blockIdx.x * (blockDim.x / 32u) + threadIdx.x / 32u);
         const int x = int(tile % tilesX) * kTileW + lane % kTileW;
         const int y = int(tile / tilesX) * kTileH + lane / kTileW;
         if (x < w && y < h) {
@@ -269,10 +243,7 @@ __device__ __forceinline__ void persistentTiles(const SceneT& blockScene, float4
             out[std::size_t(y) * std::size_t(w) + std::size_t(x)] =
                 make_float4(r.color.r, r.color.g, r.color.b, r.color.a);
         }
-        if (times != nullptr) {
-            __syncwarp();
-            if (lane == 0) stampEnd(times + tile);
-        }
+        timeline.end(tile);
     }
     if (lane == 0) {
         const unsigned warps = gridDim.x * (blockDim.x / 32u);
@@ -284,8 +255,8 @@ __device__ __forceinline__ void persistentTiles(const SceneT& blockScene, float4
 
 template <typename Traversal, typename SceneT>
 __global__ void renderKernelPersistent(const SceneT scene, float4* __restrict__ out, unsigned* __restrict__ work,
-                                       TileTime* times) {
-    persistentTiles<Traversal>(scene, out, work, times);
+                                       WarpTimeline timeline) {
+    persistentTiles<Traversal>(scene, out, work, timeline);
 }
 
 // The specialised kernels (core/spec.h) are capped at 128 registers: two
@@ -298,190 +269,14 @@ constexpr int kSpecMaxRegisters = 128;
 template <typename Traversal, typename SceneT>
 __global__ void __maxnreg__(kSpecMaxRegisters)
     renderKernelPersistentSpec(const SceneT scene, float4* __restrict__ out, unsigned* __restrict__ work,
-                               TileTime* times) {
-    persistentTiles<Traversal>(scene, out, work, times);
-}
-
-template <typename Traversal, typename SceneT, int Cap>
-const void* timedKernel() {
-    if constexpr (Cap == 0)
-        return reinterpret_cast<const void*>(&renderKernel<Traversal, SceneT, false>);
-    else
-        return reinterpret_cast<const void*>(&renderKernelCapped<Traversal, SceneT, Cap>);
-}
-
-// Calls f(volume, tree) with the accessors of s's voxel type and placement:
-// the template axes of the kernels besides the traversal.
-template <typename F>
-void withAccessors(const DeviceSceneView& s, F&& f) {
-    withVoxelType(s.type, [&](auto tag) {
-        using V = decltype(tag);
-        auto withTree = [&](auto vol) {
-            if (s.placement.tree == TreePlacement::Texture2D)
-                f(vol, TexOctreeView<V>{s.layout, s.nodesTex});
-            else
-                f(vol, OctreeView<V>{s.layout, static_cast<const MinMax<V>*>(s.nodesLinear)});
-        };
-        if (s.placement.volume == VolumePlacement::Texture3D) {
-            TexVolumeView<V> v;
-            v.tex = s.volumeTex;
-            v.dims = s.dims;
-            v.spacing = s.spacing;
-            withTree(v);
-        } else {
-            VolumeView<V> v;
-            v.data = static_cast<const V*>(s.volumeGlobal);
-            v.dims = s.dims;
-            v.spacing = s.spacing;
-            withTree(v);
-        }
-    });
-}
-
-// The accessors with cooperative kernels (renderKernelCoop): the default
-// placement, every voxel type.
-template <typename Vol, typename Tree>
-constexpr bool kCoopAccessors = false;
-template <typename V>
-constexpr bool kCoopAccessors<TexVolumeView<V>, TexOctreeView<V>> = true;
-
-template <typename Traversal, typename SceneT, std::size_t... I>
-const void* kernelFor(int maxRegisters, KernelRole role, std::index_sequence<I...>) {
-    if (role == KernelRole::Counting) return reinterpret_cast<const void*>(&renderKernel<Traversal, SceneT, true>);
-    if (role == KernelRole::Persistent) {
-        if (maxRegisters != 0) throw GpuError("the persistent schedule runs uncapped kernels only (--reg-cap 0)");
-        return reinterpret_cast<const void*>(&renderKernelPersistent<Traversal, SceneT>);
-    }
-    if (role == KernelRole::Coop) {
-        if (maxRegisters != 0) throw GpuError("cooperative slow rays run uncapped kernels only (--reg-cap 0)");
-        if constexpr (kCooperative<Traversal> && kCoopAccessors<decltype(SceneT::volume), decltype(SceneT::octree)>)
-            return reinterpret_cast<const void*>(&renderKernelCoop<Traversal, SceneT>);
-        else if constexpr (kCooperative<Traversal>)
-            throw GpuError("cooperative kernels are compiled for the default placement (tex3d-tex2d) only");
-        else
-            throw GpuError(std::string(Traversal::kName) + " walks no macro cells: it has no cooperative kernel");
-    }
-    const void* fn = nullptr;
-    ((maxRegisters == kRegisterCaps[I] ? (fn = timedKernel<Traversal, SceneT, kRegisterCaps[I]>()) : nullptr), ...);
-    if (!fn) {
-        std::string have;
-        for (int c : kRegisterCaps) have += (have.empty() ? "" : ", ") + std::to_string(c);
-        throw GpuError("register cap " + std::to_string(maxRegisters) + " is not compiled (have " + have +
-                       "; see OCTBENCH_REGISTER_CAPS)");
-    }
-    return fn;
-}
-
-// The scene of one frame: its explicit camera, else the orbit camera by the
-// CPU's recipe (core/scene.h).
-template <typename Spec, typename Vol, typename Tree>
-Scene<Vol, Tree, Spec> frameScene(const Vol& volume, const Tree& tree, const FrameSpec& frame) {
-    if (frame.explicitCamera) return Scene<Vol, Tree, Spec>{volume, tree, *frame.explicitCamera, frame.render};
-    return makeScene<Spec>(volume, tree, frame.camera, frame.width, frame.height, frame.render);
-}
-
-template <typename Traversal, typename SceneT>
-const void* kernelFor(int maxRegisters, KernelRole role) {
-    if constexpr (!SceneT::Spec::kGeneric) {  // a curated spec: its timed kernels only
-        if (role == KernelRole::Counting || role == KernelRole::Coop || maxRegisters != 0)
-            throw GpuError("specialised kernels take no --reg-cap, never count and are not cooperative (core/spec.h)");
-        if (role == KernelRole::Persistent)
-            return reinterpret_cast<const void*>(&renderKernelPersistentSpec<Traversal, SceneT>);
-        return reinterpret_cast<const void*>(&renderKernelCapped<Traversal, SceneT, kSpecMaxRegisters>);
-    } else {
-        return kernelFor<Traversal, SceneT>(maxRegisters, role, std::make_index_sequence<std::size(kRegisterCaps)>{});
-    }
-}
-
-// The accessors with curated specs (core/spec.h): the default placement, the
-// voxel types kSpecVoxel names.
-template <typename Vol, typename Tree>
-constexpr bool kSpecialisable = false;
-template <typename V>
-constexpr bool kSpecialisable<TexVolumeView<V>, TexOctreeView<V>> = kSpecVoxel<V>;
-
-// Calls f(Spec{}) with the curated spec `key` names where these accessors
-// have it, else with GenericSpec; the counting and cooperative kernels are
-// always generic.
-template <typename Vol, typename Tree, typename F>
-void withSpec(const SpecKey& key, KernelRole role, F&& f) {
-    if constexpr (kSpecialisable<Vol, Tree>)
-        if (role != KernelRole::Counting && role != KernelRole::Coop && !(key == specKey<GenericSpec>()) &&
-            withCuratedSpec<false>(key, f))
-            return;
-    f(GenericSpec{});
-}
-
-template <typename Traversal>
-const void* RendererKernels<Traversal>::function(const DeviceSceneView& s, int maxRegisters, KernelRole role,
-                                                 const SpecKey& spec) {
-    const void* fn = nullptr;
-    withAccessors(s, [&](auto vol, auto tree) {
-        using Vol = decltype(vol);
-        using Tree = decltype(tree);
-        withSpec<Vol, Tree>(spec, role, [&](auto sp) {
-            fn = kernelFor<Traversal, Scene<Vol, Tree, decltype(sp)>>(maxRegisters, role);
-        });
-    });
-    return fn;
-}
-
-template <typename Traversal>
-void RendererKernels<Traversal>::launch(const DeviceSceneView& s, cudaStream_t stream, const FrameSpec& frame,
-                                        dim3 block, int maxRegisters, float4* out, unsigned long long* counters,
-                                        unsigned* work, TileTime* times) {
-    const KernelRole role = counters != nullptr ? KernelRole::Counting
-                            : work != nullptr   ? KernelRole::Persistent
-                            : frame.coopBudget >= 0 ? KernelRole::Coop
-                                                    : KernelRole::Timed;
-    withAccessors(s, [&](auto vol, auto tree) {
-      withSpec<decltype(vol), decltype(tree)>(frame.spec, role, [&](auto sp) {
-        auto scene = frameScene<decltype(sp)>(vol, tree, frame);
-        const void* fn = kernelFor<Traversal, decltype(scene)>(maxRegisters, role);
-        if (role == KernelRole::Persistent) {
-            // One block of block.x * block.y threads (whole warps) per slot the
-            // SMs can hold at once.
-            const int threads = int(block.x * block.y);
-            if (threads % 32 != 0) throw GpuError("the persistent schedule needs whole warps per block");
-            int device = 0, sms = 0, perSm = 0;
-            OCT_CUDA_CHECK(cudaGetDevice(&device));
-            OCT_CUDA_CHECK(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, device));
-            OCT_CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&perSm, fn, threads, 0));
-            void* args[] = {&scene, &out, &work, &times};
-            OCT_CUDA_CHECK(cudaLaunchKernel(fn, dim3(unsigned(sms * std::max(perSm, 1))), dim3(unsigned(threads)), args,
-                                            0, stream));
-            return;
-        }
-        dim3 grid(unsigned((frame.width + int(block.x) - 1) / int(block.x)),
-                  unsigned((frame.height + int(block.y) - 1) / int(block.y)));
-        // Spread lanes (renderThread): the grid covers width * height threads
-        // in whole warps, so it has at least ceil(width * height / 32) warps.
-        unsigned spreadWarps = 0;
-        if (frame.spreadLanes && role != KernelRole::Counting) {
-            if (block.x * block.y % 32 != 0) throw GpuError("spread lanes need whole warps per block");
-            const unsigned long long pixels = (unsigned long long)frame.width * (unsigned long long)frame.height;
-            if (pixels > kMaxSpreadPixels)
-                throw GpuError("spread lanes take frames of at most 2^31 pixels, not " + std::to_string(pixels));
-            spreadWarps = spreadWarpCount(unsigned(pixels));
-        }
-        if (role == KernelRole::Coop) {
-            if (block.x * block.y % 32 != 0) throw GpuError("cooperative slow rays need whole warps per block");
-            if (!decltype(sp)::opaque(frame.render.alpha))
-                throw GpuError("cooperative slow rays are opaque only (a transparent ray composites in ray order)");
-            unsigned budget = unsigned(frame.coopBudget);
-            void* args[] = {&scene, &out, &times, &spreadWarps, &budget};
-            OCT_CUDA_CHECK(cudaLaunchKernel(fn, grid, block, args, 0, stream));
-            return;
-        }
-        void* args[] = {&scene, &out, &counters, &times, &spreadWarps};
-        OCT_CUDA_CHECK(cudaLaunchKernel(fn, grid, block, args, 0, stream));
-      });
-    });
+                               WarpTimeline timeline) {
+    persistentTiles<Traversal>(scene, out, work, timeline);
 }
 
 }  // namespace oct::gpu
 
-#include "gpu/probe.cuh"  // RendererKernels<Traversal>::probe, instantiated with the rest below
+#include "gpu/launch.cuh"  // RendererKernels<Traversal>::function and ::launch
+#include "gpu/probe.cuh"   // RendererKernels<Traversal>::probe, instantiated with the rest below
 
 // Instantiates every kernel of renderer `Traversal` (a struct in namespace
 // oct) and its launch entry; one line per variant .cu file.

@@ -27,6 +27,8 @@ octbench_add_test(tile_times_test tile_times_test.cpp)
 # The harness' shared pieces (registry, options, results, data directory).
 octbench_add_test(harness_test harness_test.cpp)
 target_link_libraries(harness_test PRIVATE octbench_app)
+octbench_add_test(row_keys_test row_keys_test.cpp)
+target_link_libraries(row_keys_test PRIVATE octbench_app)
 
 # GPU against CPU (skips without a GPU); only where the CUDA side is built.
 if(OCTBENCH_HAVE_CUDA)

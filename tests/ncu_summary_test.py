@@ -324,6 +324,19 @@ class NcuSummaryTest(unittest.TestCase):
         self.assertEqual(ns.number('1,234,567.5'), 1234567.5)
         self.assertIsNone(ns.number("n/a"))
 
+    def test_per_step_reads_rows_and_older_nested_counters(self):
+        # A row (harness/record/results.h runRow) has the counters flat; older files nest them.
+        flat = {"width": 10, "height": 10, "cells_stepped_per_ray": 2.0, "nodes_entered_per_ray": 1.0,
+                "macro_cells_visited_per_ray": 1.0}
+        nested = {"width": 10, "height": 10,
+                  "per_ray": {"cells_stepped": 2.0, "nodes_entered": 1.0, "macro_cells_visited": 1.0}}
+        for stats in (flat, nested):
+            rays, c, per_cell, per_traversal = ns.per_step(800.0, stats)
+            self.assertEqual(rays, 100)
+            self.assertEqual(per_cell, 4.0)
+            self.assertEqual(per_traversal, 2.0)
+        self.assertIsNone(ns.per_step(800.0, {"width": 10, "height": 10})[2])
+
     def test_gpu_from_details_device_name(self):
         d = tempfile.mkdtemp(dir=self.tmp)
         write_details(os.path.join(d, "ncu-dda-auto-details.csv"), "renderKernel", [

@@ -270,6 +270,23 @@ class LoadBench(unittest.TestCase):
         # load reads the render and sweep files as their kinds (load_bench only leaves them out).
         self.assertEqual(len(obr.load(os.path.join(self.dir, "sweep.json"))[0]), 2)
 
+    def test_rows_take_their_axes_from_the_spec(self):
+        # harness/record/results.h runRow: the axes in "spec"; the top level's numbers need not name them.
+        spec = {"renderer": "fullstack", "macro_levels": 4, "iso": 0.5, "width": 16, "height": 8,
+                "placement": "global-linear", "launch": "64thr/8x8/reg0/spread", "kernel_request": "generic"}
+        gpu = {"spec": spec, "device": "gpu", "renderer": "fullstack", "kernel": "generic", "fps_avg": 12.5,
+               "volume": "dir/engine.nrrd"}
+        cpu = dict(gpu, device="cpu")
+        rows, _ = obr.load(self.write("render-spec.json", json.dumps({"volume": "dir/engine.nrrd",
+                                                                       "renderers": [gpu, cpu]})))
+        self.assertEqual([(r["renderer"], r["levels"], r["block"], r["schedule"], r["placement"], r["size"],
+                           r["kernel_request"], r["fps"]) for r in rows],
+                         [("fullstack", 4, "8x8", "spread", "global-linear", "16x8", "generic", None),
+                          ("fullstack", 4, "-", obr.DEFAULTS["schedule"], "cpu", "16x8", "generic", None)])
+        rows, _ = obr.load(self.write("sweep-spec.json", json.dumps(gpu) + "\n" + json.dumps(cpu) + "\n"))
+        self.assertEqual([(r["dataset"], r["fps"], r["placement"]) for r in rows],
+                         [("engine", 12.5, "global-linear"), ("engine", 12.5, "cpu")])
+
     def test_committed_bench_files_as_load_reads_them(self):
         results = os.path.join(ROOT, "results")
         n = 0

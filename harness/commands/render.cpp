@@ -37,7 +37,6 @@ nlohmann::json diffJson(const ImageDiff& d) {
 
 struct RenderOutcome {
     nlohmann::json stats = nlohmann::json::array();
-    double uploadMs = 0;  // GPU: the scene's upload (SceneFacts)
     CellMaskBuild mask;   // --cell-masks on: the isovalue's masks as built (bytes 0 when none were)
     bool allIdentical = true;
     Device device = Device::Cpu;  // the device that rendered
@@ -69,13 +68,6 @@ RunSpec runFrom(const RenderOptions& o) {
     return run;
 }
 
-FrameSettings settingsFrom(const RenderOptions& o) {
-    FrameSettings s = runFrom(o).frame();
-    s.threads = o.threads;
-    s.precision = parsePrecision("--precision", o.precision);
-    return s;
-}
-
 void printRow(const PreparedVolume& pv, RendererKind k, const Frame& f, const std::string& same,
               const nlohmann::json& extra) {
     auto perRay = [&](int i) { return double(f.counters.sum[i]) / double(f.rays()); };
@@ -104,10 +96,15 @@ void printRow(const PreparedVolume& pv, RendererKind k, const Frame& f, const st
 // CPU; on the GPU bit-identical or within the agreement criterion (hit/miss
 // on 99.99% of pixels, colour within 1/255), and each GPU image is also
 // compared with the CPU image of the same renderer.
-RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKind>& kinds, const FrameSettings& s,
-                          Device device, bool autoDevice, const GpuOptions& gpu, const std::string& out,
-                          const std::string& tileCsv, const std::string& referenceImage) {
+// Each renderer's --stats entry is its one-frame run's row (runRow: the
+// bench's key set and the run's spec) with the frame's own facts.
+RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKind>& kinds, RunSpec run,
+                          const FrameSettings& s, Device device, bool autoDevice, const GpuOptions& gpu,
+                          const std::string& out, const std::string& tileCsv, const std::string& referenceImage,
+                          double loadMs) {
     RenderOutcome r;
+    run.protocol.frames = 1;  // each renderer's row is one frame, untimed before it
+    run.protocol.warmupFrames = 0;
     std::unique_ptr<GpuSession> session;
     LaunchConfig launch;
     if (device == Device::Gpu) {
@@ -121,16 +118,23 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
             device = Device::Cpu;
         }
         if (session) {
-            r.uploadMs = session->scene().uploadMs;
+            run.placement = placement;
+            run.launch = launch;
             std::printf("GPU: %s, %s placement, launch %s; scene uploaded in %.1f ms\n",
                         session->deviceLabel().c_str(), gpu.placement.c_str(), launchLabel(launch).c_str(),
-                        r.uploadMs);
+                        session->scene().uploadMs);
         }
     }
     r.device = device;
     std::vector<std::string> tileLines;  // GPU: each renderer's launch timeline, after the table
-    auto renderOne = [&](RendererKind k, nlohmann::json& extra) -> Frame {
-        if (!session) return pv.renderCpu(k, s);
+    // One renderer's frame; its row's run result into `result`.
+    auto renderOne = [&](RendererKind k, nlohmann::json& extra, RunResult& result) -> Frame {
+        if (!session) {
+            Frame f = pv.renderCpu(k, s);
+            result = frameResult(f, KernelFacts{}, cpuSceneFacts(pv, s.render.iso, s.render.cellMasks && usesCellMasks(k)));
+            result.loadMs = loadMs;
+            return f;
+        }
         KernelFacts facts;
         Frame g = session->render(k, s, &facts);
         kernelFactsJson(facts, extra);
@@ -140,20 +144,27 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
         extra["tile_times"] = tileTimesJson(t);
         tileLines.push_back(std::string(rendererName(k)) + ": " +
                             tileTimesLine(t, launch.schedule == Schedule::Persistent ? "tile" : "warp"));
+        SceneFacts scene = session->scene();
+        if (!(s.render.cellMasks && usesCellMasks(k))) scene.maskBytes = 0, scene.maskBuildMs = 0;
+        result = frameResult(g, facts, scene);
+        result.tiles = t;
+        result.loadMs = loadMs;
         return g;
     };
     std::printf("%-16s %9s %8s %10s %16s %5s %9s %7s %7s %7s %7s %7s\n", "renderer", "ms", "Mrays/s", "hit_pixels",
                 "image_hash", "same", "stack_B", "cells", "macro", "nodes", "up", "1child");
     Frame ref;
     nlohmann::json refExtra = nlohmann::json::object();
+    RunResult refResult;
     bool haveRef = false;
     for (RendererKind k : kinds)
-        if (k == kReferenceRenderer) ref = renderOne(k, refExtra), haveRef = true;
+        if (k == kReferenceRenderer) ref = renderOne(k, refExtra, refResult), haveRef = true;
 
     for (RendererKind k : kinds) {
         nlohmann::json extra = nlohmann::json::object();
-        Frame f = k == kReferenceRenderer ? ref : renderOne(k, extra);
-        if (k == kReferenceRenderer) extra = refExtra;
+        RunResult result;
+        Frame f = k == kReferenceRenderer ? ref : renderOne(k, extra, result);
+        if (k == kReferenceRenderer) extra = refExtra, result = refResult;
         // Exact renderers must equal the reference (on the GPU: agree with it);
         // the others are only measured against it: "(N)" differing pixels.
         const bool exact = isExact(k);
@@ -177,7 +188,9 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
                         exact ? "" : " (expected of this renderer: it has no exactness guarantee)");
             r.allIdentical = r.allIdentical && !exact;
         }
-        nlohmann::json j = frameJson(f, k, deviceName(device), s, pv.layout().macroLevels, pv.layout().depth);
+        run.renderer = k;
+        nlohmann::json j = runRow(run, result);
+        j.update(frameFactsJson(f, k, deviceName(device), s.precision));
         j.update(extra);
         r.stats.push_back(j);
         if (!out.empty()) writeImage(outPathFor(out, rendererName(k), kinds.size() > 1), f.width, f.height, f.rgba.data());
@@ -232,7 +245,10 @@ AutoChoice calibrateAuto(const RenderOptions& o, std::shared_ptr<const HostVolum
 }  // namespace
 
 int renderVolume(const RenderOptions& o) {
-    FrameSettings s = settingsFrom(o);
+    RunSpec run = runFrom(o);
+    FrameSettings s = run.frame();
+    s.threads = o.threads;
+    s.precision = parsePrecision("--precision", o.precision);
     const bool autoPick = o.renderer == "auto";
     std::vector<RendererKind> kinds = autoPick ? autoRenderers() : parseRenderers("--renderer", o.renderer);
     // Before the device is resolved, so the refusal does not depend on
@@ -275,7 +291,9 @@ int renderVolume(const RenderOptions& o) {
     std::printf("volume loaded in %.1f ms, octree built in %.1f ms\n", loadMs, pv->buildMs());
     if (!o.tileTimes.empty() && device != Device::Gpu)
         throw CLI::ValidationError("--tile-times", "records GPU launches only; use --device gpu");
-    RenderOutcome r = renderTable(*pv, kinds, s, device, o.device == "auto", o.gpu, o.out, o.tileTimes, o.image);
+    run.macroLevels = l.macroLevels;  // auto's choice
+    RenderOutcome r =
+        renderTable(*pv, kinds, run, s, device, o.device == "auto", o.gpu, o.out, o.tileTimes, o.image, loadMs);
     if (!r.stats.empty()) {  // the scene's kernel: the same for every renderer
         const nlohmann::json& k = r.stats.front();
         std::string out;
@@ -286,10 +304,6 @@ int renderVolume(const RenderOptions& o) {
     if (!o.stats.empty()) {
         nlohmann::json j;
         j["volume"] = v->source;
-        // Apart from every frame time (issue 26 item 4): the volume's load, the octree's build, the upload.
-        j["scene"] = {{"load_ms", loadMs}, {"tree_build_ms", pv->buildMs()}};
-        if (r.device == Device::Gpu) j["scene"]["upload_ms"] = r.uploadMs;
-        if (r.mask.bytes) j["scene"]["mask_bytes"] = r.mask.bytes, j["scene"]["mask_build_ms"] = r.mask.buildMs;
         j["provenance"] = provenanceJson();
         j["renderers"] = r.stats;
         if (autoPick) j["auto"] = autoBlock;

@@ -10,6 +10,7 @@
 #include "harness/record/sweep.h"
 #include "harness/run.h"
 
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <memory>
@@ -49,6 +50,7 @@ OrbitTiming cpuOrbit(const PreparedVolume& pv, RendererKind kind, FrameSettings 
     t.raysPerFrame = double(s.width) * s.height;
     t.haveCounters = true;
     const float angle0 = s.camera.angleDeg;
+    const auto t0 = std::chrono::steady_clock::now();
     for (int i = 0; i < frames && !gInterrupted; ++i) {
         s.camera.angleDeg = angle0 + step * float(i);
         Frame f = pv.renderCpu(kind, s);
@@ -57,18 +59,8 @@ OrbitTiming cpuOrbit(const PreparedVolume& pv, RendererKind kind, FrameSettings 
         t.counters.merge(f.counters);
         t.hitPixels += f.hitPixels;
     }
+    t.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return t;
-}
-
-nlohmann::json orbitJson(const OrbitTiming& t) {
-    nlohmann::json j;
-    addFpsJson(j, fpsStats(t.frameMs, t.raysPerFrame));
-    if (t.haveCounters) {
-        const double frames = double(t.frameMs.size());
-        j["per_ray"] = perRayJson(t.counters, t.raysPerFrame * frames);
-        j["hit_pixels_per_frame"] = double(t.hitPixels) / frames;
-    }
-    return j;
 }
 
 int sweep(const SweepOptions& o) {
@@ -134,31 +126,29 @@ int sweep(const SweepOptions& o) {
         auto pv = PreparedVolume::create(vol, run.macroLevels);
         FrameSettings s = run.frame();
         s.threads = o.threads;
+        // The row (harness/record/results.h runRow): the bench's key set and the run's spec.
+        RunResult result;
         nlohmann::json row;
         if (device == Device::Gpu) {
-            const OrbitTiming t =
-                GpuSession::open(*pv, run.placement, run.launch)->orbit(run.renderer, s, run.protocol);
-            row = orbitJson(t);
-            kernelFactsJson(t.kernel, row);
+            auto session = GpuSession::open(*pv, run.placement, run.launch);
+            result.counted = session->orbit(run.renderer, s, run.protocol);
+            result.scene = session->scene();
         } else {
             uint64_t hash0 = 0;
-            OrbitTiming t = cpuOrbit(*pv, run.renderer, s, run.protocol.frames, run.protocol.stepDeg, hash0);
+            result.counted = cpuOrbit(*pv, run.renderer, s, run.protocol.frames, run.protocol.stepDeg, hash0);
             if (gInterrupted) break;
-            row = orbitJson(t);
+            result.scene = cpuSceneFacts(*pv, s.render.iso, false);
             row["image_hash_frame0"] = hexHash(hash0);
         }
         if (gInterrupted) break;
+        result.frameMs = result.counted.frameMs;
+        result.wallMs = result.counted.wallMs;
+        row.update(runRow(run, result));
+        if (device == Device::Gpu) kernelFactsJson(result.counted.kernel, row);
         row["key"] = it.key;
         row["device"] = deviceName(device);
         row["renderer"] = rendererName(it.kind);
         row["volume"] = vol->source;
-        row["iso"] = s.render.iso;
-        row["macro_levels"] = it.level;
-        row["tree_depth"] = pv->layout().depth;
-        row["stack_bytes"] = stackBytes(it.kind, pv->layout().depth);
-        row["width"] = s.width;
-        row["height"] = s.height;
-        row["step_deg"] = o.step;
         row["provenance"] = provenance;
         log.append(row);
         std::printf("[%d/%zu] %s  %.2f fps avg (%.2f..%.2f)\n", ++n, todo.size(), it.key.c_str(),

@@ -172,35 +172,75 @@ std::string hexHash(uint64_t h) {
     return buf;
 }
 
-nlohmann::json frameJson(const Frame& f, RendererKind kind, const std::string& device, const FrameSettings& s,
-                         int macroLevels, int depth) {
+nlohmann::json specJson(const RunSpec& spec) {
+    const RenderParams& p = spec.params;
+    nlohmann::json j;
+    j["renderer"] = rendererName(spec.renderer);
+    j["macro_levels"] = spec.macroLevels;
+    j["iso"] = p.iso;
+    j["iso_test"] = p.isoTest == IsoTest::Exact ? "exact" : "linear";
+    j["shading"] = p.shading.lit ? "lit" : "flat";
+    j["alpha"] = p.alpha;
+    j["cell_masks"] = p.cellMasks && usesCellMasks(spec.renderer) ? "on" : "off";
+    addRendererParamsJson(spec.renderer, p, j);
+    j["coop_budget"] = isCooperative(spec.renderer) ? spec.launch.coopBudget : -1;
+    j["width"] = spec.width;
+    j["height"] = spec.height;
+    j["angle"] = spec.camera.angleDeg;
+    j["elevation"] = spec.camera.elevationDeg;
+    j["placement"] = placementLabel(spec.placement);
+    j["launch"] = launchLabel(spec.launch);
+    j["kernel_request"] = spec.kernel == KernelRequest::Generic ? "generic" : "auto";
+    j["frames"] = spec.protocol.frames;
+    j["step_deg"] = spec.protocol.stepDeg;
+    j["warmup_frames"] = spec.protocol.warmupFrames;
+    return j;
+}
+
+nlohmann::json runRow(const RunSpec& spec, const RunResult& r) {
+    nlohmann::json j;
+    addValues(j, runValues(spec, r));
+    j["spec"] = specJson(spec);
+    return j;
+}
+
+RunResult frameResult(const Frame& f, const KernelFacts& kernel, const SceneFacts& scene) {
+    RunResult r;
+    r.frameMs = {f.milliseconds};
+    r.wallMs = f.milliseconds;
+    r.counted.frameMs = r.frameMs;
+    r.counted.wallMs = f.milliseconds;
+    r.counted.raysPerFrame = double(f.rays());
+    r.counted.haveCounters = true;
+    r.counted.counters = f.counters;
+    r.counted.hitPixels = f.hitPixels;
+    r.counted.kernel = kernel;
+    r.scene = scene;
+    return r;
+}
+
+SceneFacts cpuSceneFacts(const PreparedVolume& pv, float iso, bool masks) {
+    SceneFacts f;
+    f.treeDepth = pv.layout().depth;
+    f.volumeBytes = pv.volume().byteSize();
+    f.treeBytes = octreeFootprintBytes(pv.layout(), voxelBytes(pv.volume().type));
+    f.treeBuildMs = pv.buildMs();
+    if (masks) {
+        const CellMaskBuild m = pv.cellMask(iso);
+        f.maskBytes = m.bytes;
+        f.maskBuildMs = m.buildMs;
+    }
+    return f;
+}
+
+nlohmann::json frameFactsJson(const Frame& f, RendererKind kind, const std::string& device, Precision precision) {
     nlohmann::json j;
     j["renderer"] = rendererName(kind);
     j["device"] = device;
-    j["width"] = f.width;
-    j["height"] = f.height;
-    j["iso"] = s.render.iso;
-    j["iso_test"] = s.render.isoTest == IsoTest::Exact ? "exact" : "linear";
-    j["precision"] = s.precision == Precision::Double ? "double" : "float";
-    addRendererParamsJson(kind, s.render, j);
-    j["alpha"] = s.render.alpha;
-    // Cooperative slow rays (core/coop.h): the budget, or -1 when the frame
-    // was rendered plainly (off, or a renderer without a cooperative mode).
-    j["coop_budget"] = isCooperative(kind) ? s.coopBudget : -1;
-    j["shading"] = s.render.shading.lit ? "lit" : "flat";
-    // Occupancy masks (core/cell_mask.h): "on" only where the renderer read them.
-    j["cell_masks"] = s.render.cellMasks && usesCellMasks(kind) ? "on" : "off";
-    j["angle"] = s.camera.angleDeg;
-    j["elevation"] = s.camera.elevationDeg;
-    j["macro_levels"] = macroLevels;
-    j["tree_depth"] = depth;
-    j["stack_bytes"] = stackBytes(kind, depth);
-    j["stack_bytes_depth10"] = stackBytes(kind, kMaxTreeDepth);
-    j["milliseconds"] = f.milliseconds;
-    j["rays_per_second"] = f.milliseconds > 0 ? double(f.rays()) / (f.milliseconds * 1e-3) : 0.0;
+    j["precision"] = precision == Precision::Double ? "double" : "float";
     j["hit_pixels"] = f.hitPixels;
     j["image_hash"] = hexHash(f.imageHash());
-    j["per_ray"] = perRayJson(f.counters, double(f.rays()));
+    j["stack_bytes_depth10"] = stackBytes(kind, kMaxTreeDepth);
     kernelChoiceJson(f.kernel, j);
     return j;
 }

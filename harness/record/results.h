@@ -73,15 +73,36 @@ ResultValues tileValues(const TileTimeSummary& t);
 // cap_hits as totals) and hit_fraction.
 ResultValues runValues(const RunSpec& spec, const RunResult& r);
 
+// The run's axes as the run asked for them (the row's "spec"): renderer,
+// macro_levels, iso, iso_test, shading, alpha, cell_masks ("on" only where
+// the renderer reads masks), the renderer's knobs, coop_budget (-1 where
+// the renderer has no cooperative mode), width, height, angle, elevation,
+// placement, launch, kernel_request, frames, step_deg, warmup_frames. The
+// analysis reads a row's axes from here (analysis/octbench_results.py).
+nlohmann::json specJson(const RunSpec& spec);
+// The one row of a run (issue 33): runValues' keys, the bench's counters,
+// flat, and "spec" beside them. `render --stats` (one entry per renderer)
+// and sweep (one line per row) write it; octbench-bench writes the same
+// values as its counters.
+nlohmann::json runRow(const RunSpec& spec, const RunResult& r);
+// RunResult of one rendered frame: its time as the one timed frame, its
+// counters as the counting orbit's, `kernel` as what ran.
+RunResult frameResult(const Frame& f, const KernelFacts& kernel, const SceneFacts& scene);
+// A CPU run's SceneFacts: the octree's depth, bytes and build time, the
+// volume's bytes, and with `masks` the occupancy masks of `iso` as built
+// (PreparedVolume::cellMask); no upload.
+SceneFacts cpuSceneFacts(const PreparedVolume& pv, float iso, bool masks);
+
 // The renderer's declared knobs (variants/params.h) as key: value, numbers
 // for Real and Integer, true/false for Flag.
 void addRendererParamsJson(RendererKind kind, const RenderParams& p, nlohmann::json& j);
 
 std::string hexHash(uint64_t h);  // 16 hex digits
 
-// One renderer's frame in `render --stats`.
-nlohmann::json frameJson(const Frame& f, RendererKind kind, const std::string& device, const FrameSettings& s,
-                         int macroLevels, int depth);
+// What a `render --stats` entry says beside its runRow: renderer, device,
+// precision, hit_pixels, image_hash, stack_bytes_depth10 and the kernel that
+// ran (kernelChoiceJson).
+nlohmann::json frameFactsJson(const Frame& f, RendererKind kind, const std::string& device, Precision precision);
 
 // Writes j (indented) to path through a temporary file and a rename.
 void writeJson(const std::string& path, const nlohmann::json& j);
