@@ -347,7 +347,7 @@ private:
     // or leaves w's range (true); `left` is then the event that left it.
     // (Reading each cell's corners one step ahead, f8a1011-040bfbe, was
     // measured at 0.976-0.997 of this loop's FPS per renderer on an H200,
-    // with 5-11 more registers: results/h200/README.md.)
+    // with 5-11 more registers: results/nvidia-h200/run-040bfbe/README.md.)
     // kMasked: with the scene's masks (core/cell_mask.h), a cell whose bit
     // is clear is stepped over without reading its corners (the decision
     // processCell would make). The brick's word is read once per brick.

@@ -149,7 +149,6 @@ void RendererKernels<Traversal>::launch(const DeviceSceneView& s, cudaStream_t s
             // One block of block.x * block.y threads (whole warps) per slot the
             // SMs can hold at once.
             const int threads = int(block.x * block.y);
-            if (threads % 32 != 0) throw GpuError("the persistent schedule needs whole warps per block");
             int device = 0, sms = 0, perSm = 0;
             OCT_CUDA_CHECK(cudaGetDevice(&device));
             OCT_CUDA_CHECK(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, device));
@@ -166,16 +165,12 @@ void RendererKernels<Traversal>::launch(const DeviceSceneView& s, cudaStream_t s
         // in whole warps, so it has at least ceil(width * height / 32) warps.
         unsigned spreadWarps = 0;
         if (frame.spreadLanes && role != KernelRole::Counting) {
-            if (block.x * block.y % 32 != 0) throw GpuError("spread lanes need whole warps per block");
             const unsigned long long pixels = (unsigned long long)frame.width * (unsigned long long)frame.height;
             if (pixels > kMaxSpreadPixels)
                 throw GpuError("spread lanes take frames of at most 2^31 pixels, not " + std::to_string(pixels));
             spreadWarps = spreadWarpCount(unsigned(pixels));
         }
         if (role == KernelRole::Coop) {
-            if (block.x * block.y % 32 != 0) throw GpuError("cooperative slow rays need whole warps per block");
-            if (!decltype(sp)::opaque(frame.render.alpha))
-                throw GpuError("cooperative slow rays are opaque only (a transparent ray composites in ray order)");
             unsigned budget = unsigned(frame.coopBudget);
             WarpTimeline timeline{times};
             void* args[] = {&scene, &out, &timeline, &spreadWarps, &budget};

@@ -49,6 +49,36 @@ struct LaunchConfig {
     int threads() const { return blockX * blockY; }
 };
 
+// Why a launch cannot run, and the option that asks for it (`flag`); an
+// empty reason when it can. The one home of the launch's and the
+// cooperative mode's validity rules (issue 33): `cooperative` says whether
+// the renderer has the mode (others ignore coopBudget), alpha is the
+// compositing opacity. validate(RunSpec) (harness/run.h) is what the CLI
+// reports, the bench skips a case by, and the GPU layer refuses with.
+struct LaunchProblem {
+    const char* flag = "";
+    std::string reason;
+    explicit operator bool() const { return !reason.empty(); }
+};
+inline LaunchProblem launchProblem(const LaunchConfig& l, bool cooperative, float alpha) {
+    const bool warps = l.blockX >= 1 && l.blockY >= 1 && l.threads() % 32 == 0;
+    if (l.blockX < 1 || l.blockY < 1 || l.threads() > 1024)
+        return {"--block", "a block has 1..1024 threads, not " + std::to_string(l.blockX) + "x" + std::to_string(l.blockY)};
+    if (l.schedule == Schedule::Persistent && (l.maxRegisters != 0 || !warps))
+        return {"--schedule", "persistent needs --reg-cap 0 and whole warps per block"};
+    if (l.schedule == Schedule::Spread && !warps)
+        return {"--schedule", "spread needs whole warps per block (--block W x H a multiple of 32)"};
+    if (cooperative && l.coopBudget >= 0) {
+        if (l.schedule == Schedule::Persistent || l.maxRegisters != 0 || !warps)
+            return {"--coop", "cooperative slow rays run uncapped (--reg-cap 0) on the blocks or spread schedule, in "
+                              "whole warps per block"};
+        if (alpha < 1.0f)
+            return {"--coop", "cooperative slow rays are opaque only (not with --transparent: a transparent ray "
+                              "composites in ray order)"};
+    }
+    return {};
+}
+
 inline const char* scheduleName(Schedule s) {
     return s == Schedule::Persistent ? "persistent" : (s == Schedule::Spread ? "spread" : "blocks");
 }

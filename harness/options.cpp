@@ -169,14 +169,9 @@ LaunchConfig parseLaunchOption(const std::string& flag, const GpuOptions& g) {
     if (!parseSchedule(g.schedule, l.schedule))
         throw CLI::ValidationError("--schedule", "expected blocks|persistent|spread, got '" + g.schedule + "'");
     l.treeCache = g.treeCache == "shared";
-    if (l.schedule == Schedule::Persistent && (l.maxRegisters != 0 || l.threads() % 32 != 0))
-        throw CLI::ValidationError("--schedule", "persistent needs --reg-cap 0 and whole warps per block");
     l.coopBudget = g.coop;
-    if (l.coopBudget >= 0 && (l.schedule == Schedule::Persistent || l.maxRegisters != 0 || l.threads() % 32 != 0))
-        throw CLI::ValidationError("--coop", "cooperative slow rays run uncapped (--reg-cap 0) on the blocks or "
-                                             "spread schedule, in whole warps per block");
-    if (l.schedule == Schedule::Spread && l.threads() % 32 != 0)
-        throw CLI::ValidationError("--schedule", "spread needs whole warps per block (--block W x H a multiple of 32)");
+    // The launch alone (compositing is checked with the run, validate in harness/run.h).
+    if (const LaunchProblem p = launchProblem(l, true, 1.0f)) throw CLI::ValidationError(p.flag, p.reason);
     return l;
 }
 

@@ -43,6 +43,15 @@ struct RunSpec {
     }
 };
 
+// Why `run` cannot run as asked (launchProblem: the launch and the
+// cooperative mode, for this renderer and compositing), and the option that
+// asks for it; empty when it can. What depends on the device (the kernel's
+// threads per block, the tree cache's specialised kernel) the GPU layer
+// checks when it chooses the kernel.
+inline LaunchProblem validate(const RunSpec& run) {
+    return launchProblem(run.launch, isCooperative(run.renderer), run.params.alpha);
+}
+
 // What a timed run gave: the timed orbits' frames, the counting orbit's
 // counters (when it ran), one launch's timeline, and the scene's facts.
 struct RunResult {

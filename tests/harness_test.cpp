@@ -227,3 +227,40 @@ TEST(DataDirectory, FlagThenEnvironmentThenBesideTheRepository) {
     EXPECT_TRUE(std::filesystem::exists(repositoryRoot() + "/core/render.h")) << repositoryRoot();
     if (old) setenv("OCTBENCH_DATA", saved.c_str(), 1);
 }
+
+// The launch's and the cooperative mode's rules, in one place (launchProblem,
+// validate): what the CLI reports, the bench skips and the GPU layer refuses.
+TEST(Validate, LaunchRulesNameTheirOption) {
+    RunSpec run;
+    EXPECT_FALSE(validate(run)) << validate(run).reason;
+    auto problem = [&](auto change) {
+        RunSpec r;
+        change(r);
+        return std::string(validate(r).flag);
+    };
+    EXPECT_EQ(problem([](RunSpec& r) { r.launch.schedule = Schedule::Persistent, r.launch.maxRegisters = 64; }),
+              "--schedule");
+    EXPECT_EQ(problem([](RunSpec& r) { r.launch.schedule = Schedule::Persistent, r.launch.blockX = 3; }), "--schedule");
+    EXPECT_EQ(problem([](RunSpec& r) { r.launch.schedule = Schedule::Spread, r.launch.blockY = 3; }), "--schedule");
+    EXPECT_EQ(problem([](RunSpec& r) { r.launch.blockX = 64, r.launch.blockY = 32; }), "--block");
+    EXPECT_EQ(problem([](RunSpec& r) { r.launch.blockX = 0; }), "--block");
+    EXPECT_EQ(problem([](RunSpec& r) { r.launch.coopBudget = 2, r.launch.schedule = Schedule::Persistent; }), "--coop");
+    EXPECT_EQ(problem([](RunSpec& r) { r.launch.coopBudget = 2, r.launch.maxRegisters = 64; }), "--coop");
+    EXPECT_EQ(problem([](RunSpec& r) { r.launch.coopBudget = 2, r.launch.blockX = 5; }), "--coop");
+    EXPECT_EQ(problem([](RunSpec& r) { r.launch.coopBudget = 2, r.params.alpha = 0.5f; }), "--coop");
+    // Valid: spread in whole warps, a budget on the spread schedule, and a budget a renderer without the mode ignores.
+    EXPECT_EQ(problem([](RunSpec& r) { r.launch.schedule = Schedule::Spread, r.launch.blockX = 32, r.launch.blockY = 1; }),
+              "");
+    EXPECT_EQ(problem([](RunSpec& r) { r.launch.coopBudget = 0, r.launch.schedule = Schedule::Spread; }), "");
+    EXPECT_EQ(problem([](RunSpec& r) { r.renderer = kDdaRenderer, r.launch.coopBudget = 2, r.params.alpha = 0.5f; }), "");
+    // The CLI's parser reports the same rule on the same option.
+    GpuOptions g;
+    g.schedule = "spread";
+    g.block = "5x5";
+    try {
+        parseLaunchOption("--block", g);
+        ADD_FAILURE() << "spread in 25-thread blocks accepted";
+    } catch (const CLI::ValidationError& e) {
+        EXPECT_NE(std::string(e.what()).find("--schedule"), std::string::npos) << e.what();
+    }
+}

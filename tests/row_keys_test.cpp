@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -54,7 +55,8 @@ std::set<std::string> minus(std::set<std::string> a, const std::set<std::string>
 }
 
 TEST(RowKeys, RenderStatsAndSweepRowsHoldTheBenchKeySet) {
-    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "octbench_row_keys_test";
+    const std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / ("octbench_row_keys_test." + std::to_string(::getpid()));
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     const std::string stats = (dir / "stats.json").string(), log = (dir / "sweep.jsonl").string();

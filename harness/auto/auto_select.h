@@ -11,7 +11,7 @@
 // 4 would be +45, 135, 225, 315), so that no frame is an axis-aligned view,
 // where rays run along one axis and cross one plane per cell: the dda's best
 // case, which the old +0/90/180/270 schedule sampled exclusively and so
-// chose dda on stent and tooth (H100, results/h100-80gb-hbm3/spec/) where
+// chose dda on stent and tooth (H100, results/nvidia-h100-80gb-hbm3/spec/) where
 // reference was 16% and 7% faster over the orbit:
 //   gpu  at the requested image size, through GpuSession::orbit (the
 //        thesis' FPS protocol, CUDA-event frame times, warm-up untimed);

@@ -213,13 +213,9 @@ int main(int argc, char** argv) {
                     for (bool treeCache : o.treeCaches)
                         for (KernelRequest kr : o.kernels)
                             for (Case c : knobs(k)) {
-                                if (sc == Schedule::Persistent && reg != 0) continue;  // uncapped only
-                                if (sc == Schedule::Spread && b.threads() % 32 != 0) continue;  // whole warps only
-                                // Cooperative slow rays: the renderers with the mode, opaque, uncapped, in whole
-                                // warps, blocks or spread (core/coop.h).
-                                if (coop >= 0 && (!isCooperative(k) || pick || sc == Schedule::Persistent || reg != 0 ||
-                                                  b.threads() % 32 != 0 || c.run.params.alpha < 1.0f))
-                                    continue;
+                                // One benchmark per distinct run: budgets only for the renderers with the
+                                // mode, which `auto` does not choose (core/coop.h).
+                                if (coop >= 0 && (!isCooperative(k) || pick)) continue;
                                 if (coop >= 0 && kr == KernelRequest::Auto &&
                                     std::count(o.kernels.begin(), o.kernels.end(), KernelRequest::Generic))
                                     continue;  // generic either way: one benchmark
@@ -239,6 +235,7 @@ int main(int argc, char** argv) {
                                 run.protocol.frames = o.frames;
                                 run.protocol.warmupFrames = o.warmup;
                                 run.protocol.counting = o.counters;
+                                if (validate(run)) continue;  // the combinations that cannot run (harness/run.h)
                                 c.name = name;
                                 c.dataset = d;
                                 c.autoPick = pick;

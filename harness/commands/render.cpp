@@ -63,8 +63,7 @@ RunSpec runFrom(const RenderOptions& o) {
     run.kernel = parseKernelRequest("--kernel", o.kernel);
     run.launch.treeCache = o.gpu.treeCache == "shared";
     run.launch.coopBudget = o.gpu.coop;
-    if (run.launch.coopBudget >= 0 && p.alpha < 1.0f)
-        throw CLI::ValidationError("--coop", "cooperative slow rays are opaque only (not with --transparent)");
+    if (const LaunchProblem problem = validate(run)) throw CLI::ValidationError(problem.flag, problem.reason);
     return run;
 }
 

@@ -97,11 +97,11 @@ private:
     } mBuffer;
 };
 
-void checkLaunch(RendererKind k, const LaunchConfig& l, const KernelInfo& info, int width, int height) {
+// The launch's rules (launchProblem, the one home of them), then what this kernel on this device allows.
+void checkLaunch(RendererKind k, const LaunchConfig& l, const KernelInfo& info, int width, int height, float alpha) {
     if (width < 1 || height < 1 || height > 65535 * l.blockY)
         throw GpuError("image size " + std::to_string(width) + "x" + std::to_string(height) + " not supported");
-    if (coopBudgetOf(k, l) >= 0 && (l.schedule == Schedule::Persistent || l.threads() % 32 != 0))
-        throw GpuError("cooperative slow rays run on the blocks and spread schedules, in whole warps per block");
+    if (const LaunchProblem p = launchProblem(l, isCooperative(k), alpha)) throw GpuError(p.reason);
     if (l.blockX < 1 || l.blockY < 1 || l.threads() > info.maxThreadsPerBlock)
         throw GpuError(std::string(rendererName(k)) + ": block " + std::to_string(l.blockX) + "x" +
                        std::to_string(l.blockY) + " not launchable: the kernel (reg cap " +
@@ -187,7 +187,7 @@ GpuFrame renderFrame(RendererKind kind, const DeviceScene& scene, gpu::FrameSpec
     f.Frame::kernel = kernelChoice(scene, frame.render, launch, request);
     frame.spec = f.Frame::kernel.key;
     f.kernel = kernelInfo(kind, scene, launch, false, frame.spec);
-    checkLaunch(kind, launch, f.kernel, frame.width, frame.height);
+    checkLaunch(kind, launch, f.kernel, frame.width, frame.height, frame.render.alpha);
     f.width = frame.width;
     f.height = frame.height;
     const std::size_t pixels = std::size_t(frame.width) * std::size_t(frame.height);
@@ -241,7 +241,8 @@ TileTimeline recordTileTimes(RendererKind kind, const DeviceScene& scene, const 
     gpu::FrameSpec frame = frameAt(fs, fs.camera.angleDeg);
     frame.render = withMasks(kind, scene, frame.render);
     frame.spec = kernelChoice(scene, frame.render, launch, fs.kernel).key;
-    checkLaunch(kind, launch, kernelInfo(kind, scene, launch, false, frame.spec), frame.width, frame.height);
+    checkLaunch(kind, launch, kernelInfo(kind, scene, launch, false, frame.spec), frame.width, frame.height,
+                frame.render.alpha);
     TileTimeline t;
     t.perBlock = launch.schedule != Schedule::Persistent;
     const std::size_t records = tileRecordCount(launch, frame.width, frame.height);
@@ -313,7 +314,7 @@ FpsResult measureFps(RendererKind kind, const DeviceScene& scene, const FrameSet
     fs.render = withMasks(kind, scene, fs.render);
     if (fps.frames < 1) throw GpuError("measureFps: frames must be >= 1");
     const KernelChoice choice = kernelChoice(scene, fs.render, launch, fs.kernel);
-    checkLaunch(kind, launch, kernelInfo(kind, scene, launch, false, choice.key), fs.width, fs.height);
+    checkLaunch(kind, launch, kernelInfo(kind, scene, launch, false, choice.key), fs.width, fs.height, fs.render.alpha);
     const float angle0 = fs.camera.angleDeg;
     auto angle = [&](int i) { return angle0 + float(i) * fps.stepDeg; };
     DeviceBuffer<float4> out(std::size_t(fs.width) * std::size_t(fs.height));
