@@ -57,7 +57,7 @@ else()
   set(nvcc_version "none")
 endif()
 
-add_library(octbench_app STATIC options.cpp record/results.cpp auto/auto_select.cpp
+add_library(octbench_app STATIC options.cpp session.cpp record/results.cpp auto/auto_select.cpp
             commands/info.cpp commands/render.cpp commands/run.cpp commands/verify.cpp commands/sweep.cpp
             commands/resample.cpp commands/error.cpp commands/stability.cpp commands/steps.cpp
             commands/probe.cpp)

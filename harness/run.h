@@ -63,6 +63,7 @@ struct RunResult {
     // The volume's load and (name@N) resampling: once per volume, so every run
     // on it reports the same (as scene's build and upload times, once per scene).
     double loadMs = 0, resampleMs = 0;
+    uint64_t firstImageHash = 0;  // a CPU orbit's first frame's image hash (Frame::imageHash); 0 on the GPU
 };
 
 }  // namespace oct

@@ -2,6 +2,7 @@
 #include "harness/auto/auto_select.h"
 
 #include "harness/record/results.h"
+#include "harness/session.h"
 
 #include <algorithm>
 #include <chrono>
@@ -60,38 +61,40 @@ std::string AutoChoice::reason() const {
     return r;
 }
 
+// The candidates' frames through one Session per prepared volume (one upload
+// on the GPU, shared by its renderers): the angles as one orbit, its step
+// 360 / frames degrees from the first angle (autoAngles).
 CandidateTimer deviceTimer(const AutoSettings& a) {
-    if (a.device != Device::Gpu)
-        return [](const PreparedVolume& pv, RendererKind kind, const FrameSettings& s, const std::vector<float>& angles) {
-            std::vector<double> ms;
-            FrameSettings f = s;
-            for (float angle : angles) {
-                f.camera.angleDeg = angle;
-                ms.push_back(pv.renderCpu(kind, f).milliseconds);
-            }
-            return ms;
-        };
-    // One session (one upload) per prepared volume, shared by its renderers.
     struct State {
         const PreparedVolume* pv = nullptr;
-        std::unique_ptr<GpuSession> session;
+        std::unique_ptr<Session> session;
     };
     auto state = std::make_shared<State>();
-    const Placement placement = a.placement;
-    const LaunchConfig launch = a.launch;
-    return [state, placement, launch](const PreparedVolume& pv, RendererKind kind, const FrameSettings& s,
-                                      const std::vector<float>& angles) {
+    return [state, a](const PreparedVolume& pv, RendererKind kind, const FrameSettings& s,
+                      const std::vector<float>& angles) {
+        RunSpec run;
+        run.renderer = kind;
+        run.macroLevels = pv.layout().macroLevels;
+        run.params = s.render;
+        run.width = s.width;
+        run.height = s.height;
+        run.camera = s.camera;
+        run.camera.angleDeg = angles.empty() ? s.camera.angleDeg : angles[0];
+        run.kernel = s.kernel;
+        run.placement = a.placement;
+        run.launch = a.launch;
+        run.launch.treeCache = s.treeCache;
+        run.launch.coopBudget = s.coopBudget;
+        run.protocol.frames = int(angles.size());
+        run.protocol.stepDeg = run.protocol.frames > 0 ? 360.0f / float(run.protocol.frames) : 0.0f;
         if (state->pv != &pv) {
             state->session.reset();  // one scene on the device at a time
-            state->session = GpuSession::open(pv, placement, launch);
+            CpuOptions cpu;
+            cpu.threads = s.threads;
+            state->session = Session::open(a.device, pv, run, cpu);
             state->pv = &pv;
         }
-        FrameSettings f = s;
-        f.camera.angleDeg = angles.empty() ? s.camera.angleDeg : angles[0];
-        OrbitSettings orbit;
-        orbit.frames = int(angles.size());
-        orbit.stepDeg = orbit.frames > 0 ? 360.0f / float(orbit.frames) : 0.0f;
-        return state->session->orbit(kind, f, orbit).frameMs;
+        return state->session->orbit(run).frameMs;
     };
 }
 

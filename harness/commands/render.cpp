@@ -9,6 +9,7 @@
 #include "harness/record/results.h"
 #include "harness/run.h"
 #include "harness/scenes.h"
+#include "harness/session.h"
 #include "io/image_io.h"
 
 #include <algorithm>
@@ -104,51 +105,45 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
     RenderOutcome r;
     run.protocol.frames = 1;  // each renderer's row is one frame, untimed before it
     run.protocol.warmupFrames = 0;
-    std::unique_ptr<GpuSession> session;
-    LaunchConfig launch;
+    std::unique_ptr<Session> session;
     if (device == Device::Gpu) {
-        const Placement placement = parsePlacementOption("--placement", gpu.placement);
-        launch = parseLaunchOption("--block", gpu);
+        run.placement = parsePlacementOption("--placement", gpu.placement);
+        run.launch = parseLaunchOption("--block", gpu);
         try {
-            session = GpuSession::open(pv, placement, launch);
+            session = Session::open(Device::Gpu, pv, run);
+            std::printf("GPU: %s, %s placement, launch %s; scene uploaded in %.1f ms\n",
+                        session->deviceLabel().c_str(), gpu.placement.c_str(), launchLabel(run.launch).c_str(),
+                        session->scene().uploadMs);
         } catch (const GpuError& e) {
             if (!autoDevice) throw;
             std::fprintf(stderr, "octbench: %s: rendering on the CPU instead\n", e.what());
             device = Device::Cpu;
-        }
-        if (session) {
-            run.placement = placement;
-            run.launch = launch;
-            std::printf("GPU: %s, %s placement, launch %s; scene uploaded in %.1f ms\n",
-                        session->deviceLabel().c_str(), gpu.placement.c_str(), launchLabel(launch).c_str(),
-                        session->scene().uploadMs);
+            run.placement = {};
+            run.launch = RunSpec{}.launch;
+            run.launch.treeCache = s.treeCache;
+            run.launch.coopBudget = s.coopBudget;
         }
     }
+    if (!session) session = Session::open(Device::Cpu, pv, run, {s.threads, s.precision});
     r.device = device;
     std::vector<std::string> tileLines;  // GPU: each renderer's launch timeline, after the table
-    // One renderer's frame; its row's run result into `result`.
+    // One renderer's frame; its row's run result into `result`; on the GPU
+    // also its kernel's facts, its image against the CPU's and one more timed
+    // launch's timeline.
     auto renderOne = [&](RendererKind k, nlohmann::json& extra, RunResult& result) -> Frame {
-        if (!session) {
-            Frame f = pv.renderCpu(k, s);
-            result = frameResult(f, KernelFacts{}, cpuSceneFacts(pv, s.render.iso, s.render.cellMasks && usesCellMasks(k)));
-            result.loadMs = loadMs;
-            return f;
-        }
-        KernelFacts facts;
-        Frame g = session->render(k, s, &facts);
-        kernelFactsJson(facts, extra);
-        extra["vs_cpu"] = diffJson(compareImages(g, pv.renderCpu(k, s)));
-        const TileTimeSummary t =
-            session->tileTimes(k, s, tileCsv.empty() ? "" : outPathFor(tileCsv, rendererName(k), kinds.size() > 1));
-        extra["tile_times"] = tileTimesJson(t);
-        tileLines.push_back(std::string(rendererName(k)) + ": " +
-                            tileTimesLine(t, launch.schedule == Schedule::Persistent ? "tile" : "warp"));
-        SceneFacts scene = session->scene();
-        if (!(s.render.cellMasks && usesCellMasks(k))) scene.maskBytes = 0, scene.maskBuildMs = 0;
-        result = frameResult(g, facts, scene);
-        result.tiles = t;
+        run.renderer = k;
+        Frame f = session->frame(run, &result);
         result.loadMs = loadMs;
-        return g;
+        if (GpuSession* g = session->gpu()) {
+            kernelFactsJson(result.counted.kernel, extra);
+            extra["vs_cpu"] = diffJson(compareImages(f, pv.renderCpu(k, s)));
+            result.tiles =
+                g->tileTimes(k, s, tileCsv.empty() ? "" : outPathFor(tileCsv, rendererName(k), kinds.size() > 1));
+            extra["tile_times"] = tileTimesJson(result.tiles);
+            tileLines.push_back(std::string(rendererName(k)) + ": " +
+                                tileTimesLine(result.tiles, run.launch.schedule == Schedule::Persistent ? "tile" : "warp"));
+        }
+        return f;
     };
     std::printf("%-16s %9s %8s %10s %16s %5s %9s %7s %7s %7s %7s %7s\n", "renderer", "ms", "Mrays/s", "hit_pixels",
                 "image_hash", "same", "stack_B", "cells", "macro", "nodes", "up", "1child");
@@ -188,7 +183,7 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
             r.allIdentical = r.allIdentical && !exact;
         }
         run.renderer = k;
-        nlohmann::json j = runRow(run, result);
+        nlohmann::json j = runRow(run, result);  // run.launch: the GPU's, or the default on the CPU
         j.update(frameFactsJson(f, k, deviceName(device), s.precision));
         j.update(extra);
         r.stats.push_back(j);
@@ -199,7 +194,7 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
         std::printf("image: %s (the reference renderer's)\n", referenceImage.c_str());
     }
     if (s.render.cellMasks) {
-        if (session) {
+        if (session->gpu()) {
             const SceneFacts f = session->scene();
             r.mask.bytes = f.maskBytes;
             r.mask.buildMs = f.maskBuildMs;
@@ -208,7 +203,7 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
         }
         if (r.mask.bytes)
             std::printf("cell masks: %.2f MiB, built on the %s in %.2f ms (apart from the frame times)\n",
-                        double(r.mask.bytes) / (1024.0 * 1024.0), session ? "GPU" : "CPU", r.mask.buildMs);
+                        double(r.mask.bytes) / (1024.0 * 1024.0), session->gpu() ? "GPU" : "CPU", r.mask.buildMs);
     }
     if (!tileLines.empty()) std::printf("one more timed launch each, every warp's start and end (harness/record/tile_times.h):\n");
     for (const std::string& line : tileLines) std::printf("  %s\n", line.c_str());

@@ -9,8 +9,8 @@
 #include "harness/scenes.h"
 #include "harness/record/sweep.h"
 #include "harness/run.h"
+#include "harness/session.h"
 
-#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <memory>
@@ -40,27 +40,6 @@ volatile std::sig_atomic_t gInterrupted = 0;
 extern "C" void onSigint(int) {
     gInterrupted = 1;
     std::signal(SIGINT, SIG_DFL);  // a second ^C kills at once
-}
-
-// The orbit on the CPU: `frames` frames, the dataset turning `step` degrees
-// about y per frame. Empty when interrupted.
-OrbitTiming cpuOrbit(const PreparedVolume& pv, RendererKind kind, FrameSettings s, int frames, float step,
-                     uint64_t& hash0) {
-    OrbitTiming t;
-    t.raysPerFrame = double(s.width) * s.height;
-    t.haveCounters = true;
-    const float angle0 = s.camera.angleDeg;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < frames && !gInterrupted; ++i) {
-        s.camera.angleDeg = angle0 + step * float(i);
-        Frame f = pv.renderCpu(kind, s);
-        if (i == 0) hash0 = f.imageHash();
-        t.frameMs.push_back(f.milliseconds);
-        t.counters.merge(f.counters);
-        t.hitPixels += f.hitPixels;
-    }
-    t.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    return t;
 }
 
 int sweep(const SweepOptions& o) {
@@ -124,27 +103,17 @@ int sweep(const SweepOptions& o) {
         run.protocol.frames = o.frames;
         run.protocol.stepDeg = o.step;
         auto pv = PreparedVolume::create(vol, run.macroLevels);
-        FrameSettings s = run.frame();
-        s.threads = o.threads;
+        CpuOptions cpu;
+        cpu.threads = o.threads;
+        cpu.stop = &gInterrupted;
         // The row (harness/record/results.h runRow): the bench's key set and the run's spec.
-        RunResult result;
-        nlohmann::json row;
-        if (device == Device::Gpu) {
-            auto session = GpuSession::open(*pv, run.placement, run.launch);
-            result.counted = session->orbit(run.renderer, s, run.protocol);
-            result.scene = session->scene();
-        } else {
-            uint64_t hash0 = 0;
-            result.counted = cpuOrbit(*pv, run.renderer, s, run.protocol.frames, run.protocol.stepDeg, hash0);
-            if (gInterrupted) break;
-            result.scene = cpuSceneFacts(*pv, s.render.iso, false);
-            row["image_hash_frame0"] = hexHash(hash0);
-        }
+        const RunResult result = Session::open(device, *pv, run, cpu)->orbit(run);
         if (gInterrupted) break;
-        result.frameMs = result.counted.frameMs;
-        result.wallMs = result.counted.wallMs;
-        row.update(runRow(run, result));
-        if (device == Device::Gpu) kernelFactsJson(result.counted.kernel, row);
+        nlohmann::json row = runRow(run, result);
+        if (device == Device::Gpu)
+            kernelFactsJson(result.counted.kernel, row);
+        else
+            row["image_hash_frame0"] = hexHash(result.firstImageHash);
         row["key"] = it.key;
         row["device"] = deviceName(device);
         row["renderer"] = rendererName(it.kind);

@@ -1,0 +1,138 @@
+// The CPU and GPU sessions (harness/session.h).
+#include "harness/session.h"
+
+#include "harness/record/results.h"
+
+#include <chrono>
+#include <stdexcept>
+
+namespace oct {
+
+namespace {
+
+FrameSettings settingsOf(const RunSpec& run, const CpuOptions& cpu) {
+    FrameSettings s = run.frame();
+    s.threads = cpu.threads;
+    s.precision = cpu.precision;
+    return s;
+}
+
+void refuse(const LaunchProblem& p) {
+    if (p) throw std::invalid_argument(std::string(p.flag) + ": " + p.reason);
+}
+
+// Masks are built for a renderer that reads them only; a run without them
+// reports none (the bench's rule, for every command).
+SceneFacts masksOf(SceneFacts f, const RunSpec& run) {
+    if (!(run.params.cellMasks && usesCellMasks(run.renderer))) f.maskBytes = 0, f.maskBuildMs = 0;
+    return f;
+}
+
+class CpuSession final : public Session {
+public:
+    CpuSession(const PreparedVolume& pv, const CpuOptions& cpu) : mPv(pv), mCpu(cpu) {}
+
+    Device device() const override { return Device::Cpu; }
+    std::string deviceLabel() const override { return "cpu"; }
+    SceneFacts scene() const override { return cpuSceneFacts(mPv, 0.0f, false); }
+    LaunchProblem prepare(const RunSpec& run) override { return validate(run); }
+    GpuSession* gpu() override { return nullptr; }
+
+    Frame frame(const RunSpec& run, RunResult* result) override {
+        refuse(prepare(run));
+        Frame f = mPv.renderCpu(run.renderer, settingsOf(run, mCpu));
+        if (result) *result = frameResult(f, KernelFacts{}, facts(run));
+        return f;
+    }
+
+    // The CPU counts every frame it times (the counting orbit is the timed one) and times them from the first:
+    // the protocol's warm-up frames are the GPU's (clocks, caches), as they always were.
+    RunResult orbit(const RunSpec& run) override {
+        refuse(prepare(run));
+        FrameSettings s = settingsOf(run, mCpu);
+        RunResult r;
+        OrbitTiming& t = r.counted;
+        t.raysPerFrame = double(s.width) * double(s.height);
+        t.haveCounters = true;
+        const float angle0 = s.camera.angleDeg;
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int i = 0; i < run.protocol.frames && !(mCpu.stop && *mCpu.stop); ++i) {
+            s.camera.angleDeg = angle0 + run.protocol.stepDeg * float(i);
+            const Frame f = mPv.renderCpu(run.renderer, s);
+            if (i == 0) r.firstImageHash = f.imageHash();
+            t.frameMs.push_back(f.milliseconds);
+            t.counters.merge(f.counters);
+            t.hitPixels += f.hitPixels;
+        }
+        t.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        r.frameMs = t.frameMs;
+        r.wallMs = t.wallMs;
+        r.scene = facts(run);
+        return r;
+    }
+
+private:
+    SceneFacts facts(const RunSpec& run) const {
+        return cpuSceneFacts(mPv, run.params.iso, run.params.cellMasks && usesCellMasks(run.renderer));
+    }
+
+    const PreparedVolume& mPv;
+    CpuOptions mCpu;
+};
+
+class GpuRunSession final : public Session {
+public:
+    GpuRunSession(const PreparedVolume& pv, const RunSpec& base)
+        : mSession(GpuSession::open(pv, base.placement, base.launch)), mPlacement(base.placement),
+          mLaunch(launchLabel(base.launch)) {}
+
+    Device device() const override { return Device::Gpu; }
+    std::string deviceLabel() const override { return mSession->deviceLabel(); }
+    SceneFacts scene() const override { return mSession->scene(); }
+    GpuSession* gpu() override { return mSession.get(); }
+
+    LaunchProblem prepare(const RunSpec& run) override {
+        if (LaunchProblem p = validate(run)) return p;
+        if (placementLabel(run.placement) != placementLabel(mPlacement))
+            return {"--placement", "this session's scene lies as " + placementLabel(mPlacement) + ", not " +
+                                       placementLabel(run.placement) + " (open another)"};
+        const std::string launch = launchLabel(run.launch);
+        if (launch != mLaunch) mSession->setLaunch(run.launch), mLaunch = launch;
+        return {};
+    }
+
+    Frame frame(const RunSpec& run, RunResult* result) override {
+        refuse(prepare(run));
+        KernelFacts kernel;
+        Frame f = mSession->render(run.renderer, run.frame(), &kernel);
+        if (result) *result = frameResult(f, kernel, masksOf(mSession->scene(), run));
+        return f;
+    }
+
+    // The protocol's counting orbit first (warm-up and counters), then the timed one.
+    RunResult orbit(const RunSpec& run) override {
+        refuse(prepare(run));
+        RunResult r;
+        r.counted = mSession->orbit(run.renderer, run.frame(), run.protocol);
+        r.frameMs = r.counted.frameMs;
+        r.wallMs = r.counted.wallMs;
+        r.scene = masksOf(mSession->scene(), run);
+        return r;
+    }
+
+private:
+    std::unique_ptr<GpuSession> mSession;
+    Placement mPlacement;
+    std::string mLaunch;
+};
+
+}  // namespace
+
+std::unique_ptr<Session> Session::open(Device device, const PreparedVolume& pv, const RunSpec& base,
+                                       const CpuOptions& cpu) {
+    if (device == Device::Gpu) return std::make_unique<GpuRunSession>(pv, base);
+    if (device != Device::Cpu) throw std::invalid_argument("Session::open: resolve the device first (cpu or gpu)");
+    return std::make_unique<CpuSession>(pv, cpu);
+}
+
+}  // namespace oct
