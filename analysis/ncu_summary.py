@@ -74,7 +74,9 @@ import os
 import re
 import sys
 
-RENDERERS = ["dda", "reference", "fullstack", "parentstore", "skipstore", "stackless", "stackless-thesis", "oracle"]
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from octbench_results import RENDERERS  # noqa: E402  the registry's order
+
 KERNELS = ["auto", "generic"]
 # The per-ray counters of the per-step figures (core/render.h OCT_RAY_COUNTERS).
 COUNTERS = ["cells_stepped", "nodes_entered", "macro_cells_visited"]

@@ -102,8 +102,7 @@ device_name, first_error, ratio = ncu_summary.device_name, ncu_summary.first_err
 to_microseconds, per_step, write_outputs = ncu_summary.to_microseconds, ncu_summary.per_step, ncu_summary.write_outputs
 f, md_cell, METRICS, COUNTERS = ncu_summary.f, ncu_summary.md_cell, ncu_summary.METRICS, ncu_summary.COUNTERS
 
-RENDERERS = ["dda", "reference", "fullstack", "parentstore", "skipstore", "stackless", "stackless-thesis", "march",
-             "oracle"]
+RENDERERS = ncu_summary.RENDERERS  # octbench_results' one list, the registry's order
 KERNELS = ["auto", "generic"]
 # Timed-kernel launches per renderer in one `render` (warm-up and timed frame, twice: the frame and its tile times).
 LAUNCHES_PER_RENDERER = 4

@@ -59,6 +59,11 @@ import sys
 # ---------------------------------------------------------------------------
 # A benchmark's axes.
 
+# The renderers in the registry's order (variants/variants.h Traversals; the bench's context names it too,
+# octbench_renderers): the analysis' one list (tests/octbench_results_test.py holds it to the registry).
+RENDERERS = ["dda", "reference", "fullstack", "parentstore", "skipstore", "stackless", "stackless-thesis", "march",
+             "oracle"]
+
 # The axes added after the first results (or left out of a name or label at
 # their default), and the value every result without them ran: under
 # bench_axes' names, then under the rows' names (octbench-bench's label has

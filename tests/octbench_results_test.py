@@ -24,6 +24,7 @@
 import io
 import json
 import os
+import re
 import shutil
 import sys
 import tempfile
@@ -269,6 +270,22 @@ class LoadBench(unittest.TestCase):
         self.assertIsNone(obr.load_bench(self.dir))  # a folder
         # load reads the render and sweep files as their kinds (load_bench only leaves them out).
         self.assertEqual(len(obr.load(os.path.join(self.dir, "sweep.json"))[0]), 2)
+
+    def test_renderers_are_the_registry(self):
+        # variants/variants.h: Traversals in order, each variant's kName in its header.
+        root = ROOT
+        with open(os.path.join(root, "variants", "variants.h")) as f:
+            text = f.read()
+        names = re.search(r"using Traversals = TypeList<([^>]*)>;", text).group(1).replace("\n", " ").split(",")
+        kname = {}
+        for d in os.listdir(os.path.join(root, "variants")):
+            h = os.path.join(root, "variants", d, d + ".h")
+            if os.path.isfile(h):
+                with open(h) as f:
+                    src = f.read()
+                for struct, name in re.findall(r"struct (\w+Traversal)\b[^{]*\{[^}]*?kName = \"([^\"]+)\"", src, re.S):
+                    kname[struct] = name
+        self.assertEqual(obr.RENDERERS, [kname[n.strip()] for n in names])
 
     def test_rows_take_their_axes_from_the_spec(self):
         # harness/record/results.h runRow: the axes in "spec"; the top level's numbers need not name them.
