@@ -154,12 +154,12 @@ TEST(GpuRender, FpsProtocolCountsEveryFrame) {
     auto pv = PreparedVolume::create(v, 3);
     DeviceScene scene(*pv);
     FrameSettings s = frame(kMarschnerLobbIso, 0.0f);
-    FpsSettings fps;
+    OrbitSettings fps;
     fps.frames = 12;
     fps.warmupFrames = 2;
-    const FpsResult r = measureFps(kReferenceRenderer, scene, s, LaunchConfig{}, fps);
+    const OrbitTiming r = measureFps(kReferenceRenderer, scene, s, LaunchConfig{}, fps);
     ASSERT_EQ(r.frameMs.size(), 12u);
-    const FpsStats st = fpsStats(std::vector<double>(r.frameMs.begin(), r.frameMs.end()), double(r.raysPerFrame));
+    const FpsStats st = fpsStats(r.frameMs, r.raysPerFrame);
     EXPECT_GT(st.avgFps, 0.0);
     EXPECT_LE(st.minFps, st.avgFps);
     EXPECT_GE(st.maxFps, st.avgFps);

@@ -15,8 +15,8 @@
 // longest_share (harness/record/tile_times.h). The scene's own times sit
 // apart from the frame times: load_ms, resample_ms (name@N), tree_build_ms
 // and upload_ms, the scene's once (every benchmark on it reports the same
-// figures; do not sum them over benchmarks). Every benchmark reaches the GPU through GpuSession
-// (harness/backend.h), as every other command does.
+// figures; do not sum them over benchmarks). Every benchmark reaches the GPU through a Session
+// (harness/session.h), as render, sweep and auto do.
 //
 // Our flags (CLI11, harness/options.h; everything else goes to Google
 // Benchmark; --octbench-help lists ours):
@@ -84,15 +84,16 @@ void runCase(benchmark::State& state, const Case& asked, const Options& o, Scene
             run.renderer = pick->kind;
             run.macroLevels = pick->levels;
         }
-        GpuSession& session = cache.get(o.data, c.name, c.dataset.file, run.macroLevels, run.placement, run.launch);
-        const FrameSettings fs = run.frame();
-        RunResult result;
-        // The untimed first orbit: warm-up, and the counters.
-        result.counted = session.orbit(run.renderer, fs, run.protocol);
-        OrbitSettings timed = run.protocol;
-        timed.counting = false;
+        Session& session = cache.get(o.data, c.name, c.dataset.file, run);
+        if (const LaunchProblem p = session.prepare(run)) throw std::invalid_argument(p.reason);
+        // The untimed first orbit: warm-up, and the counters; then the timed orbits.
+        RunResult result = session.orbit(run);
+        result.frameMs.clear();
+        result.wallMs = 0;
+        RunSpec timed = run;
+        timed.protocol.counting = false;
         for (auto _ : state) {
-            const OrbitTiming r = session.orbit(run.renderer, fs, timed);
+            const RunResult r = session.orbit(timed);
             double ms = 0;
             for (double f : r.frameMs) ms += f;
             state.SetIterationTime(ms * 1e-3);
@@ -102,10 +103,7 @@ void runCase(benchmark::State& state, const Case& asked, const Options& o, Scene
         if (result.frameMs.empty()) return;
         // One more launch at the orbit's first angle, every warp's (tile's)
         // span recorded: how much of a frame the SMs are busy, and its tail.
-        result.tiles = session.tileTimes(run.renderer, fs, "");
-        result.scene = session.scene();
-        if (!(run.params.cellMasks && usesCellMasks(run.renderer)))
-            result.scene.maskBytes = 0, result.scene.maskBuildMs = 0;  // the masks of another benchmark
+        result.tiles = session.gpu()->tileTimes(run.renderer, run.frame(), "");
         result.loadMs = cache.times(c.name).loadMs;
         result.resampleMs = cache.times(c.name).resampleMs;
         // One key set (harness/record/results.h runValues).

@@ -1,12 +1,12 @@
 // The bench's device scenes: volumes (and their resampled name@N copies)
-// loaded once, the prepared volume and GPU session (harness/backend.h) of
+// loaded once, the prepared volume and GPU Session (harness/session.h) of
 // the last (dataset, levels, placement) kept, which is what consecutive
 // benchmarks share.
 #pragma once
 
 #include "harness/cpu/cpu_render.h"
 #include "harness/data_dir.h"
-#include "harness/backend.h"
+#include "harness/session.h"
 #include "io/resample.h"
 #include "io/volume_io.h"
 
@@ -31,16 +31,14 @@ inline std::string fileStem(const std::string& file) {
 class SceneCache {
 public:
     // `name` is a file stem of harness/datasets.h, or stem@N / stem@XxYxZ:
-    // that volume resampled (io/resample.h) on first use and kept. The
-    // session renders with `launch` from here on.
-    GpuSession& get(const std::string& dir, const std::string& name, const std::string& file, int levels,
-                    Placement p, const LaunchConfig& launch) {
+    // that volume resampled (io/resample.h) on first use and kept; the GPU
+    // session of run's macro levels and placement (its prepare() sets each
+    // run's launch).
+    Session& get(const std::string& dir, const std::string& name, const std::string& file, const RunSpec& run) {
+        const int levels = run.macroLevels;
         const std::string prepKey = name + "/L" + std::to_string(levels);
-        const std::string devKey = prepKey + "/" + placementLabel(p);
-        if (mDeviceKey == devKey) {
-            mDevice->setLaunch(launch);
-            return *mDevice;
-        }
+        const std::string devKey = prepKey + "/" + placementLabel(run.placement);
+        if (mDeviceKey == devKey) return *mDevice;
         mDevice.reset();
         mDeviceKey.clear();
         if (mPreparedKey != prepKey) {
@@ -48,7 +46,7 @@ public:
             mPrepared = PreparedVolume::create(volume(dir, name, file), levels);
             mPreparedKey = prepKey;
         }
-        mDevice = GpuSession::open(*mPrepared, p, launch);
+        mDevice = Session::open(Device::Gpu, *mPrepared, run);
         mDeviceKey = devKey;
         return *mDevice;
     }
@@ -104,7 +102,7 @@ private:
     std::map<std::string, VolumeTimes> mTimes;
     std::string mPreparedKey, mDeviceKey;
     std::unique_ptr<PreparedVolume> mPrepared;
-    std::unique_ptr<GpuSession> mDevice;
+    std::unique_ptr<Session> mDevice;
 };
 
 }  // namespace oct

@@ -65,20 +65,8 @@ public:
     }
 
     OrbitTiming orbit(RendererKind kind, const FrameSettings& s, const OrbitSettings& o) override {
-        FpsSettings fs;
-        fs.frames = o.frames;
-        fs.stepDeg = o.stepDeg;
-        fs.warmupFrames = o.warmupFrames;
-        fs.countingPass = o.counting;
-        FpsResult r = measureFps(kind, mScene, s, mLaunch, fs);
-        OrbitTiming t;
-        t.frameMs.assign(r.frameMs.begin(), r.frameMs.end());
-        t.wallMs = r.wallMs;
-        t.raysPerFrame = double(r.raysPerFrame);
-        t.haveCounters = r.haveCounters;
-        t.counters = r.counters;
-        t.hitPixels = r.hitPixels;
-        t.kernel = facts(kernelInfo(kind, mScene, mLaunch, false, r.kernel.key), r.kernel);
+        OrbitTiming t = measureFps(kind, mScene, s, mLaunch, o);
+        t.kernel = facts(kernelInfo(kind, mScene, mLaunch, false, t.kernel.choice.key), t.kernel.choice);
         return t;
     }
 

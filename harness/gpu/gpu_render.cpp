@@ -306,8 +306,8 @@ std::vector<ProbedRay> probeRays(RendererKind kind, const DeviceScene& scene, co
     return out;
 }
 
-FpsResult measureFps(RendererKind kind, const DeviceScene& scene, const FrameSettings& settings,
-                     const LaunchConfig& launch, const FpsSettings& fps) {
+OrbitTiming measureFps(RendererKind kind, const DeviceScene& scene, const FrameSettings& settings,
+                       const LaunchConfig& launch, const OrbitSettings& fps) {
     const DeviceScene::Impl& s = scene.impl();
     OCT_CUDA_CHECK(cudaSetDevice(s.device));
     FrameSettings fs = settings;
@@ -319,10 +319,9 @@ FpsResult measureFps(RendererKind kind, const DeviceScene& scene, const FrameSet
     auto angle = [&](int i) { return angle0 + float(i) * fps.stepDeg; };
     DeviceBuffer<float4> out(std::size_t(fs.width) * std::size_t(fs.height));
 
-    FpsResult r;
-    r.kernel = choice;
-    r.frames = fps.frames;
-    r.raysPerFrame = uint64_t(fs.width) * uint64_t(fs.height);
+    OrbitTiming r;
+    r.kernel.choice = choice;
+    r.raysPerFrame = double(fs.width) * double(fs.height);
     OracleHints hints(kind, fs.width, fs.height);
     auto frameFor = [&](int i) {
         gpu::FrameSpec frame = frameAt(fs, angle(i));
@@ -344,9 +343,8 @@ FpsResult measureFps(RendererKind kind, const DeviceScene& scene, const FrameSet
     r.frameMs.resize(fps.frames);
     for (int i = 0; i < fps.frames; ++i) r.frameMs[i] = elapsedMs(start[i], stop[i]);
     r.wallMs = elapsedMs(start.front(), stop.back());
-    for (float ms : r.frameMs) r.totalMs += ms;
 
-    if (fps.countingPass) {
+    if (fps.counting) {
         DeviceBuffer<unsigned long long> totals(kCounterSlots);
         OCT_CUDA_CHECK(cudaMemsetAsync(totals.p, 0, kCounterSlots * sizeof(unsigned long long), s.stream));
         for (int i = 0; i < fps.frames; ++i)

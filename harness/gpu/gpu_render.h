@@ -12,6 +12,7 @@
 #include "gpu/probe.h"
 #include "gpu/register_caps.h"
 #include "gpu/tile_time.h"
+#include "harness/backend.h"
 #include "harness/cpu/cpu_render.h"
 
 #include <array>
@@ -125,30 +126,14 @@ TileTimeline recordTileTimes(RendererKind kind, const DeviceScene& scene, const 
 std::vector<ProbedRay> probeRays(RendererKind kind, const DeviceScene& scene, const FrameSettings& s,
                                  const std::vector<std::array<int, 2>>& pixels, std::string* ran = nullptr);
 
-// The thesis' FPS test (6.1): the dataset turns about y in `frames` steps of
-// stepDeg degrees, starting at s.camera.angleDeg; each frame is one launch
-// timed by its own pair of CUDA events, so launch gaps are not counted.
-struct FpsSettings {
-    int warmupFrames = 10;
-    int frames = 360;
-    float stepDeg = 1.0f;
-    // Counters come from a second pass over the same angles with the
-    // counting kernel, so the timed kernel carries no counting code.
-    bool countingPass = true;
-};
-struct FpsResult {
-    int frames = 0;
-    uint64_t raysPerFrame = 0;
-    std::vector<float> frameMs;  // per frame, in orbit order
-    double totalMs = 0;          // sum of frameMs
-    double wallMs = 0;           // first event to last: includes launch gaps
-    // Statistics of frameMs: fpsStats (harness/record/results.h), the one definition.
-    bool haveCounters = false;
-    CounterTotals counters;      // over all frames of the counting pass
-    uint64_t hitPixels = 0;      // over all frames of the counting pass
-    KernelChoice kernel;         // the timed kernel
-};
-FpsResult measureFps(RendererKind kind, const DeviceScene& scene, const FrameSettings& s, const LaunchConfig& launch,
-                     const FpsSettings& fps = {});
+// The thesis' FPS test (6.1, OrbitSettings in harness/backend.h): the
+// dataset turns about y in `frames` steps of stepDeg degrees, starting at
+// s.camera.angleDeg, after warmupFrames untimed ones; each frame is one
+// launch timed by its own pair of CUDA events, so launch gaps are not
+// counted. Counters come from a second pass over the same angles with the
+// counting kernel, so the timed kernel carries no counting code. The result's
+// kernel has its choice only (GpuSession adds the compiler's facts).
+OrbitTiming measureFps(RendererKind kind, const DeviceScene& scene, const FrameSettings& s, const LaunchConfig& launch,
+                       const OrbitSettings& fps = {});
 
 }  // namespace oct
