@@ -36,7 +36,7 @@ import sys
 import textwrap
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from octbench_results import bench_axes, find_bench_files, label_pairs, load_bench  # noqa: E402
+from octbench_results import bench_axes, find_bench_files, label_pairs, load_bench, write_text  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SIZES = (("512x512", "bench-fps.json", "512² FPS"), ("2048x2048", "bench-size2048.json", "2048² G rays/s"))
@@ -232,12 +232,7 @@ def main():
                    ([] if os.path.realpath(a.results) == os.path.realpath(os.path.join(ROOT, "results"))
                     else ["--results", shlex.quote(shown(a.results))]) +
                    (["--out", shlex.quote(shown(a.out))] if a.out else []))
-    text = render(cards, empty, cmd)
-    if a.out:
-        with open(a.out, "w") as f:
-            f.write(text)
-    else:
-        sys.stdout.write(text)
+    write_text(render(cards, empty, cmd), a.out)
 
 
 if __name__ == "__main__":

@@ -26,7 +26,7 @@ import sys
 from collections import defaultdict
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from octbench_results import label_pairs, load  # noqa: E402
+from octbench_results import label_pairs, load, write_text  # noqa: E402
 
 AXES = ("renderer", "dataset", "iso", "levels", "block", "reg", "placement", "size", "schedule", "kernel_request",
         "tree_cache", "coop", "cell_masks")
@@ -111,11 +111,7 @@ def main():
     if args.new is None and not args.axis:
         ap.error("one file needs --axis AXIS=BASE,NEW")
     text, _ = compare(args.base, args.new or args.base, parse_axis(args.axis) if args.axis else None)
-    if args.out:
-        with open(args.out, "w") as f:
-            f.write(text)
-    else:
-        sys.stdout.write(text)
+    write_text(text, args.out)
 
 
 if __name__ == "__main__":

@@ -410,6 +410,15 @@ def _parse(path, text):
         return j
 
 
+def write_text(text, out=None):
+    """Writes an analysis' text to the file `out`, or to stdout without one (every script's --out)."""
+    if out:
+        with open(out, "w") as f:
+            f.write(text)
+    else:
+        sys.stdout.write(text)
+
+
 def load(path):
     """(rows, context) of one octbench output file of any kind. A bench file
     cut short is read up to its last complete benchmark, with a warning."""

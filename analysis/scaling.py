@@ -26,7 +26,7 @@ import sys
 from collections import defaultdict
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from octbench_results import load  # noqa: E402
+from octbench_results import load, write_text  # noqa: E402
 
 GROUP_AXES = ("iso", "levels", "block", "reg", "placement", "size", "schedule", "kernel_request", "tree_cache")
 NOT_OCTREE = ("dda", "oracle", "march", "auto")
@@ -93,12 +93,7 @@ def main():
     ap.add_argument("run", help="octbench-bench JSON with a volume and its resamplings")
     ap.add_argument("--out", help="write the markdown here (default: stdout)")
     a = ap.parse_args()
-    text = report(a.run)
-    if a.out:
-        with open(a.out, "w") as f:
-            f.write(text)
-    else:
-        sys.stdout.write(text)
+    write_text(report(a.run), a.out)
 
 
 if __name__ == "__main__":
