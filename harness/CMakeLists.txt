@@ -10,7 +10,7 @@
 #                     summary
 #   octbench_backend  the GPU seam (backend.h): harness/gpu/ over the kernels
 #                     where nvcc was found, else the CPU-only stub
-#   octbench_app      options, results and the subcommands (commands/)
+#   octbench_app      options and the launch axes, results and the subcommands (commands/)
 #   octbench          main.cpp: the wiring; octbench-bench: bench/bench.cpp
 add_library(octbench_harness STATIC cpu/cpu_render.cpp check/error_metrics.cpp scenes.cpp record/sweep.cpp
             check/verify.cpp data_dir.cpp check/stability.cpp check/stability_cases_rays.cpp
@@ -57,7 +57,7 @@ else()
   set(nvcc_version "none")
 endif()
 
-add_library(octbench_app STATIC options.cpp session.cpp record/results.cpp auto/auto_select.cpp
+add_library(octbench_app STATIC options.cpp launch_axes.cpp session.cpp record/results.cpp auto/auto_select.cpp
             commands/info.cpp commands/render.cpp commands/run.cpp commands/verify.cpp commands/sweep.cpp
             commands/resample.cpp commands/error.cpp commands/stability.cpp commands/steps.cpp
             commands/probe.cpp)

@@ -28,6 +28,10 @@ bool gpuUsable(std::string* why);
 // Refusal text for `--device gpu` when gpuUsable is false.
 std::string gpuRefusal(const std::string& why);
 
+// Whether this build's kernels have register cap `cap` (gpu/register_caps.h
+// registerCapCompiled; 0, no cap, always): a CPU-only build has none other.
+bool gpuRegisterCapCompiled(int cap);
+
 // The driver, runtime and device properties for results (results.h), or
 // gpu = "none: <reason>".
 std::vector<std::pair<std::string, std::string>> gpuProvenance();

@@ -12,6 +12,8 @@ std::string gpuRefusal(const std::string&) {
     return "gpu: this build has no CUDA kernels (nvcc was not found); use cpu or auto";
 }
 
+bool gpuRegisterCapCompiled(int cap) { return cap == 0; }
+
 std::vector<std::pair<std::string, std::string>> gpuProvenance() {
     return {{"gpu", "none: this build has no CUDA kernels"}};
 }

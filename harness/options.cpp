@@ -1,5 +1,8 @@
 #include "harness/options.h"
 
+#include "harness/launch_axes.h"
+
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
@@ -13,6 +16,12 @@ std::vector<std::string> splitList(const std::string& s) {
     for (std::string item; std::getline(in, item, ',');)
         if (!item.empty()) out.push_back(item);
     return out;
+}
+
+bool fullNumber(const std::string& s, double& v) {
+    char* end = nullptr;
+    v = std::strtod(s.c_str(), &end);
+    return !s.empty() && *end == 0 && std::isfinite(v);
 }
 
 bool parseWxH(const std::string& s, int& w, int& h) {
@@ -110,33 +119,13 @@ Device resolveDevice(Device d) {
 }
 
 void addGpuOptions(CLI::App* c, GpuOptions& g) {
-    c->add_option("--block", g.block, "GPU threads per block as WxH (x fastest; thesis 6.1.3)")->capture_default_str();
-    c->add_option("--reg-cap", g.regCap,
-                  "GPU registers per thread cap: 0 (none), or one of 32..255 compiled into this build "
-                  "(CMake OCTBENCH_REGISTER_CAPS; thesis 6.1.2)")
-        ->check(CLI::IsMember({0, 32, 40, 48, 56, 64, 72, 80, 96, 128, 160, 192, 255}))
-        ->capture_default_str();
+    for (const LaunchAxis& a : launchAxes()) {
+        std::string& text = g.launch[a.key] = a.text(LaunchConfig{});
+        CLI::Option* o = c->add_option(a.option, text, a.help);
+        if (a.check) a.check(o);
+        o->capture_default_str();
+    }
     c->add_option("--placement", g.placement, "GPU data placement VOLUME-TREE: tex3d|global - tex2d|linear (5.2.1)")
-        ->capture_default_str();
-    c->add_option("--schedule", g.schedule,
-                  "GPU pixels to threads: blocks (one thread per pixel, the thesis' launch), persistent (warps "
-                  "take 8x4-pixel tiles from a counter until none is left; uncapped kernels only) or spread (one "
-                  "thread per pixel, a warp's 32 lanes ceil(pixels/32) raster pixels apart; whole warps per block)")
-        ->check(CLI::IsMember({"blocks", "persistent", "spread"}))
-        ->capture_default_str();
-    c->add_option("--tree-cache", g.treeCache,
-                  "none, or shared: each block first copies the top 3 tree levels (73 nodes) into shared memory "
-                  "and reads them there (thesis 5.4.1, table 6.5); specialised opaque exact kernels only "
-                  "(on the CPU: a copy in host memory, same image)")
-        ->check(CLI::IsMember({"none", "shared"}))
-        ->capture_default_str();
-    c->add_option("--coop", g.coop,
-                  "cooperative slow rays (core/coop.h, issue 26): a ray walks N non-empty macro cells alone, then "
-                  "its warp's lanes walk the rest of its macro cells side by side; -1 = off. Opaque only; the "
-                  "generic kernel (its own 128-register cap; --reg-cap 0), blocks or spread schedule, whole warps "
-                  "per block; dda, march and the "
-                  "oracle render plainly. Same image. On the CPU the lanes are emulated (32-pixel row warps)")
-        ->check(CLI::Range(-1, 1 << 20))
         ->capture_default_str();
 }
 
@@ -162,14 +151,8 @@ Placement parsePlacementOption(const std::string& flag, const std::string& s) {
     return p;
 }
 
-LaunchConfig parseLaunchOption(const std::string& flag, const GpuOptions& g) {
-    LaunchConfig l;
-    if (!parseBlockShape(g.block, l)) throw CLI::ValidationError(flag, "expected WxH, got '" + g.block + "'");
-    l.maxRegisters = g.regCap;
-    if (!parseSchedule(g.schedule, l.schedule))
-        throw CLI::ValidationError("--schedule", "expected blocks|persistent|spread, got '" + g.schedule + "'");
-    l.treeCache = g.treeCache == "shared";
-    l.coopBudget = g.coop;
+LaunchConfig parseLaunchOption(const GpuOptions& g) {
+    const LaunchConfig l = launchFromTexts(g.launch, false);
     // The launch alone (compositing is checked with the run, validate in harness/run.h).
     if (const LaunchProblem p = launchProblem(l, true, 1.0f)) throw CLI::ValidationError(p.flag, p.reason);
     return l;

@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,8 @@ namespace oct {
 // "a,b,,c" -> {a, b, c}.
 std::vector<std::string> splitList(const std::string& s);
 
+// A finite number that fills the whole of s -> v; false otherwise.
+bool fullNumber(const std::string& s, double& v);
 // "WxH" -> w, h (both >= 1); false on anything else. The one WxH parser.
 bool parseWxH(const std::string& s, int& w, int& h);
 // An image size: WxH with 1..16384 each.
@@ -47,18 +50,18 @@ void addDeviceOption(CLI::App* c, std::string& d);
 Device parseDevice(const std::string& s);
 Device resolveDevice(Device d);
 
-// GPU launch options of render/run (ignored on the CPU).
+// GPU options of render/run: the placement, and the launch axes'
+// (harness/launch_axes.h) texts by key, as their options give them
+// (addGpuOptions enters each one's default; an absent key is
+// LaunchConfig's). Ignored on the CPU but the axes the CPU loop reads.
 struct GpuOptions {
-    std::string block = "16x16";
-    int regCap = 0;
     std::string placement = "tex3d-tex2d";
-    std::string schedule = "blocks";
-    std::string treeCache = "none";  // none | shared (thesis 5.4.1, table 6.5)
-    int coop = -1;                   // cooperative slow rays' budget (core/coop.h); -1 = off
+    std::map<std::string, std::string> launch;
 };
 void addGpuOptions(CLI::App* c, GpuOptions& g);
 Placement parsePlacementOption(const std::string& flag, const std::string& s);
-LaunchConfig parseLaunchOption(const std::string& flag, const GpuOptions& g);
+// Every launch axis' text onto a LaunchConfig, then the launch's rules (launchProblem), each reported on its option.
+LaunchConfig parseLaunchOption(const GpuOptions& g);
 
 // --kernel auto|generic (core/spec.h): the scene's specialised kernel when
 // the curated set has one, or the generic one. Default auto.

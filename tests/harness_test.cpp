@@ -1,9 +1,11 @@
 // The harness' single definitions: the registry generated from the type
 // list, the one median, the per-ray schema, the data-directory precedence
 // and the shared option parsers; the renderers' declared knobs (variants/
-// params.h) and the bench names and labels built from them.
+// params.h) and the launch axes (harness/launch_axes.h), and the bench names,
+// labels and counters built from them.
 #include "harness/bench/bench_case.h"
 #include "harness/data_dir.h"
+#include "harness/launch_axes.h"
 #include "harness/options.h"
 #include "harness/record/results.h"
 
@@ -159,6 +161,174 @@ TEST(Results, RunValuesHoldTheStatisticsAxesAndPerRayCounters) {
     EXPECT_EQ(v.count("tree_build_ms") + v.count("upload_ms") + v.count("tile_max_us") + v.count("registers"), 4u);
 }
 
+// The launch axes (harness/launch_axes.h) write the labels and counters the
+// hand-written caseLabel and runValues of 3a96e35 wrote, for every schedule x
+// reg 0/64 x tree cache none/shared x coop -1/2 x blocks 16x16/32x8 (written
+// out below as those gave them; analysis/ and earlier results key on them).
+TEST(LaunchAxes, LabelsAndCountersAsTheHandWrittenCodeGaveThem) {
+    const std::string expected = R"(threads=256 block=16x16 reg=0 schedule=blocks tree_cache=none coop=-1 | block_x=16 block_y=16 reg_cap=0 persistent=0 spread=0 tree_cache=0 coop_budget=-1 tree_cache_nodes=0
+threads=256 block=16x16 reg=0 schedule=blocks tree_cache=none coop=2 | block_x=16 block_y=16 reg_cap=0 persistent=0 spread=0 tree_cache=0 coop_budget=2 tree_cache_nodes=0
+threads=256 block=16x16 reg=0 schedule=blocks tree_cache=shared coop=-1 | block_x=16 block_y=16 reg_cap=0 persistent=0 spread=0 tree_cache=1 coop_budget=-1 tree_cache_nodes=73
+threads=256 block=16x16 reg=0 schedule=blocks tree_cache=shared coop=2 | block_x=16 block_y=16 reg_cap=0 persistent=0 spread=0 tree_cache=1 coop_budget=2 tree_cache_nodes=73
+threads=256 block=16x16 reg=64 schedule=blocks tree_cache=none coop=-1 | block_x=16 block_y=16 reg_cap=64 persistent=0 spread=0 tree_cache=0 coop_budget=-1 tree_cache_nodes=0
+threads=256 block=16x16 reg=64 schedule=blocks tree_cache=none coop=2 | block_x=16 block_y=16 reg_cap=64 persistent=0 spread=0 tree_cache=0 coop_budget=2 tree_cache_nodes=0
+threads=256 block=16x16 reg=64 schedule=blocks tree_cache=shared coop=-1 | block_x=16 block_y=16 reg_cap=64 persistent=0 spread=0 tree_cache=1 coop_budget=-1 tree_cache_nodes=73
+threads=256 block=16x16 reg=64 schedule=blocks tree_cache=shared coop=2 | block_x=16 block_y=16 reg_cap=64 persistent=0 spread=0 tree_cache=1 coop_budget=2 tree_cache_nodes=73
+threads=256 block=16x16 reg=0 schedule=persistent tree_cache=none coop=-1 | block_x=16 block_y=16 reg_cap=0 persistent=1 spread=0 tree_cache=0 coop_budget=-1 tree_cache_nodes=0
+threads=256 block=16x16 reg=0 schedule=persistent tree_cache=none coop=2 | block_x=16 block_y=16 reg_cap=0 persistent=1 spread=0 tree_cache=0 coop_budget=2 tree_cache_nodes=0
+threads=256 block=16x16 reg=0 schedule=persistent tree_cache=shared coop=-1 | block_x=16 block_y=16 reg_cap=0 persistent=1 spread=0 tree_cache=1 coop_budget=-1 tree_cache_nodes=73
+threads=256 block=16x16 reg=0 schedule=persistent tree_cache=shared coop=2 | block_x=16 block_y=16 reg_cap=0 persistent=1 spread=0 tree_cache=1 coop_budget=2 tree_cache_nodes=73
+threads=256 block=16x16 reg=64 schedule=persistent tree_cache=none coop=-1 | block_x=16 block_y=16 reg_cap=64 persistent=1 spread=0 tree_cache=0 coop_budget=-1 tree_cache_nodes=0
+threads=256 block=16x16 reg=64 schedule=persistent tree_cache=none coop=2 | block_x=16 block_y=16 reg_cap=64 persistent=1 spread=0 tree_cache=0 coop_budget=2 tree_cache_nodes=0
+threads=256 block=16x16 reg=64 schedule=persistent tree_cache=shared coop=-1 | block_x=16 block_y=16 reg_cap=64 persistent=1 spread=0 tree_cache=1 coop_budget=-1 tree_cache_nodes=73
+threads=256 block=16x16 reg=64 schedule=persistent tree_cache=shared coop=2 | block_x=16 block_y=16 reg_cap=64 persistent=1 spread=0 tree_cache=1 coop_budget=2 tree_cache_nodes=73
+threads=256 block=16x16 reg=0 schedule=spread tree_cache=none coop=-1 | block_x=16 block_y=16 reg_cap=0 persistent=0 spread=1 tree_cache=0 coop_budget=-1 tree_cache_nodes=0
+threads=256 block=16x16 reg=0 schedule=spread tree_cache=none coop=2 | block_x=16 block_y=16 reg_cap=0 persistent=0 spread=1 tree_cache=0 coop_budget=2 tree_cache_nodes=0
+threads=256 block=16x16 reg=0 schedule=spread tree_cache=shared coop=-1 | block_x=16 block_y=16 reg_cap=0 persistent=0 spread=1 tree_cache=1 coop_budget=-1 tree_cache_nodes=73
+threads=256 block=16x16 reg=0 schedule=spread tree_cache=shared coop=2 | block_x=16 block_y=16 reg_cap=0 persistent=0 spread=1 tree_cache=1 coop_budget=2 tree_cache_nodes=73
+threads=256 block=16x16 reg=64 schedule=spread tree_cache=none coop=-1 | block_x=16 block_y=16 reg_cap=64 persistent=0 spread=1 tree_cache=0 coop_budget=-1 tree_cache_nodes=0
+threads=256 block=16x16 reg=64 schedule=spread tree_cache=none coop=2 | block_x=16 block_y=16 reg_cap=64 persistent=0 spread=1 tree_cache=0 coop_budget=2 tree_cache_nodes=0
+threads=256 block=16x16 reg=64 schedule=spread tree_cache=shared coop=-1 | block_x=16 block_y=16 reg_cap=64 persistent=0 spread=1 tree_cache=1 coop_budget=-1 tree_cache_nodes=73
+threads=256 block=16x16 reg=64 schedule=spread tree_cache=shared coop=2 | block_x=16 block_y=16 reg_cap=64 persistent=0 spread=1 tree_cache=1 coop_budget=2 tree_cache_nodes=73
+threads=256 block=32x8 reg=0 schedule=blocks tree_cache=none coop=-1 | block_x=32 block_y=8 reg_cap=0 persistent=0 spread=0 tree_cache=0 coop_budget=-1 tree_cache_nodes=0
+threads=256 block=32x8 reg=0 schedule=blocks tree_cache=none coop=2 | block_x=32 block_y=8 reg_cap=0 persistent=0 spread=0 tree_cache=0 coop_budget=2 tree_cache_nodes=0
+threads=256 block=32x8 reg=0 schedule=blocks tree_cache=shared coop=-1 | block_x=32 block_y=8 reg_cap=0 persistent=0 spread=0 tree_cache=1 coop_budget=-1 tree_cache_nodes=73
+threads=256 block=32x8 reg=0 schedule=blocks tree_cache=shared coop=2 | block_x=32 block_y=8 reg_cap=0 persistent=0 spread=0 tree_cache=1 coop_budget=2 tree_cache_nodes=73
+threads=256 block=32x8 reg=64 schedule=blocks tree_cache=none coop=-1 | block_x=32 block_y=8 reg_cap=64 persistent=0 spread=0 tree_cache=0 coop_budget=-1 tree_cache_nodes=0
+threads=256 block=32x8 reg=64 schedule=blocks tree_cache=none coop=2 | block_x=32 block_y=8 reg_cap=64 persistent=0 spread=0 tree_cache=0 coop_budget=2 tree_cache_nodes=0
+threads=256 block=32x8 reg=64 schedule=blocks tree_cache=shared coop=-1 | block_x=32 block_y=8 reg_cap=64 persistent=0 spread=0 tree_cache=1 coop_budget=-1 tree_cache_nodes=73
+threads=256 block=32x8 reg=64 schedule=blocks tree_cache=shared coop=2 | block_x=32 block_y=8 reg_cap=64 persistent=0 spread=0 tree_cache=1 coop_budget=2 tree_cache_nodes=73
+threads=256 block=32x8 reg=0 schedule=persistent tree_cache=none coop=-1 | block_x=32 block_y=8 reg_cap=0 persistent=1 spread=0 tree_cache=0 coop_budget=-1 tree_cache_nodes=0
+threads=256 block=32x8 reg=0 schedule=persistent tree_cache=none coop=2 | block_x=32 block_y=8 reg_cap=0 persistent=1 spread=0 tree_cache=0 coop_budget=2 tree_cache_nodes=0
+threads=256 block=32x8 reg=0 schedule=persistent tree_cache=shared coop=-1 | block_x=32 block_y=8 reg_cap=0 persistent=1 spread=0 tree_cache=1 coop_budget=-1 tree_cache_nodes=73
+threads=256 block=32x8 reg=0 schedule=persistent tree_cache=shared coop=2 | block_x=32 block_y=8 reg_cap=0 persistent=1 spread=0 tree_cache=1 coop_budget=2 tree_cache_nodes=73
+threads=256 block=32x8 reg=64 schedule=persistent tree_cache=none coop=-1 | block_x=32 block_y=8 reg_cap=64 persistent=1 spread=0 tree_cache=0 coop_budget=-1 tree_cache_nodes=0
+threads=256 block=32x8 reg=64 schedule=persistent tree_cache=none coop=2 | block_x=32 block_y=8 reg_cap=64 persistent=1 spread=0 tree_cache=0 coop_budget=2 tree_cache_nodes=0
+threads=256 block=32x8 reg=64 schedule=persistent tree_cache=shared coop=-1 | block_x=32 block_y=8 reg_cap=64 persistent=1 spread=0 tree_cache=1 coop_budget=-1 tree_cache_nodes=73
+threads=256 block=32x8 reg=64 schedule=persistent tree_cache=shared coop=2 | block_x=32 block_y=8 reg_cap=64 persistent=1 spread=0 tree_cache=1 coop_budget=2 tree_cache_nodes=73
+threads=256 block=32x8 reg=0 schedule=spread tree_cache=none coop=-1 | block_x=32 block_y=8 reg_cap=0 persistent=0 spread=1 tree_cache=0 coop_budget=-1 tree_cache_nodes=0
+threads=256 block=32x8 reg=0 schedule=spread tree_cache=none coop=2 | block_x=32 block_y=8 reg_cap=0 persistent=0 spread=1 tree_cache=0 coop_budget=2 tree_cache_nodes=0
+threads=256 block=32x8 reg=0 schedule=spread tree_cache=shared coop=-1 | block_x=32 block_y=8 reg_cap=0 persistent=0 spread=1 tree_cache=1 coop_budget=-1 tree_cache_nodes=73
+threads=256 block=32x8 reg=0 schedule=spread tree_cache=shared coop=2 | block_x=32 block_y=8 reg_cap=0 persistent=0 spread=1 tree_cache=1 coop_budget=2 tree_cache_nodes=73
+threads=256 block=32x8 reg=64 schedule=spread tree_cache=none coop=-1 | block_x=32 block_y=8 reg_cap=64 persistent=0 spread=1 tree_cache=0 coop_budget=-1 tree_cache_nodes=0
+threads=256 block=32x8 reg=64 schedule=spread tree_cache=none coop=2 | block_x=32 block_y=8 reg_cap=64 persistent=0 spread=1 tree_cache=0 coop_budget=2 tree_cache_nodes=0
+threads=256 block=32x8 reg=64 schedule=spread tree_cache=shared coop=-1 | block_x=32 block_y=8 reg_cap=64 persistent=0 spread=1 tree_cache=1 coop_budget=-1 tree_cache_nodes=73
+threads=256 block=32x8 reg=64 schedule=spread tree_cache=shared coop=2 | block_x=32 block_y=8 reg_cap=64 persistent=0 spread=1 tree_cache=1 coop_budget=2 tree_cache_nodes=73
+)";
+    std::vector<std::string> lines;
+    for (std::size_t a = 0, b; (b = expected.find('\n', a)) != std::string::npos; a = b + 1)
+        lines.push_back(expected.substr(a, b - a));
+    ASSERT_EQ(lines.size(), 48u);
+    const std::set<std::string> launchKeys = {"block_x", "block_y",    "reg_cap",     "persistent",
+                                              "spread",  "tree_cache", "coop_budget", "tree_cache_nodes"};
+    std::size_t i = 0;
+    for (const char* block : {"16x16", "32x8"})
+        for (Schedule schedule : {Schedule::Blocks, Schedule::Persistent, Schedule::Spread})
+            for (int reg : {0, 64})
+                for (bool treeCache : {false, true})
+                    for (int coop : {-1, 2}) {
+                        bench::Case c{};
+                        ASSERT_TRUE(findRenderer("stackless", c.run.renderer));
+                        c.name = "aneurism";
+                        c.dataset = {"aneurism.nrrd", 80.0f};
+                        c.run.params.iso = 80.0f;
+                        c.run.macroLevels = 3;
+                        c.run.width = c.run.height = 256;
+                        LaunchConfig& l = c.run.launch;
+                        ASSERT_TRUE(parseBlockShape(block, l));
+                        l.schedule = schedule;
+                        l.maxRegisters = reg;
+                        l.treeCache = treeCache;
+                        l.coopBudget = coop;
+                        const std::string& line = lines.at(i++);
+                        const std::size_t bar = line.find(" | ");
+                        EXPECT_EQ(bench::caseLabel(c), "renderer=stackless dataset=aneurism iso=80 levels=3 " +
+                                                           line.substr(0, bar) +
+                                                           " placement=tex3d-tex2d size=256x256 iso_test=exact "
+                                                           "alpha=1 shading=lit cell_masks=off kernel_request=auto");
+                        RunResult r;
+                        r.scene.treeCacheNodes = 73;
+                        std::string counters;
+                        char value[64];
+                        for (const auto& [key, v] : runValues(c.run, r))
+                            if (launchKeys.count(key)) {
+                                std::snprintf(value, sizeof value, "%g", v);
+                                counters += (counters.empty() ? "" : " ") + key + "=" + value;
+                            }
+                        EXPECT_EQ(counters, line.substr(bar + 3)) << line;
+                    }
+    // The whole key list, in its order, as before.
+    std::string keys;
+    for (const auto& kv : runValues(RunSpec{}, RunResult{})) keys += (keys.empty() ? "" : " ") + kv.first;
+    EXPECT_EQ(keys, "frames frame_ms_median fps_avg fps_min fps_max mrays_per_s fps fps_wall tile_span_us "
+                    "tile_p50_us tile_p99_us tile_max_us sm_busy tail_share longest_share registers local_bytes "
+                    "static_smem_bytes occupancy active_warps_per_sm stack_bytes tree_depth volume_bytes tree_bytes "
+                    "tree_build_ms upload_ms mask_bytes mask_build_ms load_ms resample_ms macro_levels iso block_x "
+                    "block_y reg_cap persistent spread tree_cache coop_budget tree_cache_nodes specialised width "
+                    "height");
+}
+
+// One declaration per knob: its keys and options, defaults, parser (today's
+// messages, on the option given) and text; the bench's product in
+// declaration order; render's CPU launch takes only the axes the CPU reads.
+TEST(LaunchAxes, EachKnobDeclaredOnce) {
+    std::string keys, options, lists, defaults;
+    for (const LaunchAxis& a : launchAxes()) {
+        keys += std::string(" ") + a.key;
+        options += std::string(" ") + a.option + (a.cpu ? "(cpu)" : "");
+        lists += std::string(" ") + a.listOption;
+        defaults += " " + a.text(LaunchConfig{});
+    }
+    EXPECT_EQ(keys, " block reg schedule tree_cache coop");
+    EXPECT_EQ(options, " --block --reg-cap --schedule --tree-cache(cpu) --coop(cpu)");
+    EXPECT_EQ(lists, " --blocks --regs --schedules --tree-caches --coops");
+    EXPECT_EQ(defaults, " 16x16 0 blocks none -1");
+    auto refusal = [](std::size_t axis, const std::string& text) {
+        const LaunchAxis& a = launchAxes().at(axis);
+        LaunchConfig l;
+        try {
+            a.parse(a.listOption, text, l);
+        } catch (const CLI::ValidationError& e) {
+            return std::string(e.what());
+        }
+        return std::string("accepted");
+    };
+    EXPECT_EQ(refusal(0, "64x32"), "--blocks: expected WxH with W*H <= 1024, got '64x32'");
+    EXPECT_EQ(refusal(1, "33"), "--regs: cap 33 is not compiled (see OCTBENCH_REGISTER_CAPS)");
+    EXPECT_EQ(refusal(1, "0.5"), "--regs: cap 0.5 is not compiled (see OCTBENCH_REGISTER_CAPS)");
+    EXPECT_EQ(refusal(2, "warps"), "--schedules: expected blocks|persistent|spread, got 'warps'");
+    EXPECT_EQ(refusal(3, "global"), "--tree-caches: expected none|shared, got 'global'");
+    EXPECT_EQ(refusal(4, "-2"), "--coops: expected budgets -1..1048576, got '-2'");
+    EXPECT_EQ(refusal(4, "1048577"), "--coops: expected budgets -1..1048576, got '1048577'");
+    EXPECT_EQ(refusal(4, "1048576"), "accepted");
+    EXPECT_EQ(refusal(1, "64"), gpuRegisterCapCompiled(64) ? "accepted" : "--regs: cap 64 is not compiled (see "
+                                                                           "OCTBENCH_REGISTER_CAPS)");
+    // The product: first axis outermost; each LaunchConfig's texts are the items it came from.
+    const std::vector<LaunchConfig> p =
+        launchProduct({{"16x16", "32x8"}, {"0"}, {"blocks", "spread"}, {"none", "shared"}, {"-1", "4"}});
+    ASSERT_EQ(p.size(), 16u);
+    EXPECT_EQ(launchLabel(p[0]), "256thr/16x16/reg0");
+    EXPECT_EQ(launchLabel(p[1]), "256thr/16x16/reg0/coop4");
+    EXPECT_EQ(launchLabel(p[2]), "256thr/16x16/reg0/treecache");
+    EXPECT_EQ(launchLabel(p[7]), "256thr/16x16/reg0/spread/treecache/coop4");
+    EXPECT_EQ(launchLabel(p[15]), "256thr/32x8/reg0/spread/treecache/coop4");
+    for (const LaunchConfig& l : p) {
+        std::map<std::string, std::string> texts;
+        for (const LaunchAxis& a : launchAxes()) texts[a.key] = a.text(l);
+        EXPECT_EQ(launchLabel(launchFromTexts(texts, false)), launchLabel(l));
+    }
+    // render's CPU launch: the tree cache and the budget only (the block shape and schedule are the GPU's).
+    const LaunchConfig cpu = launchFromTexts({{"block", "8x8"}, {"schedule", "spread"}, {"tree_cache", "shared"},
+                                              {"coop", "3"}}, true);
+    EXPECT_EQ(launchLabel(cpu), "256thr/16x16/reg0/treecache/coop3");
+    try {
+        launchFromTexts({{"block", "8x"}}, false);
+        ADD_FAILURE() << "8x accepted";
+    } catch (const CLI::ValidationError& e) {
+        EXPECT_EQ(std::string(e.what()), "--block: expected WxH with W*H <= 1024, got '8x'");
+    }
+}
+
 TEST(Options, RendererListsAndAll) {
     EXPECT_EQ(parseRenderers("--renderer", "all").size(), std::size_t(kRendererCount));
     const auto two = parseRendererList("--renderers", "dda,stackless");
@@ -255,10 +425,10 @@ TEST(Validate, LaunchRulesNameTheirOption) {
     EXPECT_EQ(problem([](RunSpec& r) { r.renderer = kDdaRenderer, r.launch.coopBudget = 2, r.params.alpha = 0.5f; }), "");
     // The CLI's parser reports the same rule on the same option.
     GpuOptions g;
-    g.schedule = "spread";
-    g.block = "5x5";
+    g.launch["schedule"] = "spread";
+    g.launch["block"] = "5x5";
     try {
-        parseLaunchOption("--block", g);
+        parseLaunchOption(g);
         ADD_FAILURE() << "spread in 25-thread blocks accepted";
     } catch (const CLI::ValidationError& e) {
         EXPECT_NE(std::string(e.what()).find("--schedule"), std::string::npos) << e.what();

@@ -23,8 +23,9 @@
 //   --data DIR            volumes (default: harness/data_dir.h)
 //   --shard i/N           keep benchmark k only if k % N == i (Slurm arrays)
 //   --renderers a,b|all|auto   --datasets stem,stem@1024,stem@XxYxZ,...|all   --levels 2,3,4
-//   --blocks 16x16,32x8   --regs 0,128,64,32        --placements tex3d-tex2d,global-linear|all
-//   --schedules blocks,persistent,spread   --kernels auto,generic (core/spec.h)   --tree-caches none,shared
+//   --blocks 16x16,32x8   --regs 0,128,64,32   --schedules blocks,persistent,spread   --tree-caches none,shared
+//   --coops -1,0,2        the launch axes (harness/launch_axes.h): every combination, less what cannot run
+//   --kernels auto,generic (core/spec.h)   --placements tex3d-tex2d,global-linear|all
 //   --settings R:KEY=V[:KEY=V],...   settings of renderer R's declared knobs (variants/params.h), one
 //                         benchmark each; shorthands: --march 0.5:4:0,0.25:4:1 (march's h, k, skip-empty),
 //                         --stackless-thresholds 0.001,0.1 (stackless-thesis)
@@ -204,41 +205,33 @@ int main(int argc, char** argv) {
         return out;
     };
     auto add = [&](const std::string& name, const DatasetIso& d, RendererKind k, int levels, Placement p, bool pick) {
-        for (LaunchConfig b : o.blocks)
-            for (int reg : o.regs)
-                for (Schedule sc : o.schedules)
-                  for (int coop : o.coops)
-                    for (bool treeCache : o.treeCaches)
-                        for (KernelRequest kr : o.kernels)
-                            for (Case c : knobs(k)) {
-                                // One benchmark per distinct run: budgets only for the renderers with the
-                                // mode, which `auto` does not choose (core/coop.h).
-                                if (coop >= 0 && (!isCooperative(k) || pick)) continue;
-                                if (coop >= 0 && kr == KernelRequest::Auto &&
-                                    std::count(o.kernels.begin(), o.kernels.end(), KernelRequest::Generic))
-                                    continue;  // generic either way: one benchmark
-                                b.coopBudget = coop;
-                                b.maxRegisters = reg;
-                                b.schedule = sc;
-                                b.treeCache = treeCache;
-                                RunSpec& run = c.run;
-                                run.renderer = k;
-                                run.params.iso = d.iso;
-                                run.macroLevels = levels;
-                                run.width = o.width;
-                                run.height = o.height;
-                                run.launch = b;
-                                run.placement = p;
-                                run.kernel = kr;
-                                run.protocol.frames = o.frames;
-                                run.protocol.warmupFrames = o.warmup;
-                                run.protocol.counting = o.counters;
-                                if (validate(run)) continue;  // the combinations that cannot run (harness/run.h)
-                                c.name = name;
-                                c.dataset = d;
-                                c.autoPick = pick;
-                                cases.push_back(c);
-                            }
+        for (const LaunchConfig& b : o.launches)  // the product of the launch axes (harness/launch_axes.h)
+            for (KernelRequest kr : o.kernels)
+                for (Case c : knobs(k)) {
+                    // One benchmark per distinct run: budgets only for the renderers with the mode, which
+                    // `auto` does not choose (core/coop.h).
+                    if (b.coopBudget >= 0 && (!isCooperative(k) || pick)) continue;
+                    if (b.coopBudget >= 0 && kr == KernelRequest::Auto &&
+                        std::count(o.kernels.begin(), o.kernels.end(), KernelRequest::Generic))
+                        continue;  // generic either way: one benchmark
+                    RunSpec& run = c.run;
+                    run.renderer = k;
+                    run.params.iso = d.iso;
+                    run.macroLevels = levels;
+                    run.width = o.width;
+                    run.height = o.height;
+                    run.launch = b;
+                    run.placement = p;
+                    run.kernel = kr;
+                    run.protocol.frames = o.frames;
+                    run.protocol.warmupFrames = o.warmup;
+                    run.protocol.counting = o.counters;
+                    if (validate(run)) continue;  // the combinations that cannot run (harness/run.h)
+                    c.name = name;
+                    c.dataset = d;
+                    c.autoPick = pick;
+                    cases.push_back(c);
+                }
     };
     for (const auto& [name, d] : sets) {
         for (int levels : o.levels)

@@ -9,6 +9,7 @@
 #include "gpu/placement.h"
 #include "harness/auto/auto_select.h"
 #include "harness/datasets.h"
+#include "harness/launch_axes.h"
 #include "harness/options.h"
 #include "harness/run.h"
 #include "variants/variants.h"
@@ -35,12 +36,9 @@ struct Options {
     std::vector<RendererKind> renderers{kAllRenderers.begin(), kAllRenderers.end()};
     std::vector<std::string> datasets;  // file stems; empty = all
     std::vector<int> levels{2, 3, 4};
-    std::vector<LaunchConfig> blocks{LaunchConfig{}};
-    std::vector<int> regs{0};
-    std::vector<Schedule> schedules{Schedule::Blocks};
-    std::vector<int> coops{-1};  // cooperative slow rays' budgets (core/coop.h); -1 = off
+    // The product of the launch axes' lists (harness/launch_axes.h launchProduct).
+    std::vector<LaunchConfig> launches{LaunchConfig{}};
     std::vector<KernelRequest> kernels{KernelRequest::Auto};
-    std::vector<bool> treeCaches{false};
     std::vector<Placement> placements{Placement{}};
     // Per renderer, the settings of its declared knobs (variants/params.h;
     // only those fields of each RenderParams are read), one benchmark each:
@@ -119,18 +117,17 @@ inline std::string caseName(const Case& c) {
 }
 
 // The axes as data: "renderer=dda dataset=aneurism iso=80 levels=3
-// threads=256 block=16x16 reg=0 placement=tex3d-tex2d size=512x512".
+// threads=256 block=16x16 reg=0 ... placement=tex3d-tex2d size=512x512 ...",
+// the launch axes' key=text in their declaration order (harness/launch_axes.h).
 inline std::string caseLabel(const Case& c) {
     const RunSpec& r = c.run;
-    const LaunchConfig& l = r.launch;
     char iso[32];
     std::snprintf(iso, sizeof iso, "%g", double(c.dataset.iso));
+    std::string launch = " threads=" + std::to_string(r.launch.threads());
+    for (const LaunchAxis& a : launchAxes()) launch += std::string(" ") + a.key + "=" + a.text(r.launch);
     return std::string("renderer=") + rendererName(r.renderer) + " dataset=" + c.name + " iso=" + iso +
-           " levels=" + std::to_string(r.macroLevels) + " threads=" + std::to_string(l.threads()) + " block=" +
-           std::to_string(l.blockX) + "x" + std::to_string(l.blockY) + " reg=" + std::to_string(l.maxRegisters) +
-           " schedule=" + scheduleName(l.schedule) + " tree_cache=" + (l.treeCache ? "shared" : "none") +
-           " coop=" + std::to_string(l.coopBudget) + " placement=" + placementLabel(r.placement) + " size=" +
-           std::to_string(r.width) + "x" + std::to_string(r.height) + qualityLabel(r) +
+           " levels=" + std::to_string(r.macroLevels) + launch + " placement=" + placementLabel(r.placement) +
+           " size=" + std::to_string(r.width) + "x" + std::to_string(r.height) + qualityLabel(r) +
            " kernel_request=" + kernelRequestName(r.kernel);
 }
 

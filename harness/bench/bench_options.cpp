@@ -2,14 +2,13 @@
 // CLI11 parses them into Options (bench_case.h); the rest of argv is left,
 // in order, for Google Benchmark.
 #include "harness/bench/bench_case.h"
+#include "harness/launch_axes.h"
 #include "harness/options.h"
-#include "gpu/register_caps.h"
 
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <array>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iterator>
@@ -29,13 +28,6 @@ auto parseEach(const char* flag, const std::string& s, F item) {
     for (const std::string& x : splitList(s)) out.push_back(item(x));
     if (out.empty()) throw CLI::ValidationError(flag, "empty list");
     return out;
-}
-
-// A finite number that fills the whole of s; false otherwise.
-bool fullNumber(const std::string& s, double& v) {
-    char* end = nullptr;
-    v = std::strtod(s.c_str(), &end);
-    return !s.empty() && *end == 0 && std::isfinite(v);
 }
 
 // "a:b:c" -> {a, b, c}; empty parts kept.
@@ -89,10 +81,11 @@ Options parseOptions(int& argc, char** argv) {
     CLI::App app{"octbench-bench: the GPU renderers as Google Benchmark benchmarks"};
     app.allow_extras();
     app.set_help_flag("--octbench-help", "print octbench-bench's own flags (--help: Google Benchmark's)");
-    std::string shard = "0/1", renderers = "all", datasets = "all", levels = "2,3,4", blocks = "16x16", regs = "0",
-                placements = "tex3d-tex2d", size = "512x512", schedules = "blocks", march = "0.5:4:0",
-                kernels = "auto", treeCaches = "none", isoTests = "exact", thresholds, compositing = "opaque",
-                shadings = "lit", coops = "-1", cellMasks = "off", settings;
+    std::string shard = "0/1", renderers = "all", datasets = "all", levels = "2,3,4", placements = "tex3d-tex2d",
+                size = "512x512", march = "0.5:4:0", kernels = "auto", isoTests = "exact", thresholds,
+                compositing = "opaque", shadings = "lit", cellMasks = "off", settings;
+    const std::vector<LaunchAxis>& axes = launchAxes();
+    std::vector<std::string> launchLists(axes.size());  // per launch axis its list; default LaunchConfig{}'s text
     bool noCounters = false;
     addDataOption(&app, o.data);
     app.add_option("--shard", shard, "i/N: keep benchmark k only if k % N == i");
@@ -103,22 +96,13 @@ Options parseOptions(int& argc, char** argv) {
                    "comma-separated file stems of harness/datasets.h (NAME, or NAME@N: resampled to longest side N, "
                    "NAME@XxYxZ: to those dims; trilinear, io/resample.h), or all");
     app.add_option("--levels", levels, "comma-separated macro-cell levels");
-    app.add_option("--blocks", blocks, "comma-separated block shapes WxH");
-    app.add_option("--regs", regs, "comma-separated register caps (compiled: OCTBENCH_REGISTER_CAPS)");
-    app.add_option("--schedules", schedules, "comma-separated: blocks (one thread per pixel, the thesis' launch), "
-                                             "persistent (warps take 8x4 tiles from a counter), spread (a warp's lanes "
-                                             "ceil(pixels/32) raster pixels apart)");
-    app.add_option("--coops", coops,
-                   "comma-separated cooperative slow-ray budgets (core/coop.h, issue 26): N = a ray walks N non-empty "
-                   "macro cells alone, then its warp's lanes share the rest; -1 = off. Budgets >= 0 run the generic "
-                   "kernel, opaque, uncapped, blocks/spread, on the renderers that have the mode (not dda, march, "
-                   "oracle); other combinations are left out");
+    for (std::size_t i = 0; i < axes.size(); ++i) {
+        launchLists[i] = axes[i].text(LaunchConfig{});
+        app.add_option(axes[i].listOption, launchLists[i], axes[i].listHelp);
+    }
     app.add_option("--kernels", kernels,
                    "comma-separated: auto (the scene's specialised kernel where the curated set has one, "
                    "core/spec.h), generic (the run-time generic kernel, the baseline)");
-    app.add_option("--tree-caches", treeCaches,
-                   "comma-separated: none, shared (the top 3 tree levels in shared memory per block, thesis 5.4.1; "
-                   "specialised opaque exact kernels)");
     app.add_option("--placements", placements, "comma-separated VOLUME-TREE placements, or all");
     app.add_option("--cell-masks", cellMasks,
                    "comma-separated: off, on (occupancy masks, core/cell_mask.h: empty cells and leaves skipped "
@@ -162,37 +146,12 @@ Options parseOptions(int& argc, char** argv) {
     o.datasets.clear();
     if (datasets != "all") o.datasets = splitList(datasets);
     o.levels = parseMacroLevels("--levels", levels);
-    o.blocks = parseEach("--blocks", blocks, [](const std::string& b) {
-        LaunchConfig c;
-        if (!parseBlockShape(b, c)) throw CLI::ValidationError("--blocks", "expected WxH with W*H <= 1024, got '" + b + "'");
-        return c;
-    });
-    o.regs = parseEach("--regs", regs, [](const std::string& r) {
-        double cap = 0;
-        if (!fullNumber(r, cap) || !(cap >= 0 && cap <= 1024) || cap != double(int(cap)) ||
-            !registerCapCompiled(int(cap)))
-            throw CLI::ValidationError("--regs", "cap " + r + " is not compiled (see OCTBENCH_REGISTER_CAPS)");
-        return int(cap);
-    });
+    std::vector<std::vector<std::string>> launchItems;
+    for (std::size_t i = 0; i < axes.size(); ++i)
+        launchItems.push_back(parseEach(axes[i].listOption, launchLists[i], [](const std::string& x) { return x; }));
+    o.launches = launchProduct(launchItems);  // throws, under the list option, for an item that is none
     o.kernels = parseEach("--kernels", kernels, [](const std::string& k) { return parseKernelRequest("--kernels", k); });
     o.cellMasks = parseEach("--cell-masks", cellMasks, [](const std::string& m) { return parseCellMasks("--cell-masks", m); });
-    o.treeCaches = parseEach("--tree-caches", treeCaches, [](const std::string& t) {
-        if (t != "none" && t != "shared")
-            throw CLI::ValidationError("--tree-caches", "expected none|shared, got '" + t + "'");
-        return t == "shared";
-    });
-    o.schedules = parseEach("--schedules", schedules, [](const std::string& sc) {
-        Schedule parsed{};
-        if (!parseSchedule(sc, parsed))
-            throw CLI::ValidationError("--schedules", "expected blocks|persistent|spread, got '" + sc + "'");
-        return parsed;
-    });
-    o.coops = parseEach("--coops", coops, [](const std::string& cp) {
-        double n = 0;
-        if (!fullNumber(cp, n) || n < -1 || n > (1 << 20) || n != double(int64_t(n)))
-            throw CLI::ValidationError("--coops", "expected budgets -1..1048576, got '" + cp + "'");
-        return int(n);
-    });
     if (placements == "all")
         o.placements.assign(std::begin(kAllPlacements), std::end(kAllPlacements));
     else

@@ -6,6 +6,7 @@
 #include "harness/auto/auto_select.h"
 #include "harness/commands/commands.h"
 #include "harness/check/image_diff.h"
+#include "harness/launch_axes.h"
 #include "harness/record/results.h"
 #include "harness/run.h"
 #include "harness/scenes.h"
@@ -44,8 +45,8 @@ struct RenderOutcome {
 };
 
 // The run description of render's and run's options: all but the renderer
-// (one table row each) and the GPU placement and launch shape, which are
-// parsed only where the GPU renders (renderTable).
+// (one table row each), the GPU placement and the launch axes the CPU loop
+// does not read, which are parsed only where the GPU renders (renderTable).
 RunSpec runFrom(const RenderOptions& o) {
     RunSpec run;
     parseSize("--size", o.size, run.width, run.height);
@@ -62,8 +63,7 @@ RunSpec runFrom(const RenderOptions& o) {
     applyRendererParams(p, o.knobs);
     p.cellMasks = parseCellMasks("--cell-masks", o.cellMasks);
     run.kernel = parseKernelRequest("--kernel", o.kernel);
-    run.launch.treeCache = o.gpu.treeCache == "shared";
-    run.launch.coopBudget = o.gpu.coop;
+    run.launch = launchFromTexts(o.gpu.launch, true);  // the axes the CPU loop reads too (harness/launch_axes.h)
     if (const LaunchProblem problem = validate(run)) throw CLI::ValidationError(problem.flag, problem.reason);
     return run;
 }
@@ -106,9 +106,10 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
     run.protocol.frames = 1;  // each renderer's row is one frame, untimed before it
     run.protocol.warmupFrames = 0;
     std::unique_ptr<Session> session;
+    const LaunchConfig cpuLaunch = run.launch;
     if (device == Device::Gpu) {
         run.placement = parsePlacementOption("--placement", gpu.placement);
-        run.launch = parseLaunchOption("--block", gpu);
+        run.launch = parseLaunchOption(gpu);
         try {
             session = Session::open(Device::Gpu, pv, run);
             std::printf("GPU: %s, %s placement, launch %s; scene uploaded in %.1f ms\n",
@@ -119,9 +120,7 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
             std::fprintf(stderr, "octbench: %s: rendering on the CPU instead\n", e.what());
             device = Device::Cpu;
             run.placement = {};
-            run.launch = RunSpec{}.launch;
-            run.launch.treeCache = s.treeCache;
-            run.launch.coopBudget = s.coopBudget;
+            run.launch = cpuLaunch;
         }
     }
     if (!session) session = Session::open(Device::Cpu, pv, run, {s.threads, s.precision});
@@ -221,7 +220,7 @@ AutoChoice calibrateAuto(const RenderOptions& o, std::shared_ptr<const HostVolum
     a.device = device;
     if (device == Device::Gpu) {
         a.placement = parsePlacementOption("--placement", o.gpu.placement);
-        a.launch = parseLaunchOption("--block", o.gpu);
+        a.launch = parseLaunchOption(o.gpu);
     }
     AutoChoice c;
     try {

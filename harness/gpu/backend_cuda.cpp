@@ -9,6 +9,8 @@ bool gpuUsable(std::string* why) { return gpuAvailable(why); }
 
 std::string gpuRefusal(const std::string& why) { return "gpu: " + why; }
 
+bool gpuRegisterCapCompiled(int cap) { return registerCapCompiled(cap); }
+
 std::vector<std::pair<std::string, std::string>> gpuProvenance() {
     std::string why;
     if (!gpuAvailable(&why)) return {{"gpu", "none: " + why}};

@@ -1,5 +1,6 @@
 #include "harness/record/results.h"
 
+#include "harness/launch_axes.h"
 #include "harness/record/median.h"
 #include "octbench_git.h"  // generated at build time (cmake/git_info.cmake)
 
@@ -109,23 +110,18 @@ ResultValues runValues(const RunSpec& spec, const RunResult& r) {
     for (const ResultValues& part : {tileValues(r.tiles), kernelValues(r.counted.kernel),
                                      sceneValues(spec.renderer, r.scene)})
         v.insert(v.end(), part.begin(), part.end());
-    const LaunchConfig& l = spec.launch;
     const ResultValues axes = {{"load_ms", r.loadMs},
                                {"resample_ms", r.resampleMs},
                                {"macro_levels", spec.macroLevels},
-                               {"iso", spec.params.iso},
-                               {"block_x", l.blockX},
-                               {"block_y", l.blockY},
-                               {"reg_cap", l.maxRegisters},
-                               {"persistent", l.schedule == Schedule::Persistent ? 1 : 0},
-                               {"spread", l.schedule == Schedule::Spread ? 1 : 0},
-                               {"tree_cache", l.treeCache ? 1 : 0},
-                               {"coop_budget", l.coopBudget},
-                               {"tree_cache_nodes", l.treeCache ? r.scene.treeCacheNodes : 0},
-                               {"specialised", r.counted.kernel.choice.specialised ? 1 : 0},
-                               {"width", spec.width},
-                               {"height", spec.height}};
+                               {"iso", spec.params.iso}};
     v.insert(v.end(), axes.begin(), axes.end());
+    for (const LaunchAxis& a : launchAxes())  // block_x, block_y, reg_cap, ... (harness/launch_axes.h)
+        for (const auto& counter : a.counters(spec.launch)) v.push_back(counter);
+    const ResultValues facts = {{"tree_cache_nodes", spec.launch.treeCache ? r.scene.treeCacheNodes : 0},
+                                {"specialised", r.counted.kernel.choice.specialised ? 1 : 0},
+                                {"width", spec.width},
+                                {"height", spec.height}};
+    v.insert(v.end(), facts.begin(), facts.end());
     if (r.counted.haveCounters) {
         const double orbitRays = rays * double(r.counted.frameMs.size());
         // Every counter per ray, but cap_hits: that one is the total (perRayValues' last two), which
