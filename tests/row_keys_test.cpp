@@ -1,6 +1,6 @@
-// One row (issue 33 item 2): `render --stats`, sweep and octbench-bench write
-// the same keys for the same run. The bench's counters are runValues itself
-// (harness/bench/bench.cpp); this test runs render and sweep as the CLI runs
+// One row (issue 33 item 2): `render --stats`, sweep, error and octbench-bench
+// write the same keys for the same run. The bench's counters are runValues itself
+// (harness/bench/bench.cpp); this test runs render, sweep and error as the CLI runs
 // them (CPU) and holds each row to exactly those keys, plus "spec" and each
 // command's documented facts (docs/commands.md), so a key written by one
 // command and not the others, or a key lost, fails here.
@@ -92,6 +92,18 @@ TEST(RowKeys, RenderStatsAndSweepRowsHoldTheBenchKeySet) {
     EXPECT_EQ(row.at("cap_hits"), 0);
     EXPECT_EQ(swept.at("frames"), 2);
     EXPECT_EQ(row.at("tree_depth"), swept.at("tree_depth"));
+
+    // octbench error's per-configuration rows: the same key set, beside its own three.
+    ASSERT_EQ(runCommand(addErrorCommand, {"error", "builtin:marschner-lobb:17", "--iso", "0.5", "--size", "16x16",
+                                           "--angles", "0,45", "--configs", "fullstack", "--threads", "1",
+                                           "--check-pixels", "16", "--out", (dir / "e").string()}),
+              0);
+    nlohmann::json error;
+    std::ifstream((dir / "e" / "error-marschner-lobb-17-0.5.json").string()) >> error;
+    const nlohmann::json& erow = error.at("rows").at(0);
+    EXPECT_EQ(minus(keysOf(erow), {"spec", "config", "precision", "cpu_ms_per_frame"}), bench);
+    EXPECT_EQ(keysOf(erow.at("spec")), keysOf(row.at("spec")));
+    EXPECT_EQ(erow.at("frames"), 2);  // the two angles
     std::filesystem::remove_all(dir);
 }
 

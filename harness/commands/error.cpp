@@ -169,6 +169,7 @@ struct Row {
     explicit Row(const ErrorConfig& c) : config(c) {}
     ErrorConfig config;
     ErrorMetrics metrics;
+    std::vector<double> frameMs;  // per angle: the median of --repeats frame times
     double msSum = 0;
     CounterTotals counters;
     uint64_t rays = 0;
@@ -291,6 +292,7 @@ int runError(const ErrorOptions& o) {
             std::vector<double> ms{f.milliseconds};
             for (int k = 1; k < o.repeats; ++k) ms.push_back(pv->renderCpu(r.config.kind(), fs).milliseconds);
             const double mid = median(ms);  // harness/record/median.h
+            r.frameMs.push_back(mid);
             r.msSum += mid;
             r.counters.merge(f.counters);
             r.rays += f.rays();
@@ -304,9 +306,29 @@ int runError(const ErrorOptions& o) {
     nlohmann::json jrows = nlohmann::json::array();
     for (const Row& r : rows) {
         csv << csvRow(label, o.iso, r, base, int(angles.size()), threads) << '\n';
-        jrows.push_back({{"config", r.config.name},
-                         {"per_ray", perRayJson(r.counters, double(r.rays))},
-                         {"cpu_ms_per_frame", r.msSum / double(angles.size())}});
+        // The configuration's row (harness/record/results.h runRow): its frames are the angles, each the
+        // median of --repeats; the spec's angle is the first (the file's `angles` has them all).
+        RunSpec spec = r.config.run;
+        spec.params.iso = o.iso;
+        spec.width = base.width;
+        spec.height = base.height;
+        spec.camera.angleDeg = angles.front();
+        spec.camera.elevationDeg = o.elevation;
+        spec.macroLevels = pv->layout().macroLevels;
+        spec.protocol.frames = int(angles.size());
+        spec.protocol.warmupFrames = 0;
+        RunResult result;
+        result.frameMs = r.frameMs;
+        result.counted.frameMs = r.frameMs;
+        result.counted.haveCounters = true;
+        result.counted.counters = r.counters;
+        result.counted.hitPixels = r.metrics.hits;
+        result.scene = cpuSceneFacts(*pv, o.iso, spec.params.cellMasks && usesCellMasks(spec.renderer));
+        nlohmann::json row = runRow(spec, result);
+        row["config"] = r.config.name;
+        row["precision"] = r.config.precision == Precision::Double ? "double" : "float";
+        row["cpu_ms_per_frame"] = r.msSum / double(angles.size());
+        jrows.push_back(row);
     }
     csv.close();
     if (!csv) throw std::runtime_error(stem + ".csv: write failed");

@@ -4,6 +4,7 @@
 #include "core/octree_build.h"
 #include "core/scene.h"
 #include "core/parallel.h"
+#include "gpu/launch_config.h"
 
 #include <algorithm>
 #include <chrono>
@@ -79,8 +80,10 @@ public:
     }
 
     Frame renderCpu(RendererKind kind, const FrameSettings& s) const override {
-        if (s.coopBudget >= 0 && isCooperative(kind) && !(s.render.alpha >= 1.0f))
-            throw std::invalid_argument("cooperative slow rays are opaque only (a transparent ray composites in order)");
+        LaunchConfig coop;  // the CPU's launch: its budget only (launchProblem, the one home of the rule)
+        coop.coopBudget = s.coopBudget;
+        if (const LaunchProblem p = launchProblem(coop, isCooperative(kind), s.render.alpha))
+            throw std::invalid_argument(p.reason);
         if (s.coopGroupLanes < 0 || s.coopGroupLanes > 32)
             throw std::invalid_argument("cooperative lanes per ray must be 1..32");
         return s.precision == Precision::Double ? render<double>(kind, s) : render<float>(kind, s);
