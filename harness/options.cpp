@@ -173,6 +173,11 @@ void addRendererParamOptions(CLI::App* c, RenderParams& knobs) {
         }
 }
 
+void addSceneOptions(CLI::App* c, std::string& volume, float& iso) {
+    c->add_option("VOLUME", volume, "volume file or builtin:marschner-lobb[:N]")->required();
+    c->add_option("--iso", iso, "isovalue, in the volume's units")->required();
+}
+
 void addViewOptions(CLI::App* c, std::string& size, float& angle, float& elevation) {
     c->add_option("--size", size, "image size WxH")->capture_default_str();
     c->add_option("--angle", angle, "orbit angle about y, degrees")->capture_default_str();

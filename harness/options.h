@@ -75,6 +75,10 @@ const char* kernelRequestName(KernelRequest r);
 // copies them into the RenderParams a render uses.
 void addRendererParamOptions(CLI::App* c, RenderParams& knobs);
 
+// VOLUME (a file or builtin:marschner-lobb[:N]) and --iso V, both required:
+// the scene of render, error, steps, probe and verify.
+void addSceneOptions(CLI::App* c, std::string& volume, float& iso);
+
 // --size WxH, --angle DEG, --elevation DEG (-89..89): the image and orbit
 // camera of render, run, steps and probe.
 void addViewOptions(CLI::App* c, std::string& size, float& angle, float& elevation);

@@ -373,8 +373,7 @@ Command addErrorCommand(CLI::App& app) {
         "(reference-double), linear (reference-linear), thesis (stackless-thesis-0.0001, -0.001, -0.01, -0.1), march "
         "(march-h<H>-k<K>[-skip], H in 2,1,0.5,0.25,0.125,0.0625, K in 0,4), ert (transparent alpha 0.3: ert-0.9, "
         "ert-0.95, ert-0.99, ert-none), all. Writes DIR/error-<volume>-<iso>.csv and .json.");
-    c->add_option("VOLUME", o->volume, "volume file or builtin:marschner-lobb[:N]")->required();
-    c->add_option("--iso", o->iso, "isovalue, in the volume's units")->required();
+    addSceneOptions(c, o->volume, o->iso);
     c->add_option("--size", o->size, "image size WxH")->capture_default_str();
     c->add_option("--angles", o->angles, "comma-separated orbit angles, degrees")->capture_default_str();
     c->add_option("--elevation", o->elevation, "eye elevation, degrees")

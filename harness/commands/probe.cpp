@@ -155,8 +155,7 @@ Command addProbeCommand(CLI::App& app) {
     auto o = std::make_shared<ProbeOptions>();
     auto* c = app.add_subcommand(
         "probe", "GPU: trace chosen pixels' rays alone with clock64 at every event; cycles per event kind");
-    c->add_option("VOLUME", o->volume, "volume file or builtin:marschner-lobb[:N]")->required();
-    c->add_option("--iso", o->iso, "isovalue, in the volume's units")->required();
+    addSceneOptions(c, o->volume, o->iso);
     c->add_option("--renderer", o->renderer, "renderer name or all (not oracle or march)")->capture_default_str();
     c->add_option("--pixels", o->pixels, "pixels to probe: X,Y[;X,Y...]");
     c->add_option("--slowest", o->slowest,

@@ -326,8 +326,7 @@ void addFrameOptions(CLI::App* c, RenderOptions& o) { addViewOptions(c, o.size, 
 Command addRenderCommand(CLI::App& app) {
     auto o = std::make_shared<RenderOptions>();
     auto* c = app.add_subcommand("render", "Render a volume with one or all renderers, or the one a calibration finds fastest (auto)");
-    c->add_option("VOLUME", o->volume, "volume file or builtin:marschner-lobb[:N]")->required();
-    c->add_option("--iso", o->iso, "isovalue, in the volume's units")->required();
+    addSceneOptions(c, o->volume, o->iso);
     c->add_option("--renderer", o->renderer,
                   "renderer name, all, or auto: calibrate every exact renderer (not the oracle) x L 2..5 over "
                   "--auto-frames frames on the device that renders (the GPU at --size; the CPU at --size scaled "

@@ -118,8 +118,7 @@ Command addStepsCommand(CLI::App& app) {
     auto o = std::make_shared<StepsOptions>();
     auto* c = app.add_subcommand(
         "steps", "Write every pixel's sequence of traversal steps (CPU) for the warp model analysis/warp_model.py");
-    c->add_option("VOLUME", o->volume, "volume file or builtin:marschner-lobb[:N]")->required();
-    c->add_option("--iso", o->iso, "isovalue, in the volume's units")->required();
+    addSceneOptions(c, o->volume, o->iso);
     c->add_option("--out", o->out, "the steps file to write (text, one line per pixel)")->required();
     c->add_option("--renderer", o->renderer, "renderer name (not oracle or march)")->capture_default_str();
     addViewOptions(c, o->size, o->angle, o->elevation);

@@ -89,8 +89,7 @@ Command addVerifyCommand(CLI::App& app) {
     auto o = std::make_shared<VerifyCliOptions>();
     auto* c = app.add_subcommand(
         "verify", "Check ray by ray that every renderer enters the reference's macro cells and gives its colour");
-    c->add_option("VOLUME", o->volume, "volume file or builtin:marschner-lobb[:N]")->required();
-    c->add_option("--iso", o->iso, "isovalue")->required();
+    addSceneOptions(c, o->volume, o->iso);
     c->add_option("--rays", o->rays, "rays per macro-cell size (families cycle: random, axis-parallel, "
                                      "nearly-parallel, lattice points, inside, face and far origins, grazing)")
         ->capture_default_str();
