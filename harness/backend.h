@@ -36,17 +36,24 @@ bool gpuRegisterCapCompiled(int cap);
 // gpu = "none: <reason>".
 std::vector<std::pair<std::string, std::string>> gpuProvenance();
 
-// What ran on the GPU: the timed kernel (core/spec.h) and what the
-// compiler made of it, on which GPU, placement and launch. Written by
-// results.h (kernelFactsJson, kernelValues) under one key set.
-struct KernelFacts {
-    KernelChoice choice;
-    std::string gpu, placement, launch;
+// What the compiler made of one kernel (cudaFuncGetAttributes) and the
+// theoretical occupancy of a launch of it (harness/gpu/gpu_render.h
+// kernelInfo).
+struct KernelResources {
     int registers = 0;
     uint64_t localBytes = 0;         // per thread: spills and stack frame
     uint64_t staticSharedBytes = 0;  // per block
-    double occupancy = 0;            // theoretical: active warps / max warps per SM
+    int maxThreadsPerBlock = 0;      // launches with more threads fail
     int activeWarpsPerSm = 0;
+    double occupancy = 0;            // theoretical: active warps / max warps per SM
+};
+
+// What ran on the GPU: the timed kernel (core/spec.h), its resources, on
+// which GPU, placement and launch. Written by results.h (kernelFactsJson,
+// kernelValues) under one key set.
+struct KernelFacts : KernelResources {
+    KernelChoice choice;
+    std::string gpu, placement, launch;
 };
 
 // The scene as it lies on the device.

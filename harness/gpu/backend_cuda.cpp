@@ -89,15 +89,11 @@ public:
 private:
     KernelFacts facts(const KernelInfo& k, const KernelChoice& c) const {
         KernelFacts f;
+        static_cast<KernelResources&>(f) = k;
         f.choice = c;
         f.gpu = mName;
         f.placement = placementLabel(mScene.placement());
         f.launch = launchLabel(mLaunch);
-        f.registers = k.registers;
-        f.localBytes = k.localBytes;
-        f.staticSharedBytes = k.staticSharedBytes;
-        f.occupancy = k.occupancy;
-        f.activeWarpsPerSm = k.activeWarpsPerSm;
         return f;
     }
 

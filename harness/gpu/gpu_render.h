@@ -71,16 +71,8 @@ private:
     std::unique_ptr<Impl> mImpl;
 };
 
-// What the compiler made of one kernel (cudaFuncGetAttributes) and the
-// theoretical occupancy of a launch of it.
-struct KernelInfo {
-    int registers = 0;
-    uint64_t localBytes = 0;         // per thread: spills and stack frame
-    uint64_t staticSharedBytes = 0;  // per block
-    int maxThreadsPerBlock = 0;      // launches with more threads fail
-    int activeWarpsPerSm = 0;
-    double occupancy = 0;  // active warps / max warps per SM
-};
+// What the compiler made of one kernel (harness/backend.h KernelResources).
+using KernelInfo = KernelResources;
 // `spec`: the timed kernel's spec (kernelChoice's key; ignored when counting).
 KernelInfo kernelInfo(RendererKind kind, const DeviceScene& scene, const LaunchConfig& launch, bool counting = false,
                       const SpecKey& spec = specKey<GenericSpec>());
