@@ -35,10 +35,30 @@ KNOBS = ("iso_test", "stackless_threshold", "alpha", "ert_alpha", "shading", "ma
          "march_skip_empty")
 
 
+# Label items the rows above already read (under their row names), and the results a label carries
+# (what ran, not what was asked): every other label item is an axis read from the data, so a bench axis
+# declared after this script (harness/launch_axes.cpp) needs no line here.
+READ = {"renderer", "dataset", "iso", "levels", "threads", "block", "reg", "placement", "size", "schedule",
+        "kernel_request", "tree_cache", "coop", "cell_masks"} | set(KNOBS)
+RESULTS = {"kernel", "chosen_renderer", "chosen_macro_levels", "auto_frames", "auto_ms"}
+
+
+def other_axes(row):
+    """{key: value} of the label's items that are neither read above nor results."""
+    return {k: v for k, v in label_pairs(row["raw"].get("label")).items() if k not in READ | RESULTS}
+
+
 def key_of(row, axis=None):
-    """The benchmark's axes and knobs; `axis` (compared across) left out as "*"."""
+    """The benchmark's axes and knobs (the rows' AXES, the label's KNOBS, then its other axes by key);
+    `axis` (compared across) left out as "*"."""
     kv = label_pairs(row["raw"].get("label"))
-    return tuple("*" if a == axis else row[a] for a in AXES) + tuple(kv.get(k, "") for k in KNOBS)
+    return (tuple("*" if a == axis else row[a] for a in AXES) + tuple(kv.get(k, "") for k in KNOBS) +
+            tuple(sorted((k, "*" if k == axis else v) for k, v in other_axes(row).items())))
+
+
+def axis_value(row, axis):
+    """The row's value on `axis`: a row column, else the label's item (None where it has neither)."""
+    return row[axis] if axis in AXES else other_axes(row).get(axis)
 
 
 def side(path, axis=None, value=None):
@@ -46,7 +66,7 @@ def side(path, axis=None, value=None):
     rows, ctx = load(path)
     runs = defaultdict(list)
     for r in rows:
-        if r["fps"] is not None and r["renderer"] != "auto" and (axis is None or str(r[axis]) == value):
+        if r["fps"] is not None and r["renderer"] != "auto" and (axis is None or str(axis_value(r, axis)) == value):
             runs[key_of(r, axis)].append(r)
     return runs, ctx
 
@@ -55,9 +75,10 @@ def parse_axis(text):
     """"schedule=blocks,spread" -> ("schedule", "blocks", "spread"); SystemExit if malformed."""
     name, _, values = (text or "").partition("=")
     base, _, new = values.partition(",")
-    allowed = AXES[3:]  # renderer, dataset and iso name the table's rows
-    if name not in allowed or not base or not new or "," in new:
-        raise SystemExit(f"compare_runs.py: --axis expects AXIS=BASE,NEW with AXIS one of {', '.join(allowed)}, "
+    named = AXES[:3]  # renderer, dataset and iso name the table's rows
+    if not name or name in named or name in RESULTS or not base or not new or "," in new:
+        raise SystemExit(f"compare_runs.py: --axis expects AXIS=BASE,NEW with AXIS one of {', '.join(AXES[3:])} "
+                         f"or another item of the benchmarks' labels (not {', '.join(named + tuple(sorted(RESULTS)))}), "
                          f"got '{text}'")
     return name, base, new
 

@@ -21,10 +21,10 @@ sys.path.insert(0, os.path.join(HERE, "..", "analysis"))
 spec.loader.exec_module(compare_runs)
 
 
-def bench(renderer, fps, regs=100, schedule="blocks"):
+def bench(renderer, fps, regs=100, schedule="blocks", extra=""):
     label = (f"renderer={renderer} dataset=engine iso=80 levels=3 threads=256 block=16x16 reg=0 "
              f"placement=tex3d-tex2d size=512x512 schedule={schedule} kernel_request=auto kernel=generic "
-             f"iso_test=exact")
+             f"iso_test=exact" + extra)
     return {"name": f"fps/{renderer}/engine/L3/iso80/256thr/16x16/reg0/tex3d-tex2d/512x512", "run_type": "iteration",
             "label": label, "fps": fps, "registers": regs, "local_bytes": 0}
 
@@ -66,9 +66,25 @@ class CompareRuns(unittest.TestCase):
             self.assertIn("Base: schedule=blocks; new: schedule=spread.", text)
             with self.assertRaises(SystemExit):
                 compare_runs.compare(run, run, compare_runs.parse_axis("schedule=blocks,nothing"))
-            for bad in ("schedule=blocks", "colour=a,b", "schedule=a,b,c", "renderer=dda,reference"):
+            for bad in ("schedule=blocks", "schedule=a,b,c", "renderer=dda,reference", "kernel=a,b", "=a,b"):
                 with self.assertRaises(SystemExit):
                     compare_runs.parse_axis(bad)
+            with self.assertRaises(SystemExit):  # an axis no benchmark has
+                compare_runs.compare(run, run, compare_runs.parse_axis("colour=a,b"))
+
+    def test_an_axis_only_the_labels_name(self):
+        # A bench axis declared after this script (e.g. a launch knob "beam"): read from the labels, it keeps
+        # its values apart and can be compared across, with no line in compare_runs.py.
+        with tempfile.TemporaryDirectory() as d:
+            run = write(d, "run.json", "H100", "dddddddddddd",
+                        [bench("dda", 1000, extra=" beam=0"), bench("dda", 1300, extra=" beam=8"),
+                         bench("reference", 2000, extra=" beam=0"), bench("reference", 2200, extra=" beam=8")])
+            text, ratios = compare_runs.compare(run, run, compare_runs.parse_axis("beam=0,8"))
+            self.assertAlmostEqual(ratios["dda"][0], 1.3)
+            self.assertAlmostEqual(ratios["reference"][0], 1.1)
+            self.assertIn("Base: beam=0; new: beam=8.", text)
+            _, same = compare_runs.compare(run, run)  # without the axis: each beam is its own benchmark
+            self.assertEqual(sorted(same["dda"]), [1.0, 1.0])
 
     def test_reads_a_file_cut_short(self):
         # Google Benchmark's layout (records at indent 4), cut inside the third
