@@ -87,11 +87,7 @@ def merge(paths, allow_mismatch):
             seen[k] = p
             runs.append(run)
 
-    if problems:
-        for msg in problems:
-            print(f"merge_results: {'warning' if allow_mismatch else 'error'}: {msg}", file=sys.stderr)
-        if not allow_mismatch:
-            sys.exit(1)
+    report(problems, allow_mismatch)
 
     context["octbench_shards"] = [
         {
@@ -114,6 +110,14 @@ def merge(paths, allow_mismatch):
     return {"context": context, "benchmarks": runs}
 
 
+def report(problems, allow_mismatch):
+    """Prints each problem (a warning with --allow-mismatch, else an error) and exits 1 on an error."""
+    for msg in problems:
+        print(f"merge_results: {'warning' if allow_mismatch else 'error'}: {msg}", file=sys.stderr)
+    if problems and not allow_mismatch:
+        sys.exit(1)
+
+
 def merge_sweeps(paths, allow_mismatch):
     rows, seen, problems = [], {}, []
     prov0 = None
@@ -134,11 +138,7 @@ def merge_sweeps(paths, allow_mismatch):
                     continue
                 seen[k] = (p, r)
                 rows.append(r)
-    if problems:
-        for msg in problems:
-            print(f"merge_results: {'warning' if allow_mismatch else 'error'}: {msg}", file=sys.stderr)
-        if not allow_mismatch:
-            sys.exit(1)
+    report(problems, allow_mismatch)
     return rows
 
 

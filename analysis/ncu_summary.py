@@ -572,13 +572,21 @@ def runs_in(d):
     return [(r, k) for r in order for k in KERNELS], any_csv
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("dir", help="folder holding ncu-<renderer>-<kernel>-{raw,details}.csv and -stats.json")
+def folder_args(argv, doc, prog, what):
+    """DIR and --out (default DIR) of an Nsight summary script; None (after a message) when DIR is no folder."""
+    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("dir", help=f"folder holding {what}")
     ap.add_argument("--out", default=None, help="output directory (default: DIR)")
     a = ap.parse_args(argv)
     if not os.path.isdir(a.dir):
-        print(f"ncu_summary.py: {a.dir} is not a directory", file=sys.stderr)
+        print(f"{prog}: {a.dir} is not a directory", file=sys.stderr)
+        return None
+    return a
+
+
+def main(argv=None):
+    a = folder_args(argv, __doc__, "ncu_summary.py", "ncu-<renderer>-<kernel>-{raw,details}.csv and -stats.json")
+    if a is None:
         return 1
     runs, any_csv = runs_in(a.dir)
     if not any_csv:

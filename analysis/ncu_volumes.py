@@ -85,7 +85,6 @@ output: no dates or paths, fixed orders, numbers at fixed precision.
 Standard library only; the reading helpers are analysis/ncu_summary.py's.
 """
 
-import argparse
 import importlib.util
 import json
 import math
@@ -425,12 +424,8 @@ def markdown(rows, order, gpu, frames, file_notes):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("dir", help="folder holding ncuvol-<name>-<iso>-<kernel>-raw.csv, -stats.json and .log")
-    ap.add_argument("--out", default=None, help="output directory (default: DIR)")
-    a = ap.parse_args(argv)
-    if not os.path.isdir(a.dir):
-        print(f"ncu_volumes.py: {a.dir} is not a directory", file=sys.stderr)
+    a = ncu_summary.folder_args(argv, __doc__, "ncu_volumes.py", "ncuvol-<name>-<iso>-<kernel>-raw.csv, -stats.json and .log")
+    if a is None:
         return 1
     got = collect(a.dir)
     if got is None:
