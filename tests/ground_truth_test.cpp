@@ -13,6 +13,7 @@
 // rounding at the default eye distance; 1e-9 cell for double).
 #include "harness/cpu/cpu_render.h"
 #include "harness/check/error_metrics.h"
+#include "tests/random_volume.h"
 #include "tests/truth_scene.h"
 
 #include <gtest/gtest.h>
@@ -167,17 +168,7 @@ void expectBoth(const TestVolume<V>& vol, float iso, const CameraParams& cp, int
 }
 
 TestVolume<uint8_t> randomSmooth(Int3 dims, uint32_t seed, Vec3<float> spacing) {
-    std::vector<uint8_t> v(std::size_t(dims.x) * dims.y * dims.z);
-    std::mt19937 rng(seed);
-    for (int z = 0; z < dims.z; ++z)
-        for (int y = 0; y < dims.y; ++y)
-            for (int x = 0; x < dims.x; ++x) {
-                float r = std::sqrt(float((x - dims.x / 2) * (x - dims.x / 2) + (y - dims.y / 3) * (y - dims.y / 3) +
-                                          (z - dims.z / 2) * (z - dims.z / 2)));
-                int val = int(255 - 12 * r) + int(rng() % 40);
-                v[(std::size_t(z) * dims.y + y) * dims.x + x] = uint8_t(std::clamp(val, 0, 255));
-            }
-    return TestVolume<uint8_t>(std::move(v), dims, spacing);
+    return TestVolume<uint8_t>(randomVoxels(dims, seed, true), dims, spacing);  // tests/random_volume.h
 }
 
 TestVolume<float> randomFloat(Int3 dims, uint32_t seed) {
