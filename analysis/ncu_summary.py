@@ -219,6 +219,17 @@ def read_details(path):
     return len(ids), m, info
 
 
+def stats_entries(j):
+    """The renderer entries of a `render --stats` file ({"renderers": [...]}, a list, or one entry); None if none."""
+    if isinstance(j, dict) and isinstance(j.get("renderers"), list):
+        return j["renderers"]
+    if isinstance(j, list):
+        return j
+    if isinstance(j, dict) and "renderer" in j:
+        return [j]
+    return None
+
+
 def read_stats(path, renderer):
     """(the stats entry of `renderer`, None), or (None, why not)."""
     try:
@@ -232,13 +243,8 @@ def read_stats(path, renderer):
         j = json.loads(text)
     except ValueError:
         return None, "stats not JSON"
-    if isinstance(j, dict) and isinstance(j.get("renderers"), list):
-        entries = j["renderers"]
-    elif isinstance(j, list):
-        entries = j
-    elif isinstance(j, dict) and "renderer" in j:
-        entries = [j]
-    else:
+    entries = stats_entries(j)
+    if entries is None:
         return None, "stats hold no renderer entry"
     entries = [e for e in entries if isinstance(e, dict)]
     volume = j.get("volume") if isinstance(j, dict) else None

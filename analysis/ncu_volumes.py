@@ -179,13 +179,8 @@ def load_stats(path):
         j = json.loads(text)
     except ValueError:
         return {}, None, "stats not JSON"
-    if isinstance(j, dict) and isinstance(j.get("renderers"), list):
-        entries = j["renderers"]
-    elif isinstance(j, list):
-        entries = j
-    elif isinstance(j, dict) and "renderer" in j:
-        entries = [j]
-    else:
+    entries = ncu_summary.stats_entries(j)
+    if entries is None:
         return {}, None, "stats hold no renderer entry"
     by = {}
     for e in entries:
