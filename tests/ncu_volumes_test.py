@@ -31,18 +31,21 @@ row per kernel, 1000 rays (40 x 25) per frame:
 
 import csv
 import importlib.util
-import io
 import json
 import os
 import shutil
 import tempfile
 import unittest
-from contextlib import redirect_stderr, redirect_stdout
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 _spec = importlib.util.spec_from_file_location("ncu_volumes", os.path.join(ROOT, "analysis", "ncu_volumes.py"))
 nv = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(nv)
+# The Nsight summary's test helpers: quiet (a main's rc and stderr) and read.
+_tspec = importlib.util.spec_from_file_location("ncu_summary_test", os.path.join(ROOT, "tests", "ncu_summary_test.py"))
+_nst = importlib.util.module_from_spec(_tspec)
+_tspec.loader.exec_module(_nst)
+quiet, read = _nst.quiet, _nst.read
 
 IDENT = ["ID", "Process ID", "Process Name", "Host Name", "Kernel Name", "Context", "Stream", "Block Size",
          "Grid Size", "Device", "CC"]
@@ -140,17 +143,6 @@ def build(d):
     open(os.path.join(d, "ncuvol-bonsai-40-auto-raw.csv"), "w").close()
     with open(os.path.join(d, "ncuvol-bonsai-40-auto.log"), "w") as f:
         f.write("==ERROR== The application returned an error code (1).\n")
-
-
-def quiet(fn, *a, **kw):
-    with redirect_stdout(io.StringIO()), redirect_stderr(io.StringIO()) as err:
-        rc = fn(*a, **kw)
-    return rc, err.getvalue()
-
-
-def read(path, mode="r"):
-    with open(path, mode) as f:
-        return f.read()
 
 
 class NcuVolumesTest(unittest.TestCase):
