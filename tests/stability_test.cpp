@@ -93,11 +93,7 @@ public:
         p.cellMasks = masks;  // PreparedVolume's masks: the CPU backend's path
         DeviceImage img;
         if (job.orbit) {
-            FrameSettings fs;
-            fs.width = job.camera.width;
-            fs.height = job.camera.height;
-            fs.camera = job.orbitParams;
-            fs.render = p;
+            FrameSettings fs = job.orbitFrame(masks);
             fs.threads = 1;
             Frame f = mPrepared->renderCpu(kind, fs);
             img.rgba = std::move(f.rgba);

@@ -27,6 +27,7 @@
 #pragma once
 
 #include "harness/check/truth_scene.h"
+#include "harness/cpu/cpu_render.h"
 #include "io/volume_io.h"
 
 #include <cstdint>
@@ -71,6 +72,16 @@ struct Job {
     std::string label;
     Tolerance tol;
     int pixels() const { return camera.width * camera.height; }
+    // An orbit job's frame as a device renders it: its size and orbit camera, its iso, masks as asked.
+    FrameSettings orbitFrame(bool masks) const {
+        FrameSettings fs;
+        fs.width = camera.width;
+        fs.height = camera.height;
+        fs.camera = orbitParams;
+        fs.render.iso = iso;
+        fs.render.cellMasks = masks;
+        return fs;
+    }
 };
 
 // What a case's function yields its volumes and rays into.

@@ -48,13 +48,7 @@ public:
             GpuSession& s = session(job.volume);
             Frame f;
             if (job.orbit) {
-                FrameSettings fs;
-                fs.width = job.camera.width;
-                fs.height = job.camera.height;
-                fs.camera = job.orbitParams;
-                fs.render.iso = job.iso;
-                fs.render.cellMasks = masks;
-                f = s.render(kind, fs);
+                f = s.render(kind, job.orbitFrame(masks));
             } else {
                 RenderParams p;
                 p.iso = job.iso;
