@@ -24,7 +24,7 @@ void refuse(const LaunchProblem& p) {
 // Masks are built for a renderer that reads them only; a run without them
 // reports none (the bench's rule, for every command).
 SceneFacts masksOf(SceneFacts f, const RunSpec& run) {
-    if (!(run.params.cellMasks && usesCellMasks(run.renderer))) f.maskBytes = 0, f.maskBuildMs = 0;
+    if (!readsCellMasks(run.renderer, run.params)) f.maskBytes = 0, f.maskBuildMs = 0;
     return f;
 }
 
@@ -73,7 +73,7 @@ public:
 
 private:
     SceneFacts facts(const RunSpec& run) const {
-        return cpuSceneFacts(mPv, run.params.iso, run.params.cellMasks && usesCellMasks(run.renderer));
+        return cpuSceneFacts(mPv, run.params.iso, readsCellMasks(run.renderer, run.params));
     }
 
     const PreparedVolume& mPv;
@@ -83,8 +83,7 @@ private:
 class GpuRunSession final : public Session {
 public:
     GpuRunSession(const PreparedVolume& pv, const RunSpec& base)
-        : mSession(GpuSession::open(pv, base.placement, base.launch)), mPlacement(base.placement),
-          mLaunch(launchLabel(base.launch)) {}
+        : mSession(GpuSession::open(pv, base.placement, base.launch)), mPlacement(base.placement) {}
 
     Device device() const override { return Device::Gpu; }
     std::string deviceLabel() const override { return mSession->deviceLabel(); }
@@ -96,8 +95,7 @@ public:
         if (placementLabel(run.placement) != placementLabel(mPlacement))
             return {"--placement", "this session's scene lies as " + placementLabel(mPlacement) + ", not " +
                                        placementLabel(run.placement) + " (open another)"};
-        const std::string launch = launchLabel(run.launch);
-        if (launch != mLaunch) mSession->setLaunch(run.launch), mLaunch = launch;
+        mSession->setLaunch(run.launch);
         return {};
     }
 
@@ -109,7 +107,7 @@ public:
         return f;
     }
 
-    // The protocol's counting orbit first (warm-up and counters), then the timed one.
+    // The protocol in one call (measureFps): warm-up, the timed frames, then the counting pass.
     RunResult orbit(const RunSpec& run) override {
         refuse(prepare(run));
         RunResult r;
@@ -123,7 +121,6 @@ public:
 private:
     std::unique_ptr<GpuSession> mSession;
     Placement mPlacement;
-    std::string mLaunch;
 };
 
 }  // namespace

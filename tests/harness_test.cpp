@@ -377,7 +377,9 @@ TEST(Results, PerRaySchemaFollowsTheCounterList) {
         EXPECT_DOUBLE_EQ(v[std::size_t(i)].second, double(i));
     }
     EXPECT_EQ(v[std::size_t(kRayCounterCount)].first, "deepest_stack");
-    EXPECT_EQ(perRayJson(t, 2.0)["deepest_stack"], 7);
+    nlohmann::json row;  // as every row writes them (addValues): the totals stay integers
+    addValues(row, v);
+    EXPECT_EQ(row["deepest_stack"], 7);
     const nlohmann::json p = provenanceJson();
     for (const char* key : {"octbench_git_sha", "octbench_git_dirty", "octbench_build_type", "octbench_cxx",
                             "octbench_nvcc", "octbench_cuda_fmad", "gpu"})

@@ -163,6 +163,8 @@ inline bool needsOracleHints(RendererKind k) {
 inline bool usesCellMasks(RendererKind k) {
     return withTraversal(k, [](auto t) { return detail::MasksTrait<decltype(t)>::value; });
 }
+// Whether a render of renderer k with p reads masks: p asks and k reads them.
+inline bool readsCellMasks(RendererKind k, const RenderParams& p) { return p.cellMasks && usesCellMasks(k); }
 
 inline RendererParams rendererParams(RendererKind k) {
     return withTraversal(k, [](auto t) { return detail::ParamsTrait<decltype(t)>::get(); });

@@ -85,8 +85,7 @@ void runCase(benchmark::State& state, const Case& asked, const Options& o, Scene
             run.renderer = pick->kind;
             run.macroLevels = pick->levels;
         }
-        Session& session = cache.get(o.data, c.name, c.dataset.file, run);
-        if (const LaunchProblem p = session.prepare(run)) throw std::invalid_argument(p.reason);
+        Session& session = cache.get(o.data, c.name, c.dataset.file, run);  // orbit() prepares the run
         // The untimed first orbit: warm-up, and the counters; then the timed orbits.
         RunResult result = session.orbit(run);
         result.frameMs.clear();

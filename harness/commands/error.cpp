@@ -29,6 +29,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <numeric>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -170,7 +171,7 @@ struct Row {
     ErrorConfig config;
     ErrorMetrics metrics;
     std::vector<double> frameMs;  // per angle: the median of --repeats frame times
-    double msSum = 0;
+    double meanMs() const { return std::accumulate(frameMs.begin(), frameMs.end(), 0.0) / double(frameMs.size()); }
     CounterTotals counters;
     uint64_t rays = 0;
 };
@@ -217,12 +218,12 @@ std::string csvRow(const std::string& volume, float iso, const Row& r, const Fra
     const double rays = double(r.rays);
     std::ostringstream o;
     o << volume << ',' << fmt(iso) << ',' << c.name << ',' << c.group << ',' << rendererName(c.kind()) << ','
-      << (c.precision == Precision::Double ? "double" : "float") << ','
+      << precisionName(c.precision) << ','
       << (c.run.params.isoTest == IsoTest::Exact ? "exact" : "linear") << ',' << knobCells(c)
       << fmt(c.run.params.alpha) << ',' << (c.transparent() ? fmt(c.run.params.ertAlpha) : "") << ',' << base.width << ',' << base.height << ',' << angles << ','
       << m.pixels << ',' << m.truthHits << ',' << m.hits << ',' << m.hitMissDiffer << ',' << g(m.hitMissShare())
       << ',' << g(m.colourRmse()) << ',' << g(m.colourMax) << ',' << g(m.depthMean()) << ',' << g(m.depthMedian()) << ',' << g(m.depthMax) << ','
-      << g(r.msSum / angles) << ',' << threads << ',' << g(double(r.counters[RayCounterIndex::samples]) / rays)
+      << g(r.meanMs()) << ',' << threads << ',' << g(double(r.counters[RayCounterIndex::samples]) / rays)
       << ',' << g(double(r.counters[RayCounterIndex::cellsStepped]) / rays) << ',' << r.counters.capHits();
     return o.str();
 }
@@ -293,7 +294,6 @@ int runError(const ErrorOptions& o) {
             for (int k = 1; k < o.repeats; ++k) ms.push_back(pv->renderCpu(r.config.kind(), fs).milliseconds);
             const double mid = median(ms);  // harness/record/median.h
             r.frameMs.push_back(mid);
-            r.msSum += mid;
             r.counters.merge(f.counters);
             r.rays += f.rays();
             std::fprintf(stderr, "  [%zu/%zu] angle %g %-24s %9.1f ms\n", i + 1, rows.size(), double(angle),
@@ -323,11 +323,11 @@ int runError(const ErrorOptions& o) {
         result.counted.haveCounters = true;
         result.counted.counters = r.counters;
         result.counted.hitPixels = r.metrics.hits;
-        result.scene = cpuSceneFacts(*pv, o.iso, spec.params.cellMasks && usesCellMasks(spec.renderer));
+        result.scene = cpuSceneFacts(*pv, o.iso, readsCellMasks(spec.renderer, spec.params));
         nlohmann::json row = runRow(spec, result);
         row["config"] = r.config.name;
-        row["precision"] = r.config.precision == Precision::Double ? "double" : "float";
-        row["cpu_ms_per_frame"] = r.msSum / double(angles.size());
+        row["precision"] = precisionName(r.config.precision);
+        row["cpu_ms_per_frame"] = r.meanMs();
         jrows.push_back(row);
     }
     csv.close();

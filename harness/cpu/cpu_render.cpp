@@ -231,7 +231,7 @@ private:
     // p with the masks of its isovalue where it asks for them and the
     // renderer reads them; otherwise p without any.
     RenderParams withMasks(RendererKind kind, RenderParams p) const {
-        p.cellMask = p.cellMasks && usesCellMasks(kind) ? cellMask(p.iso).view : CellMaskView{};
+        p.cellMask = readsCellMasks(kind, p) ? cellMask(p.iso).view : CellMaskView{};
         return p;
     }
 

@@ -51,7 +51,7 @@ gpu::FrameSpec frameAt(const FrameSettings& fs, float angleDeg) {
 // renderer reads them (usesCellMasks); otherwise without any. Built before
 // any frame's timing starts (DeviceScene::cellMask).
 RenderParams withMasks(RendererKind k, const DeviceScene& scene, RenderParams p) {
-    p.cellMask = p.cellMasks && usesCellMasks(k) ? scene.cellMask(p.iso).view : CellMaskView{};
+    p.cellMask = readsCellMasks(k, p) ? scene.cellMask(p.iso).view : CellMaskView{};
     return p;
 }
 
@@ -102,7 +102,7 @@ void checkLaunch(RendererKind k, const LaunchConfig& l, const KernelInfo& info, 
     if (width < 1 || height < 1 || height > 65535 * l.blockY)
         throw GpuError("image size " + std::to_string(width) + "x" + std::to_string(height) + " not supported");
     if (const LaunchProblem p = launchProblem(l, isCooperative(k), alpha)) throw GpuError(p.reason);
-    if (l.blockX < 1 || l.blockY < 1 || l.threads() > info.maxThreadsPerBlock)
+    if (l.threads() > info.maxThreadsPerBlock)
         throw GpuError(std::string(rendererName(k)) + ": block " + std::to_string(l.blockX) + "x" +
                        std::to_string(l.blockY) + " not launchable: the kernel (reg cap " +
                        std::to_string(l.maxRegisters) + ", " + std::to_string(info.registers) +

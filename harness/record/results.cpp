@@ -1,6 +1,7 @@
 #include "harness/record/results.h"
 
 #include "harness/launch_axes.h"
+#include "harness/options.h"
 #include "harness/record/median.h"
 #include "octbench_git.h"  // generated at build time (cmake/git_info.cmake)
 
@@ -57,8 +58,6 @@ ResultValues fpsValues(const FpsStats& s) {
     return {{"frames", s.frames},       {"frame_ms_median", s.medianMs}, {"fps_avg", s.avgFps},
             {"fps_min", s.minFps},      {"fps_max", s.maxFps},           {"mrays_per_s", s.mraysPerSec}};
 }
-
-void addFpsJson(nlohmann::json& j, const FpsStats& s) { addValues(j, fpsValues(s)); }
 
 ResultValues kernelValues(const KernelFacts& k) {
     return {{"registers", k.registers},
@@ -145,15 +144,6 @@ ResultValues perRayValues(const CounterTotals& t, double rays) {
     return v;
 }
 
-nlohmann::json perRayJson(const CounterTotals& t, double rays) {
-    nlohmann::json c;
-    for (const auto& [key, value] : perRayValues(t, rays)) c[key] = value;
-    c["deepest_stack"] = t.deepestStack;  // the two totals stay integers
-
-    c["cap_hits"] = t.capHits();
-    return c;
-}
-
 void addRendererParamsJson(RendererKind kind, const RenderParams& p, nlohmann::json& j) {
     for (const RendererParam& r : rendererParams(kind)) {
         if (r.type == RendererParam::Type::Flag) j[r.key] = p.*r.flag;
@@ -177,7 +167,7 @@ nlohmann::json specJson(const RunSpec& spec) {
     j["iso_test"] = p.isoTest == IsoTest::Exact ? "exact" : "linear";
     j["shading"] = p.shading.lit ? "lit" : "flat";
     j["alpha"] = p.alpha;
-    j["cell_masks"] = p.cellMasks && usesCellMasks(spec.renderer) ? "on" : "off";
+    j["cell_masks"] = readsCellMasks(spec.renderer, p) ? "on" : "off";
     addRendererParamsJson(spec.renderer, p, j);
     j["coop_budget"] = isCooperative(spec.renderer) ? spec.launch.coopBudget : -1;
     j["width"] = spec.width;
@@ -186,7 +176,7 @@ nlohmann::json specJson(const RunSpec& spec) {
     j["elevation"] = spec.camera.elevationDeg;
     j["placement"] = placementLabel(spec.placement);
     j["launch"] = launchLabel(spec.launch);
-    j["kernel_request"] = spec.kernel == KernelRequest::Generic ? "generic" : "auto";
+    j["kernel_request"] = kernelRequestName(spec.kernel);
     j["frames"] = spec.protocol.frames;
     j["step_deg"] = spec.protocol.stepDeg;
     j["warmup_frames"] = spec.protocol.warmupFrames;
@@ -233,7 +223,7 @@ nlohmann::json frameFactsJson(const Frame& f, RendererKind kind, const std::stri
     nlohmann::json j;
     j["renderer"] = rendererName(kind);
     j["device"] = device;
-    j["precision"] = precision == Precision::Double ? "double" : "float";
+    j["precision"] = precisionName(precision);
     j["hit_pixels"] = f.hitPixels;
     j["image_hash"] = hexHash(f.imageHash());
     j["stack_bytes_depth10"] = stackBytes(kind, kMaxTreeDepth);

@@ -45,12 +45,10 @@ void addValues(nlohmann::json& j, const ResultValues& v);
 
 // frames, frame_ms_median, fps_avg, fps_min, fps_max, mrays_per_s.
 ResultValues fpsValues(const FpsStats& s);
-void addFpsJson(nlohmann::json& j, const FpsStats& s);
 
 // The per-ray schema: every counter's per-ray average (OCT_RAY_COUNTERS'
 // keys, in order), then deepest_stack and cap_hits (totals).
 ResultValues perRayValues(const CounterTotals& t, double rays);
-nlohmann::json perRayJson(const CounterTotals& t, double rays);
 
 // registers, local_bytes, static_smem_bytes, occupancy, active_warps_per_sm.
 ResultValues kernelValues(const KernelFacts& k);
