@@ -25,7 +25,7 @@ traversal (namespaces dropped; mangled names too): DdaTraversal dda,
 ReferenceTraversal reference, FullStackTraversal fullstack,
 ParentStoreTraversal parentstore, SkipStoreTraversal skipstore,
 StacklessTraversal stackless, StacklessThesisTraversal stackless-thesis,
-MarchTraversal march, OracleTraversal oracle; another <Name>Traversal becomes
+WideTraversal wide, MarchTraversal march, OracleTraversal oracle; another <Name>Traversal becomes
 <name> in lower case, hyphenated at its capitals. A kernel without a
 traversal is left out (noted). `render` launches each renderer's timed
 kernel LAUNCHES_PER_RENDERER = 4 times (warm-up and timed frame, then the
@@ -39,7 +39,7 @@ Writes into --out (default DIR):
   ncu_volumes.csv  one row per pair x renderer x request (pairs by name, then
                    iso as a number; renderers in the order dda reference
                    fullstack parentstore skipstore stackless stackless-thesis
-                   march oracle, others after, sorted; auto before generic):
+                   wide march oracle, others after, sorted; auto before generic):
                    the octbench kernel, whether it is specialised, the CUDA
                    kernel and its ID, duration (us), thread and warp
                    instructions, active threads per warp, registers per
@@ -108,7 +108,7 @@ LAUNCHES_PER_RENDERER = 4
 TRAVERSALS = {"DdaTraversal": "dda", "ReferenceTraversal": "reference", "FullStackTraversal": "fullstack",
               "ParentStoreTraversal": "parentstore", "SkipStoreTraversal": "skipstore",
               "StacklessTraversal": "stackless", "StacklessThesisTraversal": "stackless-thesis",
-              "MarchTraversal": "march", "OracleTraversal": "oracle"}
+              "WideTraversal": "wide", "MarchTraversal": "march", "OracleTraversal": "oracle"}
 FILE_RE = re.compile(r"^ncuvol-(?P<name>[A-Za-z0-9_]+)-(?P<iso>-?[0-9.]+)-(?P<k>auto|generic)"
                      r"(?P<suffix>-raw\.csv|-stats\.json|\.log|\.ncu-rep)$")
 FIGURES = ["duration", "thread_inst", "warp_inst", "registers", "sm_active", "sm_elapsed"]

@@ -63,13 +63,59 @@ inline uint64_t cellMaskWordCount(Int3 cells) {
 // Word indices are 32-bit arithmetic on the GPU: at most 2^32 words (32 GiB).
 constexpr uint64_t kMaxCellMaskWords = uint64_t(1) << 32;
 
+// The bricks' words are the leaves of a 64-ary occupancy tree (issue 32's
+// `wide`, variants/wide/): word level 0 is the bricks, and a word of level
+// k >= 1 has one bit per 4x4x4 block of level k - 1, set iff that block's
+// word is non-zero (so a clear bit at any level means no cell under it has
+// its bit set). Level k has ceil(cells / 4^(k+1)) words per axis, in the
+// same x-fastest order, stored after level k - 1; the top level is one word.
+// The levels above the bricks add under 1/63 of the bricks' words.
+// The deepest tree is 16 << 9 = 8192 cells a side (kMaxTreeDepth, 5-level
+// macro cells): 2048 bricks, then 512, ..., 2, 1: seven levels.
+constexpr int kMaxMaskLevels = 7;
+
+// Words per axis of each level for a grid of `cells` trilinear cells, and the
+// level count: what CellMaskView holds.
+struct CellMaskLevels {
+    int levels = 1;
+    Int3 dims[kMaxMaskLevels] = {};
+    uint32_t offset[kMaxMaskLevels] = {};
+    uint64_t totalWords = 0;
+};
+inline CellMaskLevels cellMaskLevels(Int3 cells) {
+    CellMaskLevels l;
+    Int3 d{(cells.x + 3) >> 2, (cells.y + 3) >> 2, (cells.z + 3) >> 2};
+    uint64_t at = 0;
+    for (int k = 0;; ++k) {
+        l.dims[k] = d;
+        l.offset[k] = uint32_t(at);
+        at += uint64_t(d.x) * uint64_t(d.y) * uint64_t(d.z);
+        if ((d.x == 1 && d.y == 1 && d.z == 1) || k + 1 == kMaxMaskLevels) {
+            l.levels = k + 1;
+            break;
+        }
+        d = {(d.x + 3) >> 2, (d.y + 3) >> 2, (d.z + 3) >> 2};
+    }
+    l.totalWords = at;
+    return l;
+}
+
 // What a walk reads: the words of one isovalue (device or host memory).
 // words == nullptr: no masks; every decision reads the corners and the tree.
 struct CellMaskView {
     const uint64_t* words = nullptr;
     Int3 bricks{0, 0, 0};
+    // The tree's levels (makeCellMaskView); levels 1: the bricks alone.
+    int levels = 1;
+    Int3 dims[kMaxMaskLevels] = {};
+    uint32_t offset[kMaxMaskLevels] = {};
 
     OCT_HOSTDEV bool enabled() const { return words != nullptr; }
+    // The word of node n of level k (n in words of that level).
+    OCT_HOSTDEV uint64_t nodeWord(int k, Int3 n) const {
+        const Int3 d = dims[k];
+        return word(offset[k] + (uint32_t(n.z) * uint32_t(d.y) + uint32_t(n.y)) * uint32_t(d.x) + uint32_t(n.x));
+    }
     OCT_HOSTDEV uint32_t wordIndex(Int3 c) const {
         return (uint32_t(c.z >> kMaskBrickLog2) * uint32_t(bricks.y) + uint32_t(c.y >> kMaskBrickLog2)) *
                    uint32_t(bricks.x) +
@@ -93,6 +139,47 @@ struct CellMaskView {
         return w & (uint64_t(0x330033) << bitIndex(c));
     }
 };
+
+// The view of a build's words (every level, cellMaskLevels(cells).totalWords).
+inline CellMaskView makeCellMaskView(const uint64_t* words, Int3 cells) {
+    const CellMaskLevels l = cellMaskLevels(cells);
+    CellMaskView v;
+    v.words = words;
+    v.bricks = l.dims[0];
+    v.levels = l.levels;
+    for (int k = 0; k < kMaxMaskLevels; ++k) v.dims[k] = l.dims[k], v.offset[k] = l.offset[k];
+    return v;
+}
+
+// The word of node n of level k >= 1 from level k - 1's words (v's layout;
+// v.words holds level k - 1): bit i | j << 2 | l << 4 set iff child
+// 4n + (i, j, l) exists and its word is non-zero.
+OCT_HOSTDEV inline uint64_t cellMaskNodeWord(const CellMaskView& v, int k, Int3 n) {
+    const Int3 d = v.dims[k - 1];
+    uint64_t w = 0;
+    for (int l = 0; l < 4; ++l)
+        for (int j = 0; j < 4; ++j)
+            for (int i = 0; i < 4; ++i) {
+                const Int3 c{4 * n.x + i, 4 * n.y + j, 4 * n.z + l};
+                if (c.x < d.x && c.y < d.y && c.z < d.z && v.nodeWord(k - 1, c) != 0)
+                    w |= uint64_t(1) << (i | (j << 2) | (l << 4));
+            }
+    return w;
+}
+
+// Fills the levels above the bricks of `words` (laid out as v, whose words
+// are these): the host builds' last step; the device runs cellMaskNodeWord
+// per node (gpu/cell_mask.cu).
+inline void cellMaskUpperLevels(const CellMaskView& v, uint64_t* words) {
+    for (int k = 1; k < v.levels; ++k) {
+        const Int3 d = v.dims[k];
+        for (int z = 0; z < d.z; ++z)
+            for (int y = 0; y < d.y; ++y)
+                for (int x = 0; x < d.x; ++x)
+                    words[v.offset[k] + (uint64_t(z) * uint64_t(d.y) + uint64_t(y)) * uint64_t(d.x) + uint64_t(x)] =
+                        cellMaskNodeWord(v, k, Int3{x, y, z});
+    }
+}
 
 // Whether a tree of this layout's leaf test can be read from the mask
 // (a leaf lies inside one brick).

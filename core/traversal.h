@@ -45,6 +45,7 @@ OCT_HOSTDEV OCT_INLINE uint32_t iterationCap(const OctreeLayout& l) {
 struct IterationGuard {
     uint32_t left;
     OCT_HOSTDEV explicit IterationGuard(const OctreeLayout& l) : left(iterationCap(l)) {}
+    OCT_HOSTDEV explicit IterationGuard(uint32_t cap) : left(cap) {}
     template <typename Ctx>
     OCT_HOSTDEV bool exhausted(Ctx& ctx) {
         if (left == 0) {

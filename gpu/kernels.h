@@ -82,7 +82,8 @@ struct RendererKernels {
 void launchOracleHints(const DeviceSceneView& s, cudaStream_t stream, const FrameSpec& frame, uint32_t* hints);
 
 // The occupancy masks of isovalue iso (gpu/cell_mask.cu, core/cell_mask.h):
-// cellMaskWordCount(cells) words, the CPU's build bit for bit; enqueued on
+// cellMaskLevels(cells).totalWords words (the bricks, then the occupancy
+// tree's levels above them), the CPU's build bit for bit; enqueued on
 // `stream`. Throws GpuError past kMaxCellMaskWords.
 void launchCellMask(const DeviceSceneView& s, cudaStream_t stream, float iso, uint64_t* words);
 

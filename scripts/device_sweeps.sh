@@ -53,8 +53,8 @@ bench() { local tag=$1 lim=$2; shift 2; local s=$(date +%s)
 # The shared pairs of the GPU agreement check (scripts/device_run.sh).
 SETS="bucky:128 tooth:160 engine:80 bonsai:40 aneurism:80 headsq:500 headsq:1150 cranium:226 cranium:-142 stent:300 brain1:1000"
 K4=dda,reference,fullstack,stackless; K5=$K4,oracle
-ALL=dda,reference,fullstack,parentstore,skipstore,stackless,stackless-thesis,oracle
-EXACT=dda,reference,fullstack,parentstore,skipstore,stackless,oracle
+ALL=dda,reference,fullstack,parentstore,skipstore,stackless,stackless-thesis,wide,oracle
+EXACT=dda,reference,fullstack,parentstore,skipstore,stackless,wide,oracle
 # The thesis' datasets: engine as shipped and the two stand-ins (results/nvidia-h100-80gb-hbm3/README.md, table 6.1).
 THESIS=engine,cranium@512x512x174,engine@1004x525x439
 # octbench error's configurations (harness/commands/error.cpp), for their GPU

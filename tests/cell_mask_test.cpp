@@ -91,6 +91,33 @@ struct NCellObserver : NullObserver {
     void maskedCell(Int3) { ++masked; }
 };
 
+// The occupancy tree above the bricks (issue 32's wide): a bit of level k
+// >= 1 is set iff some cell under its block has its bit set, counted from the
+// cells' bits themselves; the top level is one word.
+void expectTreeAboveBricks(const CellMaskView& v, Int3 cells, const std::string& what) {
+    ASSERT_EQ(v.dims[v.levels - 1].x * v.dims[v.levels - 1].y * v.dims[v.levels - 1].z, 1) << what;
+    for (int k = 1; k < v.levels; ++k) {
+        const int side = 1 << (2 * k);  // cells per side of a level-(k-1) node, the blocks of level k's bits
+        for (int z = 0; z < v.dims[k].z; ++z)
+            for (int y = 0; y < v.dims[k].y; ++y)
+                for (int x = 0; x < v.dims[k].x; ++x) {
+                    const uint64_t w = v.nodeWord(k, {x, y, z});
+                    for (int bit = 0; bit < 64; ++bit) {
+                        const Int3 child{4 * x + (bit & 3), 4 * y + ((bit >> 2) & 3), 4 * z + (bit >> 4)};
+                        bool any = false;
+                        for (int cz = child.z * side; cz < std::min((child.z + 1) * side, cells.z) && !any; ++cz)
+                            for (int cy = child.y * side; cy < std::min((child.y + 1) * side, cells.y) && !any; ++cy)
+                                for (int cx = child.x * side; cx < std::min((child.x + 1) * side, cells.x) && !any; ++cx) {
+                                    const Int3 c{cx, cy, cz};
+                                    any = (v.word(v.wordIndex(c)) >> CellMaskView::bitIndex(c)) & 1u;
+                                }
+                        ASSERT_EQ(((w >> bit) & 1u) != 0, any) << what << " level " << k << " node " << x << " " << y
+                                                                << " " << z << " bit " << bit;
+                    }
+                }
+    }
+}
+
 template <typename V>
 void expectWordsAreTheTests(const PreparedVolume& pv, float iso, const std::string& what) {
     const HostVolume& hv = pv.volume();
@@ -101,7 +128,7 @@ void expectWordsAreTheTests(const PreparedVolume& pv, float iso, const std::stri
     const CellMaskBuild m = pv.cellMask(iso);
     const Int3 cells = vol.cells(), b = m.view.bricks;
     ASSERT_EQ(b.x, (cells.x + 3) / 4);
-    ASSERT_EQ(m.bytes, uint64_t(b.x) * b.y * b.z * 8);
+    ASSERT_EQ(m.bytes, cellMaskLevels(cells).totalWords * 8);
     const int shift = pv.layout().macroLevels - 1;
     uint64_t set = 0;
     for (int z = 0; z < b.z * 4; ++z)
@@ -130,6 +157,7 @@ void expectWordsAreTheTests(const PreparedVolume& pv, float iso, const std::stri
                             }
                     ASSERT_EQ(m.view.leafBits({x, y, z}, s) != 0, any) << what << " leaf " << x << " " << y << " " << z;
                 }
+    expectTreeAboveBricks(m.view, cells, what);
     EXPECT_EQ(pv.cellMask(iso).view.words, m.view.words) << what << ": kept, not rebuilt";
     (void)set;
 }
@@ -153,7 +181,7 @@ void expectSameDecisions(const PreparedVolume& pv, float iso, float alpha, uint6
     const Scene<VolumeView<V>, OctreeView<V>> a{vol, tree, Camera{}, plain}, b{vol, tree, Camera{}, masked};
     uint64_t nCells = 0, skipped = 0, fewerSteps = 0, hits = 0;
     for (RendererKind k : kAllRenderers) {
-        if (!usesCellMasks(k) || needsOracleHints(k)) continue;
+        if (!usesCellMasks(k) || needsCellMasks(k) || needsOracleHints(k)) continue;  // wide: never without
         withTraversal(k, [&](auto t) {
             using Tr = decltype(t);
             for (uint64_t i = 0; i < rays; ++i) {
@@ -214,6 +242,25 @@ TEST(CellMask, LayoutAndLeafBits) {
     const CellMaskView w{&all, {1, 1, 1}};
     EXPECT_EQ(w.leafBits({1, 0, 1}, 2), uint64_t(0x330033) << (2 + 32));
     EXPECT_EQ(w.leafBits({0, 0, 0}, 4), all);
+}
+
+TEST(CellMask, TreeLevelsAboveTheBricks) {
+    // engine's 255 x 255 x 127 cells: 64 x 64 x 32 bricks, then 16 x 16 x 8, 4 x 4 x 2, one word.
+    const CellMaskLevels e = cellMaskLevels({255, 255, 127});
+    ASSERT_EQ(e.levels, 4);
+    EXPECT_EQ(e.dims[1].x, 16);
+    EXPECT_EQ(e.dims[1].z, 8);
+    EXPECT_EQ(e.dims[2].z, 2);
+    EXPECT_EQ(e.offset[1], 64u * 64u * 32u);
+    EXPECT_EQ(e.offset[2], 64u * 64u * 32u + 16u * 16u * 8u);
+    EXPECT_EQ(e.totalWords, 64u * 64u * 32u + 16u * 16u * 8u + 32u + 1u);
+    const CellMaskLevels one = cellMaskLevels({3, 1, 4});  // one brick: it is the top
+    EXPECT_EQ(one.levels, 1);
+    EXPECT_EQ(one.totalWords, 1u);
+    // The largest tree (8192 cells a side) ends in one word within the levels' bound.
+    const CellMaskLevels big = cellMaskLevels({8192, 8192, 8192});
+    EXPECT_EQ(big.levels, kMaxMaskLevels);
+    EXPECT_EQ(big.dims[big.levels - 1].x * big.dims[big.levels - 1].y * big.dims[big.levels - 1].z, 1);
 }
 
 TEST(CellMask, CornerPredicateMatchesTheFloatComparisons) {

@@ -17,6 +17,7 @@
 #include "variants/params.h"
 #include "variants/stackless/stackless.h"
 #include "variants/stackless_thesis/stackless_thesis.h"
+#include "variants/wide/wide.h"
 
 #include <array>
 #include <cstddef>
@@ -35,8 +36,8 @@ struct TypeList {
 
 // Every renderer, in the order tables and `--renderer all` list them.
 using Traversals = TypeList<DdaTraversal, ReferenceTraversal, FullStackTraversal, ParentStoreTraversal,
-                            SkipStoreTraversal, StacklessTraversal, StacklessThesisTraversal, MarchTraversal,
-                            OracleTraversal>;
+                            SkipStoreTraversal, StacklessTraversal, StacklessThesisTraversal, WideTraversal,
+                            MarchTraversal, OracleTraversal>;
 
 namespace detail {
 template <std::size_t I, typename L>
@@ -113,6 +114,14 @@ struct MasksTrait : std::true_type {};
 template <typename T>
 struct MasksTrait<T, std::void_t<decltype(T::kCellMasks)>> : std::bool_constant<T::kCellMasks> {};
 template <typename T, typename = void>
+struct NeedsMasksTrait : std::false_type {};
+template <typename T>
+struct NeedsMasksTrait<T, std::void_t<decltype(T::kNeedsCellMasks)>> : std::bool_constant<T::kNeedsCellMasks> {};
+template <typename T, typename = void>
+struct TreeLeavesTrait : std::true_type {};
+template <typename T>
+struct TreeLeavesTrait<T, std::void_t<decltype(T::kTreeLeaves)>> : std::bool_constant<T::kTreeLeaves> {};
+template <typename T, typename = void>
 struct SamplesTrait : std::false_type {};
 template <typename T>
 struct SamplesTrait<T, std::void_t<decltype(T::kSamples)>> : std::bool_constant<T::kSamples> {};
@@ -163,8 +172,23 @@ inline bool needsOracleHints(RendererKind k) {
 inline bool usesCellMasks(RendererKind k) {
     return withTraversal(k, [](auto t) { return detail::MasksTrait<decltype(t)>::value; });
 }
-// Whether a render of renderer k with p reads masks: p asks and k reads them.
-inline bool readsCellMasks(RendererKind k, const RenderParams& p) { return p.cellMasks && usesCellMasks(k); }
+// Whether the masks are the renderer's own structure, read whatever
+// RenderParams::cellMasks says (`wide`, whose occupancy tree they are).
+inline bool needsCellMasks(RendererKind k) {
+    return withTraversal(k, [](auto t) { return detail::NeedsMasksTrait<decltype(t)>::value; });
+}
+// Whether a render of renderer k with p reads masks: p asks and k reads
+// them, or k always does.
+inline bool readsCellMasks(RendererKind k, const RenderParams& p) {
+    return (p.cellMasks && usesCellMasks(k)) || needsCellMasks(k);
+}
+// Whether the renderer enters the octree's macro cells, so that its sequence
+// of them is the reference's (verification compares them): every one but
+// dda (cells) and wide (the masks' 4^3-cell bricks), which verification
+// holds to the reference's sequence of holding cells instead.
+inline bool walksTreeLeaves(RendererKind k) {
+    return withTraversal(k, [](auto t) { return detail::TreeLeavesTrait<decltype(t)>::value; });
+}
 
 inline RendererParams rendererParams(RendererKind k) {
     return withTraversal(k, [](auto t) { return detail::ParamsTrait<decltype(t)>::get(); });

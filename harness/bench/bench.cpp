@@ -191,12 +191,14 @@ int main(int argc, char** argv) {
                     for (bool lit : o.shadings)
                       for (bool masks : o.cellMasks) {
                         if (masks && !usesCellMasks(k)) continue;  // dda and march: without, always
+                        // wide: with, always (its structure): one case, whatever the list says
+                        if (needsCellMasks(k) && masks != o.cellMasks.front()) continue;
                         RenderParams p = kn;  // its declared knobs; the shared ones here
                         if (!samplesField(k)) p.isoTest = o.isoTests[ti];
                         p.alpha = cm.alpha;
                         p.ertAlpha = cm.ertAlpha;
                         p.shading.lit = lit;
-                        p.cellMasks = masks;
+                        p.cellMasks = masks && !needsCellMasks(k);
                         Case c{};
                         c.run.params = p;
                         out.push_back(c);

@@ -103,7 +103,7 @@ inline std::string qualityLabel(const RunSpec& r) {
         std::snprintf(b, sizeof b, " ert_alpha=%g", double(p.ertAlpha));
         l += b;
     }
-    return l + " shading=" + (p.shading.lit ? "lit" : "flat") + " cell_masks=" + (p.cellMasks ? "on" : "off");
+    return l + " shading=" + (p.shading.lit ? "lit" : "flat") + " cell_masks=" + (readsCellMasks(r.renderer, p) ? "on" : "off");
 }
 
 inline std::string caseName(const Case& c) {

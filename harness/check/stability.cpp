@@ -125,7 +125,10 @@ void checkPrecision(CaseResult& r, const TestVolume<V>& vol, const gt::BruteForc
     const char* firstName = nullptr;
     truth::forEachTraversal([&](auto tr) {
         using Tr = decltype(tr);
-        Outcome o = vol.template render<Tr, T>(job.camera, p, x, y);
+        constexpr bool kOwnMasks = oct::detail::NeedsMasksTrait<Tr>::value;  // wide: the masks are its structure
+        RenderParams own = p;
+        if (kOwnMasks) own.cellMask = vol.cellMask(job.iso);
+        Outcome o = vol.template render<Tr, T>(job.camera, own, x, y);
         std::string who = label + " " + Tr::kName + " [" + prec + "]";
         if (o.capHits != 0) r.fail(who + ": iteration cap hit " + std::to_string(o.capHits) + " times");
         if (job.tol.finite && !o.finiteColor())
@@ -137,7 +140,7 @@ void checkPrecision(CaseResult& r, const TestVolume<V>& vol, const gt::BruteForc
         if (outcomes.empty()) firstName = Tr::kName;
         outcomes.push_back(o);
         // 5. With occupancy masks (core/cell_mask.h), the same outcome bit for bit.
-        if constexpr (oct::detail::MasksTrait<Tr>::value) {
+        if constexpr (oct::detail::MasksTrait<Tr>::value && !kOwnMasks) {
             RenderParams masked = p;
             masked.cellMask = vol.cellMask(job.iso);
             const Outcome m = vol.template render<Tr, T>(job.camera, masked, x, y);

@@ -140,10 +140,11 @@ public:
         std::vector<uint64_t>& w = mMasks->words[cellMaskKey(iso)];
         const Int3 cells{mDims.x - 1, mDims.y - 1, mDims.z - 1}, b = cellMaskBricks(cells);
         if (w.empty()) {
-            w.resize(cellMaskWordCount(cells));
+            w.resize(cellMaskLevels(cells).totalWords);
             for (int z = 0; z < b.z; ++z) cellMaskSlice(view(), mTree->view(), iso, z, w.data());
+            cellMaskUpperLevels(makeCellMaskView(w.data(), cells), w.data());
         }
-        return {w.data(), b};
+        return makeCellMaskView(w.data(), cells);
     }
 
     // renderPixel<Tr, T> of pixel (x, y) through `camera`; the hit point is

@@ -162,7 +162,7 @@ VerifyReport verifyRays(const PreparedVolume& pv, const VerifyOptions& o) {
     // Per thread: its share of the report, and the macro-cell sequences' buffers.
     struct Local {
         VerifyReport part;
-        std::vector<Int3> ref, got;
+        std::vector<Int3> ref, got, refCells, gotCells;
     };
     std::vector<Local> locals(static_cast<std::size_t>(threads));
     for (Local& l : locals) l.part.variants = report.variants;
@@ -175,22 +175,26 @@ VerifyReport verifyRays(const PreparedVolume& pv, const VerifyOptions& o) {
             Ray<float> ray = verificationRay(pv, o.seed, i);
             RayFamily family = RayFamily(i % uint64_t(RayFamily::kCount));
             l.ref.clear();
-            PixelResult<float> r = pv.traceRay(kReferenceRenderer, ray, o.params, &l.ref);
+            l.refCells.clear();
+            PixelResult<float> r = pv.traceRay(kReferenceRenderer, ray, o.params, &l.ref, &l.refCells);
             l.part.hitRays += r.hit ? 1 : 0;
             l.part.macroCellsEntered += l.ref.size();
             for (VariantReport& v : l.part.variants) {
                 l.got.clear();
+                l.gotCells.clear();
                 auto t0 = std::chrono::steady_clock::now();
-                PixelResult<float> g = pv.traceRay(v.kind, ray, o.params, &l.got);
+                PixelResult<float> g = pv.traceRay(v.kind, ray, o.params, &l.got, &l.gotCells);
                 v.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
                 v.capHits += g.counters.capHits;
-                // dda walks cells, not macro cells: only its colour is compared.
-                bool seq = v.kind == kDdaRenderer || l.got == l.ref, col = sameColor(g.color, r.color);
+                // Every exact renderer builds the cubics of the reference's cells, in its order; those
+                // that enter the tree's macro cells (not dda, not wide) enter the reference's too.
+                bool seq = l.gotCells == l.refCells && (!walksTreeLeaves(v.kind) || l.got == l.ref),
+                     col = sameColor(g.color, r.color);
                 v.sequenceMismatches += seq ? 0 : 1;
                 v.colorMismatches += col ? 0 : 1;
                 if ((!seq || !col || g.counters.capHits) && l.part.examples.size() < 8)
                     l.part.examples.push_back(describe(ray, family, rendererName(v.kind),
-                                                       !seq ? "macro-cell sequence" : (!col ? "colour" : "cap hit")));
+                                                       !seq ? "cell sequence" : (!col ? "colour" : "cap hit")));
             }
         }
         const uint64_t d = done.fetch_add(uint64_t(end - begin)) + uint64_t(end - begin);

@@ -32,7 +32,7 @@ Ray<float> verificationRay(const PreparedVolume& pv, uint64_t seed, uint64_t i);
 
 struct VariantReport {
     RendererKind kind;
-    uint64_t sequenceMismatches = 0;  // macro-cell sequence differs from the reference (not for dda)
+    uint64_t sequenceMismatches = 0;  // holding-cell or macro-cell sequence differs from the reference
     uint64_t colorMismatches = 0;     // RGBA differs bit-wise
     uint64_t capHits = 0;
     double seconds = 0;               // tracing time of this renderer

@@ -192,7 +192,7 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
         writeImage(referenceImage, ref.width, ref.height, ref.rgba.data());
         std::printf("image: %s (the reference renderer's)\n", referenceImage.c_str());
     }
-    if (s.render.cellMasks) {
+    if (std::any_of(kinds.begin(), kinds.end(), [&](RendererKind k) { return readsCellMasks(k, s.render); })) {
         if (session->gpu()) {
             const SceneFacts f = session->scene();
             r.mask.bytes = f.maskBytes;

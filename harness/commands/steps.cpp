@@ -61,7 +61,8 @@ void writeSteps(const StepsOptions& o, RendererKind kind, const PreparedVolume& 
     RenderParams p;
     p.iso = o.iso;
     p.shading.lit = false;  // no gradient reads among the steps
-    if (parseCellMasks("--cell-masks", o.cellMasks) && usesCellMasks(kind)) p.cellMask = pv.cellMask(o.iso).view;
+    p.cellMasks = parseCellMasks("--cell-masks", o.cellMasks);
+    if (readsCellMasks(kind, p)) p.cellMask = pv.cellMask(o.iso).view;
     CameraParams cam;
     cam.angleDeg = o.angle;
     cam.elevationDeg = o.elevation;

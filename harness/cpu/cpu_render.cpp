@@ -40,7 +40,13 @@ namespace {
 
 struct RecordingObserver : NullObserver {
     std::vector<Int3>* cells;
-    void macroCell(Int3 c) { cells->push_back(c); }
+    std::vector<Int3>* holding;
+    void macroCell(Int3 c) {
+        if (cells) cells->push_back(c);
+    }
+    void cell(Int3 c, bool holdsIso) {
+        if (holding && holdsIso) holding->push_back(c);
+    }
 };
 
 template <typename V>
@@ -66,16 +72,16 @@ public:
         auto it = mMasks.find(key);
         if (it == mMasks.end()) it = mMasks.emplace(key, buildMask(iso)).first;
         const MaskWords& m = it->second;
-        return {{m.words.data(), cellMaskBricks(mView.cells())}, iso, m.words.size() * sizeof(uint64_t), m.buildMs};
+        return {makeCellMaskView(m.words.data(), mView.cells()), iso, m.words.size() * sizeof(uint64_t), m.buildMs};
     }
 
     PixelResult<float> traceRay(RendererKind kind, const Ray<float>& ray, const RenderParams& p,
-                                std::vector<Int3>* macroCells) const override {
+                                std::vector<Int3>* macroCells, std::vector<Int3>* holdingCells) const override {
         // Verification rays are given in world space; the camera is unused.
         SceneT scene{mView, mTree.view(), Camera{}, withMasks(kind, p)};
-        RecordingObserver obs{{}, macroCells};
+        RecordingObserver obs{{}, macroCells, holdingCells};
         return withTraversal(kind, [&](auto traversal) {
-            return oct::traceRay<decltype(traversal), float>(scene, ray, macroCells ? &obs : nullptr);
+            return oct::traceRay<decltype(traversal), float>(scene, ray, macroCells || holdingCells ? &obs : nullptr);
         });
     }
 
@@ -242,11 +248,12 @@ private:
     MaskWords buildMask(float iso) const {
         const auto t0 = std::chrono::steady_clock::now();
         MaskWords m;
-        m.words.assign(cellMaskWordCount(mView.cells()), 0);
+        m.words.assign(cellMaskLevels(mView.cells()).totalWords, 0);
         const OctreeView<V> tree = mTree.view();
         parallelChunks(oct::threadCount(0), cellMaskBricks(mView.cells()).z, 1, [&](int, int64_t z, int64_t) {
             cellMaskSlice(mView, tree, iso, int(z), m.words.data());
         });
+        cellMaskUpperLevels(makeCellMaskView(m.words.data(), mView.cells()), m.words.data());
         m.buildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         return m;
     }

@@ -96,9 +96,11 @@ public:
     virtual double buildMs() const = 0;
     virtual Frame renderCpu(RendererKind kind, const FrameSettings& s) const = 0;
     // Traces one world-space ray; when macroCells is given, appends the
-    // non-empty macro cells the ray enters, in order.
+    // non-empty macro cells the ray enters, in order (wide: its bricks); when
+    // holdingCells is, the cells whose cubic it builds, in order.
     virtual PixelResult<float> traceRay(RendererKind kind, const Ray<float>& ray, const RenderParams& p,
-                                        std::vector<Int3>* macroCells) const = 0;
+                                        std::vector<Int3>* macroCells,
+                                        std::vector<Int3>* holdingCells = nullptr) const = 0;
     // The octree's MinMax<V> nodes in linear index order, layout().nodeCount()
     // of 2 * voxelBytes each: what the GPU side uploads (harness/gpu/).
     virtual const void* octreeNodes() const = 0;

@@ -172,7 +172,7 @@ CellMaskBuild DeviceScene::cellMask(float iso) const {
     Impl& s = *mImpl;
     if (s.maskBuilt && cellMaskKey(iso) == cellMaskKey(s.mask.iso)) return s.mask;
     const Int3 cells{s.view.dims.x - 1, s.view.dims.y - 1, s.view.dims.z - 1};
-    const uint64_t words = cellMaskWordCount(cells), bytes = words * sizeof(uint64_t);
+    const uint64_t words = cellMaskLevels(cells).totalWords, bytes = words * sizeof(uint64_t);
     OCT_CUDA_CHECK(cudaSetDevice(s.device));
     if (!s.maskWords) {
         size_t freeBytes = 0, totalBytes = 0;
@@ -188,7 +188,7 @@ CellMaskBuild DeviceScene::cellMask(float iso) const {
     gpu::launchCellMask(s.view, s.stream, iso, s.maskWords);
     OCT_CUDA_CHECK(cudaEventRecord(stop.e, s.stream));
     OCT_CUDA_CHECK(cudaEventSynchronize(stop.e));
-    s.mask = {{s.maskWords, cellMaskBricks(cells)}, iso, bytes, double(gpu::elapsedMs(start, stop))};
+    s.mask = {makeCellMaskView(s.maskWords, cells), iso, bytes, double(gpu::elapsedMs(start, stop))};
     s.maskBuilt = true;
     return s.mask;
 }

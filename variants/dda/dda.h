@@ -10,6 +10,7 @@ struct DdaTraversal {
     static constexpr const char* kName = "dda";
     static constexpr bool kCooperative = false;  // walks cells, not macro cells (core/coop.h)
     static constexpr bool kCellMasks = false;    // the plain baseline: every cell's corners (core/cell_mask.h)
+    static constexpr bool kTreeLeaves = false;   // walks cells, not macro cells
     OCT_HOSTDEV static constexpr uint32_t stackBytes(int /*depth*/) { return 0; }
 
     template <typename Ctx>
