@@ -327,11 +327,11 @@ TEST(GpuRender, ProbeStampsAreTheCpuEvents) {
     const OctreeView<float> tree{pv->layout(), static_cast<const MinMax<float>*>(pv->octreeNodes())};
     for (bool masks : {false, true}) {
         s.render.cellMasks = masks;
-        RenderParams p = s.render;
-        if (masks) p.cellMask = pv->cellMask(p.iso).view;
-        const auto cpuScene = makeScene(vol, tree, s.camera, s.width, s.height, p);
         for (RendererKind k : kAllRenderers) {
             if (needsOracleHints(k) || samplesField(k)) continue;
+            RenderParams p = s.render;
+            if (readsCellMasks(k, p)) p.cellMask = pv->cellMask(p.iso).view;
+            const auto cpuScene = makeScene(vol, tree, s.camera, s.width, s.height, p);
             std::string ran;
             const std::vector<ProbedRay> rays = probeRays(k, scene, s, pixels, &ran);
             ASSERT_EQ(rays.size(), pixels.size());

@@ -35,6 +35,10 @@ struct WideTraversal {
         using T = typename Ctx::Scalar;
         const CellMaskView& m = ctx.scene.params.cellMask;
         const GridRay<T>& g = ctx.grid;
+        if (!m.enabled()) {  // the harness always gives it the masks (readsCellMasks): a bug, counted
+            ++ctx.counters.capHits;
+            return;
+        }
         const int top = m.levels - 1;
         int k = top;        // the walker's cells are 4^k trilinear cells, the children of node `node` of level k
         Int3 node{0, 0, 0};
