@@ -9,7 +9,7 @@
 #   SHA=<commit> bash scripts/device_sweeps.sh build test ncu t61 ...
 # with the commit written out here (the host's copy has no usable .git: a
 # $(git rev-parse) evaluated there recorded a stale commit once).
-# Stages: build test tiles quick pair compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad coop knobs big masks masksbig probe.
+# Stages: build test tiles quick pair compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad coop knobs big masks masksbig wide probe.
 # t62 needs a build with the caps: CAPS="0;32;40;48;64;96;128" B=/tmp/b3.
 # The build lives in $B (default /tmp/b2, outside the carried tree, so a warm
 # machine keeps it between calls); "build" is a no-op when it is up to date.
@@ -275,6 +275,20 @@ masksbig)
   bench masksbig512 200 --datasets engine@2048x2048x1024,aneurism@2048 --levels 3 --renderers dda,reference,fullstack,stackless \
     --cell-masks off,on --no-counters
   bench masksbig2048 200 --datasets engine@2048x2048x1024,aneurism@2048 --levels 3 --renderers reference,fullstack,stackless \
+    --cell-masks off,on --no-counters --size 2048x2048 --frames 90 ;;
+wide)
+  # Issue 32 item 1: wide (the masks' 64-ary occupancy tree, always with its masks) beside dda, reference and
+  # the stack variants with masks off and on, one binary, one call: every shared pair at 512^2 (L3, blocks, the
+  # launch timeline's longest warp in each case), spread on the warp model's three volumes, engine and aneurism
+  # at 2048^2, and the 2048^3-class volumes (resampled here) at 512^2 and 2048^2 with the masks' build times.
+  bench wide512 150 --levels 3 --renderers dda,reference,fullstack,stackless,wide --cell-masks off,on --no-counters
+  bench widespread 90 --datasets engine,aneurism,bonsai --levels 3 --renderers dda,reference,fullstack,stackless,wide \
+    --cell-masks off,on --schedules spread --no-counters
+  bench wide2048 120 --datasets engine,aneurism --levels 3 --renderers dda,reference,fullstack,stackless,wide \
+    --cell-masks off,on --size 2048x2048 --frames 90 --no-counters
+  bench widebig512 200 --datasets engine@2048x2048x1024,aneurism@2048 --levels 3 --renderers reference,fullstack,wide \
+    --cell-masks off,on --no-counters
+  bench widebig2048 200 --datasets engine@2048x2048x1024,aneurism@2048 --levels 3 --renderers reference,fullstack,wide \
     --cell-masks off,on --no-counters --size 2048x2048 --frames 90 ;;
 *) echo "unknown stage $stage"; exit 2 ;;
 esac; done

@@ -51,21 +51,12 @@ struct WideTraversal {
         for (IterationGuard guard(cap);;) {
             if (guard.exhausted(ctx)) return;
             const bool set = (word >> CellMaskView::bitIndex(w.cell)) & 1u;
-            if (k == 0) {
-                const Event<T> e = w.nextEvent(g);
-                if (set) {
-                    if (!ctx.processCell(w.cell, ctx.scene.volume.cornerVoxels(w.cell), w.current, e)) return;
-                } else {
-                    ++ctx.counters.cellsStepped;
-                    if (ctx.observer) ctx.observer->maskedCell(w.cell);
-                }
-                if (!advance(ctx, m, w, k, node, word, e)) return;
-                continue;
+            if (k > 0) {
+                if (k == 1) ++ctx.counters.macroCellsVisited;
+                // Seen as the tree's tests: a brick's bit as a leaf's (M / m), a coarser one as a node's.
+                if (ctx.observer) ctx.observer->nodeTest(ctx.layout().depth - k, set);
             }
-            if (k == 1) ++ctx.counters.macroCellsVisited;
-            // Seen as the tree's tests: a brick's bit as a leaf's (M / m), a coarser one as a node's.
-            if (ctx.observer) ctx.observer->nodeTest(ctx.layout().depth - k, set);
-            if (set) {  // down into child w.cell, from the event that entered it
+            if (set && k > 0) {  // down into child w.cell, from the event that entered it
                 node = w.cell;
                 --k;
                 word = m.nodeWord(k, node);
@@ -79,7 +70,18 @@ struct WideTraversal {
                 w.start(g, w.current, lo, childHi(m, g, k, node), 2 * k);
                 continue;
             }
-            if (!advance(ctx, m, w, k, node, word, w.nextEvent(g))) return;
+            // One step at every level, so that lanes on different levels share it: only a set cell's
+            // corners and exact test are extra.
+            const Event<T> e = w.nextEvent(g);
+            if (k == 0) {
+                if (set) {
+                    if (!ctx.processCell(w.cell, ctx.scene.volume.cornerVoxels(w.cell), w.current, e)) return;
+                } else {
+                    ++ctx.counters.cellsStepped;
+                    if (ctx.observer) ctx.observer->maskedCell(w.cell);
+                }
+            }
+            if (!advance(ctx, m, w, k, node, word, e)) return;
         }
     }
 
