@@ -224,7 +224,10 @@ def auto_table(auto_runs, rows, show_kernel=False):
                                     "kernel_request"))].append(r)
     for (ds, iso, block, reg, placement, size, sched, kreq), reps in sorted(groups.items()):
         kv = label_pairs(reps[0]["raw"].get("label"))
-        cands = {(t.split(":")[0], int(t.split(":")[1])) for t in kv.get("auto_ms", "").split(",") if t.count(":") == 2}
+        # NAME[+masks]:L:MS per candidate; a fixed row is a candidate by renderer and L (rows of both mask
+        # settings, where the run has them, share a key here).
+        cands = {(t.split(":")[0].split("+")[0], int(t.split(":")[1]))
+                 for t in kv.get("auto_ms", "").split(",") if t.count(":") == 2}
         auto_fps = statistics.median(r["fps"] for r in reps)
         best = None
         for k, v in rows.items():
@@ -236,7 +239,8 @@ def auto_table(auto_runs, rows, show_kernel=False):
             f = statistics.median(x["fps"] for x in v)
             if best is None or f > best[0]:
                 best = (f, d["renderer"], d["levels"])
-        chosen = f"{reps[0].get('chosen_renderer', '?')} L{reps[0]['levels']}"
+        masks = "+masks" if reps[0].get("cell_masks") == "on" else ""
+        chosen = f"{reps[0].get('chosen_renderer', '?')}{masks} L{reps[0]['levels']}"
         launch = f"{block} {reg} {placement} {size}" + (f" kernels={kreq}" if show_kernel else "")
         if best:
             print(f"| {ds} iso {iso} | {launch} | {chosen} | {auto_fps:.0f} | {best[1]} L{best[2]} | {best[0]:.0f} "

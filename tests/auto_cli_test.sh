@@ -24,13 +24,18 @@ assert a["frames"] == 2 and len(a["angles"]) == 2, a
 assert sorted({x["macro_levels"] for x in c}) == want_levels, c
 names = {x["renderer"] for x in c}
 assert "reference" in names and "oracle" not in names and "march" not in names, names
-assert len(c) == len(names) * len(want_levels), len(c)
+# Every renderer without masks, those that read them optionally with them too (dda never, wide always: one each).
+configs = {(x["renderer"], x["cell_masks"]) for x in c}
+assert ("reference", "on") in configs and ("dda", "on") not in configs and ("wide", "off") not in configs, configs
+assert len(c) == len(configs) * len(want_levels), len(c)
 assert all(len(x["frame_ms"]) == 2 and x["mean_ms"] > 0 for x in c), c
 best = min(c, key=lambda x: x["mean_ms"])
 assert a["chosen_renderer"] == best["renderer"] and a["chosen_macro_levels"] == best["macro_levels"], (a, best)
+assert a["chosen_cell_masks"] == best["cell_masks"], (a, best)
 assert a["reason"].startswith(f"fastest of {len(c)} candidates over 2 frames on cpu"), a["reason"]
 r = j["renderers"]
 assert len(r) == 1 and r[0]["renderer"] == a["chosen_renderer"] and r[0]["macro_levels"] == a["chosen_macro_levels"], r
+assert r[0]["spec"]["cell_masks"] == a["chosen_cell_masks"], r[0]["spec"]
 PY
   then echo "ok: $what"; else echo "FAIL: $what"; fail=1; fi
 }

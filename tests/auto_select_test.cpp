@@ -30,6 +30,15 @@ FrameSettings smallFrame() {
 
 }  // namespace
 
+namespace {
+// Candidates per L: every auto renderer once per mask setting it is tried with.
+std::size_t autoConfigCount() {
+    std::size_t n = 0;
+    for (RendererKind k : autoRenderers()) n += autoCellMasks(k).size();
+    return n;
+}
+}  // namespace
+
 TEST(AutoSelect, CandidatesAreTheExactRenderersWithoutTheOracle) {
     const std::vector<RendererKind> r = autoRenderers();
     std::set<std::string> names;
@@ -73,6 +82,20 @@ TEST(AutoSelect, AnglesAndFrameSize) {
     EXPECT_EQ(h, 2048);
 }
 
+// Occupancy masks are an axis of the choice: off and on for every renderer
+// that reads them, one setting for dda (never) and wide (always).
+TEST(AutoSelect, MasksAreCandidatesWhereTheyAreOptional) {
+    EXPECT_EQ(autoCellMasks(kDdaRenderer), std::vector<bool>{false});
+    EXPECT_EQ(autoCellMasks(kReferenceRenderer), (std::vector<bool>{false, true}));
+    RendererKind wide{};
+    ASSERT_TRUE(findRenderer("wide", wide));
+    EXPECT_EQ(autoCellMasks(wide), std::vector<bool>{false});
+    AutoCandidate c;
+    c.kind = kReferenceRenderer;
+    c.cellMasks = true;
+    EXPECT_EQ(candidateName(c), "reference+masks");
+}
+
 TEST(AutoSelect, ChoosesTheLowestMeanFirstOnTies) {
     std::vector<AutoCandidate> c(3);
     c[0].meanMs = 2.0, c[1].meanMs = 1.0, c[2].meanMs = 1.0;
@@ -94,7 +117,8 @@ TEST(AutoSelect, CalibrationPicksTheMinimumOfInjectedTimes) {
         EXPECT_EQ(s.width, 48);
         EXPECT_EQ(angles.size(), 3u);
         ++calls[{int(k), pv.layout().macroLevels}];
-        if (k == want && pv.layout().macroLevels == wantL) return std::vector<double>{0.9, 1.0, 1.1};  // mean 1
+        if (k == want && pv.layout().macroLevels == wantL)  // mean 1 with masks, 1.5 without
+            return s.render.cellMasks ? std::vector<double>{0.9, 1.0, 1.1} : std::vector<double>{1.5, 1.5, 1.5};
         if (k == autoRenderers()[0] && pv.layout().macroLevels == 2)
             return std::vector<double>{0.5, 0.5, 100.0};  // median 0.5, mean 33.67
         const double base = 2.0 + 0.1 * int(k);
@@ -103,11 +127,12 @@ TEST(AutoSelect, CalibrationPicksTheMinimumOfInjectedTimes) {
     AutoSettings a;
     a.frames = 3;
     const AutoChoice c = calibrate(smallVolume(), smallFrame(), a, timer);
-    const std::size_t n = autoRenderers().size() * 4;
+    const std::size_t n = autoConfigCount() * 4;
     ASSERT_EQ(c.candidates.size(), n);
-    EXPECT_EQ(calls.size(), n);  // every (renderer, L) once
-    for (const auto& [key, count] : calls) EXPECT_EQ(count, 1);
+    EXPECT_EQ(calls.size(), autoRenderers().size() * 4);  // every (renderer, L) once per mask setting
+    for (const auto& [key, count] : calls) EXPECT_EQ(count, int(autoCellMasks(RendererKind(key.first)).size()));
     EXPECT_EQ(c.kind(), want);
+    EXPECT_TRUE(c.cellMasks());
     EXPECT_EQ(c.levels(), wantL);
     EXPECT_DOUBLE_EQ(c.best().meanMs, 1.0);
     ASSERT_TRUE(c.prepared);
@@ -130,7 +155,7 @@ TEST(AutoSelect, ExplicitLevelsRestrictTheCandidates) {
     a.levels = {3};
     a.frames = 1;
     const AutoChoice c = calibrate(smallVolume(), smallFrame(), a, timer);
-    ASSERT_EQ(c.candidates.size(), autoRenderers().size());
+    ASSERT_EQ(c.candidates.size(), autoConfigCount());
     for (const AutoCandidate& x : c.candidates) EXPECT_EQ(x.levels, 3);
     EXPECT_EQ(c.kind(), autoRenderers().front());  // the smallest time
     EXPECT_EQ(c.prepared->layout().macroLevels, 3);
@@ -143,7 +168,7 @@ TEST(AutoSelect, CpuCalibrationOnASmallVolume) {
     a.levels = {2, 3};
     a.frames = 2;
     const AutoChoice c = calibrate(smallVolume(), smallFrame(), a);
-    ASSERT_EQ(c.candidates.size(), autoRenderers().size() * 2);
+    ASSERT_EQ(c.candidates.size(), autoConfigCount() * 2);
     double lowest = 1e300;
     for (const AutoCandidate& x : c.candidates) {
         ASSERT_EQ(x.frameMs.size(), 2u);

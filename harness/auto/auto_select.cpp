@@ -18,6 +18,15 @@ std::vector<RendererKind> autoRenderers() {
     return out;
 }
 
+std::vector<bool> autoCellMasks(RendererKind k) {
+    if (usesCellMasks(k) && !needsCellMasks(k)) return {false, true};
+    return {false};
+}
+
+std::string candidateName(const AutoCandidate& c) {
+    return std::string(rendererName(c.kind)) + (c.cellMasks ? "+masks" : "");
+}
+
 std::vector<float> autoAngles(float startDeg, int frames) {
     std::vector<float> out;
     for (int i = 0; i < frames; ++i) out.push_back(startDeg + 360.0f * (float(i) + 0.5f) / float(frames));
@@ -54,7 +63,7 @@ std::string AutoChoice::reason() const {
             second = i;
     if (second < candidates.size() && best().meanMs > 0) {
         const AutoCandidate& s = candidates[second];
-        std::snprintf(b, sizeof b, "; runner-up %s L%d %.1f%% slower", rendererName(s.kind), s.levels,
+        std::snprintf(b, sizeof b, "; runner-up %s L%d %.1f%% slower", candidateName(s).c_str(), s.levels,
                       100.0 * (s.meanMs / best().meanMs - 1.0));
         r += b;
     }
@@ -108,7 +117,13 @@ AutoChoice calibrate(std::shared_ptr<const HostVolume> volume, const FrameSettin
     std::vector<int> levels = a.levels;
     if (levels.empty())
         for (int L = kMinMacroLevels; L <= kMaxMacroLevels; ++L) levels.push_back(L);
-    const std::vector<RendererKind> kinds = autoRenderers();
+    struct Config {
+        RendererKind kind;
+        bool masks;
+    };
+    std::vector<Config> configs;  // registry order, masks off before on
+    for (RendererKind k : autoRenderers())
+        for (bool m : autoCellMasks(k)) configs.push_back({k, m});
     const auto start = std::chrono::steady_clock::now();
 
     AutoChoice c;
@@ -122,17 +137,19 @@ AutoChoice calibrate(std::shared_ptr<const HostVolume> volume, const FrameSettin
 
     // Candidates in registry order, then L; the loops run L outermost so each
     // tree is built (and on the GPU uploaded) once.
-    c.candidates.resize(kinds.size() * levels.size());
+    c.candidates.resize(configs.size() * levels.size());
     std::vector<std::unique_ptr<PreparedVolume>> prepared(levels.size());
     for (std::size_t li = 0; li < levels.size(); ++li) {
         prepared[li] = PreparedVolume::create(volume, levels[li]);
-        for (std::size_t ki = 0; ki < kinds.size(); ++ki) {
+        for (std::size_t ki = 0; ki < configs.size(); ++ki) {
             AutoCandidate& cand = c.candidates[ki * levels.size() + li];
-            cand.kind = kinds[ki];
+            cand.kind = configs[ki].kind;
+            cand.cellMasks = configs[ki].masks;
             cand.levels = levels[li];
-            cand.frameMs = timer(*prepared[li], kinds[ki], f, c.angles);
+            f.render.cellMasks = cand.cellMasks;
+            cand.frameMs = timer(*prepared[li], cand.kind, f, c.angles);
             if (cand.frameMs.size() != c.angles.size())
-                throw std::runtime_error(std::string("auto: ") + rendererName(kinds[ki]) + " L" +
+                throw std::runtime_error("auto: " + candidateName(cand) + " L" +
                                          std::to_string(levels[li]) + " returned " +
                                          std::to_string(cand.frameMs.size()) + " frame times, expected " +
                                          std::to_string(c.angles.size()));
@@ -151,7 +168,7 @@ AutoChoice calibrate(std::shared_ptr<const HostVolume> volume, const FrameSettin
 void printAutoTable(const AutoChoice& c, std::FILE* out) {
     std::fprintf(out, "auto: calibrating %zu candidates, %d frames each at %dx%d on %s (%.1f s)\n",
                  c.candidates.size(), c.frames(), c.width, c.height, deviceName(c.device), c.seconds);
-    std::fprintf(out, "  %-16s %2s %10s  %s\n", "renderer", "L", "mean_ms", "frame_ms");
+    std::fprintf(out, "  %-22s %2s %10s  %s\n", "renderer", "L", "mean_ms", "frame_ms");
     for (std::size_t i = 0; i < c.candidates.size(); ++i) {
         const AutoCandidate& a = c.candidates[i];
         std::string frames;
@@ -160,18 +177,27 @@ void printAutoTable(const AutoChoice& c, std::FILE* out) {
             std::snprintf(b, sizeof b, "%s%.3f", frames.empty() ? "" : " ", ms);
             frames += b;
         }
-        std::fprintf(out, "  %-16s %2d %10.3f  %s%s\n", rendererName(a.kind), a.levels, a.meanMs, frames.c_str(),
+        std::fprintf(out, "  %-22s %2d %10.3f  %s%s\n", candidateName(a).c_str(), a.levels, a.meanMs, frames.c_str(),
                      i == c.chosen ? "  <- chosen" : "");
     }
-    std::fprintf(out, "auto: chose %s with %d-level macro cells: %s\n", rendererName(c.kind()), c.levels(),
+    std::fprintf(out, "auto: chose %s with %d-level macro cells: %s\n", candidateName(c.best()).c_str(), c.levels(),
                  c.reason().c_str());
     std::fflush(out);
 }
+
+namespace {
+RenderParams masksParams(bool on) {
+    RenderParams p;
+    p.cellMasks = on;
+    return p;
+}
+}  // namespace
 
 nlohmann::json autoJson(const AutoChoice& c) {
     nlohmann::json cands = nlohmann::json::array();
     for (const AutoCandidate& a : c.candidates)
         cands.push_back({{"renderer", rendererName(a.kind)},
+                         {"cell_masks", readsCellMasks(a.kind, masksParams(a.cellMasks)) ? "on" : "off"},
                          {"macro_levels", a.levels},
                          {"frame_ms", a.frameMs},
                          {"mean_ms", a.meanMs}});
@@ -183,6 +209,7 @@ nlohmann::json autoJson(const AutoChoice& c) {
             {"score", "mean frame time, lowest wins, ties to the earlier candidate"},
             {"candidates", cands},
             {"chosen_renderer", rendererName(c.kind())},
+            {"chosen_cell_masks", readsCellMasks(c.kind(), masksParams(c.cellMasks())) ? "on" : "off"},
             {"chosen_macro_levels", c.levels()},
             {"reason", c.reason()},
             {"seconds", c.seconds}};
@@ -192,7 +219,7 @@ std::string autoTimesToken(const AutoChoice& c) {
     std::string t;
     for (const AutoCandidate& a : c.candidates) {
         char b[64];
-        std::snprintf(b, sizeof b, "%s%s:%d:%.4g", t.empty() ? "" : ",", rendererName(a.kind), a.levels, a.meanMs);
+        std::snprintf(b, sizeof b, "%s%s:%d:%.4g", t.empty() ? "" : ",", candidateName(a).c_str(), a.levels, a.meanMs);
         t += b;
     }
     return t;

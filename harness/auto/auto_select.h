@@ -5,7 +5,10 @@
 //
 // Candidates: every exact renderer of the registry (variants/variants.h
 // isExact(); the oracle needs an untimed reference pre-pass, so it is left
-// out) x every candidate macro-cell size L (2..5 unless restricted). Each
+// out), each without occupancy masks and, where it reads them, with them
+// (core/cell_mask.h; dda never does, wide always does: one candidate each;
+// the masks' build is untimed, like the tree's) x every candidate macro-cell
+// size L (2..5 unless restricted). Each
 // candidate renders `frames` frames spread evenly over the orbit, half a
 // step past the requested angle (8 frames: +22.5, 67.5, ..., 337.5 degrees;
 // 4 would be +45, 135, 225, 315), so that no frame is an axis-aligned view,
@@ -42,6 +45,7 @@ constexpr int kAutoCpuMaxPixels = 128 * 128;
 
 struct AutoCandidate {
     RendererKind kind{};
+    bool cellMasks = false;  // RenderParams::cellMasks (wide: false, its masks are its own)
     int levels = 0;
     std::vector<double> frameMs;  // one per calibration angle, in order
     double meanMs = 0;            // the score
@@ -59,7 +63,7 @@ struct AutoChoice {
     Device device = Device::Cpu;
     int width = 0, height = 0;  // the calibration frames' size
     std::vector<float> angles;  // degrees, one per frame
-    std::vector<AutoCandidate> candidates;  // registry order, then L ascending
+    std::vector<AutoCandidate> candidates;  // registry order, masks off before on, then L ascending
     std::size_t chosen = 0;                 // index into candidates
     double seconds = 0;                     // wall time of the calibration
     // The chosen L's prepared volume, ready to render.
@@ -67,6 +71,7 @@ struct AutoChoice {
 
     const AutoCandidate& best() const { return candidates[chosen]; }
     RendererKind kind() const { return best().kind; }
+    bool cellMasks() const { return best().cellMasks; }
     int levels() const { return best().levels; }
     int frames() const { return int(angles.size()); }
     // "fastest of 24 candidates over 8 frames on gpu (mean frame time, ...)".
@@ -75,6 +80,11 @@ struct AutoChoice {
 
 // The candidate renderers: exact ones, registry order, without the oracle.
 std::vector<RendererKind> autoRenderers();
+// The mask settings auto tries for renderer k: off, and on where k reads
+// masks and does not always read them.
+std::vector<bool> autoCellMasks(RendererKind k);
+// "reference", "reference+masks": a candidate's name in tables and tokens.
+std::string candidateName(const AutoCandidate& c);
 // `frames` angles spread evenly over 360 degrees, the first half a step
 // (180 / frames degrees) past `startDeg`.
 std::vector<float> autoAngles(float startDeg, int frames);
@@ -100,14 +110,15 @@ AutoChoice calibrate(std::shared_ptr<const HostVolume> volume, const FrameSettin
 AutoChoice calibrate(std::shared_ptr<const HostVolume> volume, const FrameSettings& s, const AutoSettings& a,
                      const CandidateTimer& timer);
 
-// The table (renderer, L, mean ms, frame times) and the choice with its reason.
+// The table (renderer, masks, L, mean ms, frame times) and the choice with its reason.
 void printAutoTable(const AutoChoice& c, std::FILE* out);
 // The stats JSON "auto" block: device, frames, angles, width, height,
-// score, candidates [{renderer, macro_levels, frame_ms, mean_ms}],
-// chosen_renderer, chosen_macro_levels, reason, seconds.
+// score, candidates [{renderer, cell_masks, macro_levels, frame_ms,
+// mean_ms}], chosen_renderer, chosen_cell_masks, chosen_macro_levels,
+// reason, seconds.
 nlohmann::json autoJson(const AutoChoice& c);
-// "dda:2:1.234,reference:2:0.987,...": the candidates' means in one
-// whitespace-free token (octbench-bench's label).
+// "dda:2:1.234,reference:2:0.987,reference+masks:2:0.954,...": the
+// candidates' means in one whitespace-free token (octbench-bench's label).
 std::string autoTimesToken(const AutoChoice& c);
 
 }  // namespace oct

@@ -1,9 +1,11 @@
 // octbench-bench's `auto` (issue 10): the calibration of harness/auto/auto_select.h
 // once per dataset x launch x placement, untimed, before the first timed
 // iteration of that auto benchmark. Every exact renderer but the oracle at
-// every --levels L renders --auto-frames frames on the GPU at --size (the
-// fixed benchmarks of the same run are exactly auto's candidates); the
-// lowest mean frame time's renderer and L are then measured under the
+// every --levels L, without occupancy masks and with them where it reads
+// them, renders --auto-frames frames on the GPU at --size (the fixed
+// benchmarks of the same run with --cell-masks off,on are exactly auto's
+// candidates); the lowest mean frame time's renderer, masks and L are then
+// measured under the
 // same protocol as every other benchmark. The benchmark's label has
 // "renderer=auto chosen_renderer=NAME ... levels=L ... auto_frames=K
 // auto_ms=NAME:L:MS,..." (every candidate's mean), its counters
@@ -27,6 +29,7 @@ namespace oct {
 // What one calibration chose.
 struct AutoPick {
     RendererKind kind{};
+    bool cellMasks = false;
     int levels = 0;
     std::size_t candidates = 0;
     int frames = 0;
@@ -58,7 +61,8 @@ public:
         std::fprintf(stderr, "octbench-bench: auto: calibrating %s\n", key.c_str());
         const AutoChoice c = calibrate(cache.volume(dir, name, d.file), fs, a);
         printAutoTable(c, stderr);
-        return mPicks[key] = {c.kind(), c.levels(), c.candidates.size(), c.frames(), c.seconds, autoTimesToken(c)};
+        return mPicks[key] = {c.kind(),   c.cellMasks(), c.levels(), c.candidates.size(),
+                              c.frames(), c.seconds,     autoTimesToken(c)};
     }
 
 private:

@@ -83,6 +83,7 @@ void runCase(benchmark::State& state, const Case& asked, const Options& o, Scene
             pick = &picks.get(cache, o.data, c.name, c.dataset, run.width, run.height, o.levels, o.autoFrames,
                               run.launch, run.placement);
             run.renderer = pick->kind;
+            run.params.cellMasks = pick->cellMasks;
             run.macroLevels = pick->levels;
         }
         Session& session = cache.get(o.data, c.name, c.dataset.file, run);  // orbit() prepares the run
@@ -215,6 +216,10 @@ int main(int argc, char** argv) {
                     if (b.coopBudget >= 0 && kr == KernelRequest::Auto &&
                         std::count(o.kernels.begin(), o.kernels.end(), KernelRequest::Generic))
                         continue;  // generic either way: one benchmark
+                    if (pick) {  // auto chooses the masks as it chooses the renderer and L: one benchmark
+                        if (c.run.params.cellMasks != o.cellMasks.front()) continue;
+                        c.run.params.cellMasks = false;
+                    }
                     RunSpec& run = c.run;
                     run.renderer = k;
                     run.params.iso = d.iso;

@@ -269,6 +269,7 @@ int renderVolume(const RenderOptions& o) {
     if (autoPick) {
         AutoChoice c = calibrateAuto(o, v, s, device);
         kinds = {c.kind()};
+        run.params.cellMasks = s.render.cellMasks = c.cellMasks();  // auto's choice, as L
         autoBlock = autoJson(c);
         pv = std::move(c.prepared);
     } else {
