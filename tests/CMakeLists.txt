@@ -81,6 +81,9 @@ add_test(NAME ncu_volumes COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/n
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME compare_runs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs_test.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# analysis/renderer_table.py (issue 31 item 4): every renderer, masks off and on, side by side.
+add_test(NAME renderer_table COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/renderer_table_test.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME scaling COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scaling_test.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # analysis/cards.py (issue 33 item 5): every card beside the others, and results/cards.md regenerable.

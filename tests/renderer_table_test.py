@@ -1,0 +1,61 @@
+#!/usr/bin/env python3
+"""Tests of analysis/renderer_table.py on synthetic octbench-bench JSON (standard library only).
+
+One file holds dda, reference with masks off and on, and wide (always on) on
+engine at 512x512 with their longest warps, and reference at 2048x2048 with a
+mask build: the rows by renderer and mask setting, the ratios over reference
+without masks, the longest warp only at 512x512, the masks' bytes and build
+time; a second file from another card is refused.
+"""
+
+import importlib.util
+import json
+import os
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "analysis"))
+spec = importlib.util.spec_from_file_location("renderer_table", os.path.join(HERE, "..", "analysis", "renderer_table.py"))
+renderer_table = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(renderer_table)
+
+
+def bench(renderer, fps, masks="off", size="512x512", warp=100.0, mask_bytes=0, mask_ms=0.0):
+    label = (f"renderer={renderer} dataset=engine iso=80 levels=3 threads=256 block=16x16 reg=0 "
+             f"placement=tex3d-tex2d size={size} schedule=blocks kernel_request=auto kernel=generic "
+             f"iso_test=exact alpha=1 shading=lit cell_masks={masks}")
+    return {"name": f"fps/{renderer}/engine/L3/iso80/{size}" + ("/masks" if masks == "on" else ""),
+            "run_type": "iteration", "label": label, "fps": fps, "tile_max_us": warp, "mask_bytes": mask_bytes,
+            "mask_build_ms": mask_ms}
+
+
+def write(d, name, gpu, benches):
+    path = os.path.join(d, name)
+    with open(path, "w") as f:
+        json.dump({"context": {"gpu": gpu, "octbench_git_sha": "abc"}, "benchmarks": benches}, f)
+    return path
+
+
+class RendererTable(unittest.TestCase):
+    def test_rows_ratios_and_builds(self):
+        with tempfile.TemporaryDirectory() as d:
+            a = write(d, "a.json", "H200", [bench("dda", 4000, warp=110), bench("reference", 5000, warp=140),
+                                            bench("reference", 5500, "on", warp=130, mask_bytes=2 ** 20, mask_ms=0.05),
+                                            bench("wide", 6000, "on", warp=90.5, mask_bytes=2 ** 20, mask_ms=0.05)])
+            b = write(d, "b.json", "H200", [bench("reference", 1500, size="2048x2048")])
+            text = renderer_table.table([a, b])
+            self.assertIn("| dda | off | 4,000 (110.0), 0.80× | – |", text)
+            self.assertIn("| reference | off | 5,000 (140.0), 1.00× | 1,500, 1.00× |", text)
+            self.assertIn("| reference | on | 5,500 (130.0), 1.10× | – |", text)
+            self.assertIn("| wide | on | 6,000 (90.5), 1.20× | – |", text)
+            self.assertLess(text.index("| dda |"), text.index("| wide |"))  # the registry's order
+            self.assertIn("| engine iso 80 | 1.00 | 0.05 |", text)
+            c = write(d, "c.json", "H100", [bench("dda", 1)])
+            with self.assertRaises(SystemExit):
+                renderer_table.table([a, c])
+
+
+if __name__ == "__main__":
+    unittest.main()
