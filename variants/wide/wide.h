@@ -17,6 +17,10 @@
 // reference's, and the image is too (tests: per-ray holding-cell sequences).
 // It ignores the min/max octree: the masks are its only structure, built for
 // it whatever --cell-masks says (kNeedsCellMasks).
+// (Stepping from a brick straight into a set neighbour brick, with the
+// parent's word kept in a register, 11e4ad8, measured 0.92-1.07 of this walk,
+// geomean 0.98, on an H200 with 4 more registers and 16 B of local memory:
+// results/nvidia-h200/wide/run-11e4ad8/.)
 #pragma once
 
 #include "core/traversal.h"
@@ -39,56 +43,53 @@ struct WideTraversal {
             ++ctx.counters.capHits;
             return;
         }
-        Walk<T> s;
-        s.k = m.levels - 1;
-        s.node = {0, 0, 0};
-        s.word = m.nodeWord(s.k, s.node);
-        s.parentWord = 0;
-        s.w.start(g, g.entry, Int3{0, 0, 0}, childHi(m, g, s.k, s.node), 2 * s.k);
+        const int top = m.levels - 1;
+        int k = top;        // the walker's cells are 4^k trilinear cells, the children of node `node` of level k
+        Int3 node{0, 0, 0};
+        uint64_t word = m.nodeWord(k, node);
+        GridWalker<T> w;
+        w.start(g, g.entry, Int3{0, 0, 0}, childHi(m, g, k, node), 2 * k);
         // Every iteration steps one cell of some level or descends one level:
         // per level at most the cells a ray crosses, and as many descents.
         const uint32_t cap = uint32_t(2 * m.levels) * uint32_t(g.cells.x + g.cells.y + g.cells.z + 4) + 64;
         for (IterationGuard guard(cap);;) {
             if (guard.exhausted(ctx)) return;
-            const bool set = (s.word >> CellMaskView::bitIndex(s.w.cell)) & 1u;
-            if (s.k > 0) noteCoarseTest(ctx, s.k, set);
-            if (set && s.k > 0) {  // down into child w.cell, from the event that entered it
-                s.parentWord = s.word;
-                s.node = s.w.cell;
-                --s.k;
-                s.word = m.nodeWord(s.k, s.node);
-                noteEntered(ctx, s.k, s.node);
-                s.w.start(g, s.w.current, cornerOf(s.node), childHi(m, g, s.k, s.node), 2 * s.k);
+            const bool set = (word >> CellMaskView::bitIndex(w.cell)) & 1u;
+            if (k > 0) {
+                if (k == 1) ++ctx.counters.macroCellsVisited;
+                // Seen as the tree's tests: a brick's bit as a leaf's (M / m), a coarser one as a node's.
+                if (ctx.observer) ctx.observer->nodeTest(ctx.layout().depth - k, set);
+            }
+            if (set && k > 0) {  // down into child w.cell, from the event that entered it
+                node = w.cell;
+                --k;
+                word = m.nodeWord(k, node);
+                if (k == 0) {
+                    ++ctx.counters.macroCellsEntered;
+                    if (ctx.observer) ctx.observer->macroCell(node);
+                } else {
+                    ++ctx.counters.nodesEntered;
+                }
+                const Int3 lo{4 * node.x, 4 * node.y, 4 * node.z};
+                w.start(g, w.current, lo, childHi(m, g, k, node), 2 * k);
                 continue;
             }
             // One step at every level, so that lanes on different levels share it: only a set cell's
             // corners and exact test are extra.
-            const Event<T> e = s.w.nextEvent(g);
-            if (s.k == 0) {
+            const Event<T> e = w.nextEvent(g);
+            if (k == 0) {
                 if (set) {
-                    if (!ctx.processCell(s.w.cell, ctx.scene.volume.cornerVoxels(s.w.cell), s.w.current, e)) return;
+                    if (!ctx.processCell(w.cell, ctx.scene.volume.cornerVoxels(w.cell), w.current, e)) return;
                 } else {
                     ++ctx.counters.cellsStepped;
-                    if (ctx.observer) ctx.observer->maskedCell(s.w.cell);
+                    if (ctx.observer) ctx.observer->maskedCell(w.cell);
                 }
             }
-            if (!advance(ctx, m, s, e)) return;
+            if (!advance(ctx, m, w, k, node, word, e)) return;
         }
     }
 
 private:
-    // The walk's state: the walker over the children of `node` (level k),
-    // its word, and the word of its parent (0 at the top) kept for the way up.
-    template <typename T>
-    struct Walk {
-        GridWalker<T> w;
-        int k;
-        Int3 node;
-        uint64_t word, parentWord;
-    };
-
-    OCT_HOSTDEV static Int3 cornerOf(Int3 n) { return {4 * n.x, 4 * n.y, 4 * n.z}; }
-
     // The last child of node n of level k, per axis, within the data: level
     // k's walker has ceil(cells / 4^k) cells per axis (the words per axis of
     // level k - 1; the cells themselves at k = 0).
@@ -98,69 +99,30 @@ private:
         return {minOf(4 * n.x + 3, count.x - 1), minOf(4 * n.y + 3, count.y - 1), minOf(4 * n.z + 3, count.z - 1)};
     }
 
-    // A coarse bit tested (level k >= 1), seen as the tree's tests: a brick's
-    // bit as a leaf's (M / m), a coarser one as an inner node's.
-    template <typename Ctx>
-    OCT_HOSTDEV static void noteCoarseTest(Ctx& ctx, int k, bool set) {
-        if (k == 1) ++ctx.counters.macroCellsVisited;
-        if (ctx.observer) ctx.observer->nodeTest(ctx.layout().depth - k, set);
-    }
-    // Entered node n of level k from above (k = 0: a brick).
-    template <typename Ctx>
-    OCT_HOSTDEV static void noteEntered(Ctx& ctx, int k, Int3 n) {
-        if (k == 0) {
-            ++ctx.counters.macroCellsEntered;
-            if (ctx.observer) ctx.observer->macroCell(n);
-        } else {
-            ++ctx.counters.nodesEntered;
-        }
-    }
-
-    // Steps the walker across event e (its next event). A walk that leaves
-    // its brick through e into a neighbour brick of the same level-1 node
-    // whose bit is set steps straight into it (GridWalker::stepInto: e left
-    // one brick and enters the next, so the state is the one the way up,
-    // the level-1 step and the descent would start, bit for bit, as a
-    // MacroCellRun's onward step). Otherwise, where e leaves the node, the
-    // walker moves up until a node holds the cell behind the node's exit:
-    // that exit event is its parent cell's next event too (the node's exit
-    // planes are coarser planes of the same set), recomputed at each level
-    // from the parent's planes. False when the ray leaves the data.
+    // Steps the walker across event e (its next event); where that leaves the
+    // node, moves up until a node holds the cell behind the node's exit. The
+    // exit event of a node is its parent cell's next event too (the node's
+    // exit planes are coarser planes of the same set), recomputed at each
+    // level from the parent's planes. False when the ray leaves the data.
     template <typename Ctx, typename T>
-    OCT_HOSTDEV static bool advance(Ctx& ctx, const CellMaskView& m, Walk<T>& s, Event<T> e) {
+    OCT_HOSTDEV static bool advance(Ctx& ctx, const CellMaskView& m, GridWalker<T>& w, int& k, Int3& node,
+                                    uint64_t& word, Event<T> e) {
         const GridRay<T>& g = ctx.grid;
-        if (s.w.advanceTo(g, e)) return true;
-        if (s.k == 0 && e.axis <= 2) {
-            const int a = e.axis;
-            Int3 next = s.node;
-            next.set(a, next[a] + g.step[a]);
-            if (next[a] >= 0 && next[a] < m.bricks[a] && (next[a] >> 2) == (s.node[a] >> 2) &&
-                ((s.parentWord >> CellMaskView::bitIndex(next)) & 1u)) {
-                noteCoarseTest(ctx, 1, true);
-                s.node = next;
-                s.word = m.nodeWord(0, next);
-                noteEntered(ctx, 0, next);
-                // The cell behind e is the brick's first on axis a and the last one's on the others: inside.
-                s.w.stepInto(g, e, cornerOf(next), childHi(m, g, 0, next));
-                return true;
-            }
-        }
-        for (;;) {
-            if (s.k == m.levels - 1) return false;
+        while (!w.advanceTo(g, e)) {
+            if (k == m.levels - 1) return false;
             ++ctx.counters.upMoves;
-            ++s.k;
-            s.w.cell = s.node;  // the walker now stands on the node it left, one level up
-            s.node = parentOf(s.node, 2);
-            s.word = s.parentWord;
-            s.parentWord = s.k + 1 < m.levels ? m.nodeWord(s.k + 1, parentOf(s.node, 2)) : 0;  // used on the way up
-            s.w.lo = cornerOf(s.node);
-            s.w.hi = childHi(m, g, s.k, s.node);
-            s.w.shift = 2 * s.k;
+            ++k;
+            w.cell = node;  // the walker now stands on the node it left, one level up
+            node = parentOf(node, 2);
+            word = m.nodeWord(k, node);
+            w.lo = {4 * node.x, 4 * node.y, 4 * node.z};
+            w.hi = childHi(m, g, k, node);
+            w.shift = 2 * k;
             OCT_UNROLL for (int a = 0; a < 3; ++a)
-                s.w.tNext.set(a, g.step[a] != 0 ? g.planeT(a, s.w.nextPlane(g, a)) : std::numeric_limits<T>::infinity());
-            e = s.w.nextEvent(g);
-            if (s.w.advanceTo(g, e)) return true;
+                w.tNext.set(a, g.step[a] != 0 ? g.planeT(a, w.nextPlane(g, a)) : std::numeric_limits<T>::infinity());
+            e = w.nextEvent(g);
         }
+        return true;
     }
 };
 
