@@ -495,9 +495,10 @@ def find_bench_files(results_dir, skip_dir=None):
         # generic), which analysis/tables.py reports.
         # error/ holds issue 12's quality configurations (analysis/error_plot.py);
         # coop/ the cooperative slow-ray comparison (issue 26, compare_runs.py --axis coop);
-        # masks/ the occupancy masks' (issue 31, compare_runs.py --axis cell_masks); run-<commit>/ an earlier
+        # masks/ the occupancy masks' (issue 31, compare_runs.py --axis cell_masks); wide/ the occupancy tree's
+        # runs (issue 32, renderer_table.py; masks off and on side by side); run-<commit>/ an earlier
         # run on the same card kept whole (results/README.md), read by pointing at it.
-        dirs[:] = sorted(d for d in dirs if d not in ("baseline", "spec", "error", "coop", "masks") and
+        dirs[:] = sorted(d for d in dirs if d not in ("baseline", "spec", "error", "coop", "masks", "wide") and
                          not d.startswith("run-") and
                          not (skip_dir and os.path.abspath(os.path.join(root, d)) == skip_dir))
         for f in sorted(files):
