@@ -410,6 +410,17 @@ def _parse(path, text):
         return j
 
 
+def markdown_cli(description, make, inputs, help, nargs=None):
+    """The command line of an analysis that makes markdown of its input files: the positional `inputs` (nargs)
+    and --out (write_text); make(inputs) gives the text."""
+    import argparse
+    ap = argparse.ArgumentParser(description=description, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument(inputs, nargs=nargs, help=help)
+    ap.add_argument("--out", help="write the markdown here instead of stdout")
+    args = ap.parse_args()
+    write_text(make(getattr(args, inputs)), args.out)
+
+
 def write_text(text, out=None):
     """Writes an analysis' text to the file `out`, or to stdout without one (every script's --out)."""
     if out:

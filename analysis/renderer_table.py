@@ -13,11 +13,10 @@ mask build (mask_bytes > 0), the masks' bytes and build time. All files must
 come from one card (the context's gpu): a ratio is measured on one card.
 Standard library only.
 """
-import argparse
 import statistics
 from collections import defaultdict
 
-from octbench_results import RENDERERS, load, write_text
+from octbench_results import RENDERERS, load, markdown_cli
 
 
 def columns_of(rows):
@@ -76,11 +75,7 @@ def table(paths):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("bench", nargs="+")
-    ap.add_argument("--out", help="write the markdown here instead of stdout")
-    args = ap.parse_args()
-    write_text(table(args.bench), args.out)
+    markdown_cli(__doc__, table, "bench", "octbench-bench JSON of one card", nargs="+")
 
 
 if __name__ == "__main__":

@@ -19,14 +19,13 @@ group two tables:
 Standard library only.
 """
 
-import argparse
 import os
 import statistics
 import sys
 from collections import defaultdict
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from octbench_results import load, write_text  # noqa: E402
+from octbench_results import load, markdown_cli  # noqa: E402
 
 GROUP_AXES = ("iso", "levels", "block", "reg", "placement", "size", "schedule", "kernel_request", "tree_cache")
 NOT_OCTREE = ("dda", "oracle", "march", "auto")
@@ -89,11 +88,7 @@ def report(path):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("run", help="octbench-bench JSON with a volume and its resamplings")
-    ap.add_argument("--out", help="write the markdown here (default: stdout)")
-    a = ap.parse_args()
-    write_text(report(a.run), a.out)
+    markdown_cli(__doc__.split("\n\n")[0], report, "run", "octbench-bench JSON with a volume and its resamplings")
 
 
 if __name__ == "__main__":
