@@ -17,11 +17,12 @@
 // reference's, and the image is too (tests: per-ray holding-cell sequences).
 // It ignores the min/max octree: the masks are its only structure, built for
 // it whatever --cell-masks says (kNeedsCellMasks).
-// The parent's word stays in a register for the way up: the probe (H200,
-// 0008163) had a step that leaves a brick wait about 700 cycles for it.
-// (Stepping from a brick straight into a set neighbour brick besides, 11e4ad8,
-// measured 0.92-1.07 of the walk without either, geomean 0.98, on an H200
-// with 4 more registers and 16 B of local memory: results/nvidia-h200/wide/run-11e4ad8/.)
+// Two variations measured slower and were removed: stepping from a brick
+// straight into a set neighbour brick with the parent's word kept in a
+// register (11e4ad8: 0.92-1.07 of this walk, geomean 0.98, H200, one call;
+// 4 more registers and 16 B of local memory), and the parent's word alone
+// (d5258ad: 0.97-1.00, geomean 0.99, H100, each against the reference in its
+// call): results/nvidia-h200/wide/, the measurement log.
 #pragma once
 
 #include "core/traversal.h"
@@ -47,7 +48,7 @@ struct WideTraversal {
         const int top = m.levels - 1;
         int k = top;        // the walker's cells are 4^k trilinear cells, the children of node `node` of level k
         Int3 node{0, 0, 0};
-        uint64_t word = m.nodeWord(k, node), parentWord = 0;  // node's word, and its parent's for the way up
+        uint64_t word = m.nodeWord(k, node);
         GridWalker<T> w;
         w.start(g, g.entry, Int3{0, 0, 0}, childHi(m, g, k, node), 2 * k);
         // Every iteration steps one cell of some level or descends one level:
@@ -64,7 +65,6 @@ struct WideTraversal {
             if (set && k > 0) {  // down into child w.cell, from the event that entered it
                 node = w.cell;
                 --k;
-                parentWord = word;
                 word = m.nodeWord(k, node);
                 if (k == 0) {
                     ++ctx.counters.macroCellsEntered;
@@ -87,7 +87,7 @@ struct WideTraversal {
                     if (ctx.observer) ctx.observer->maskedCell(w.cell);
                 }
             }
-            if (!advance(ctx, m, w, k, node, word, parentWord, e)) return;
+            if (!advance(ctx, m, w, k, node, word, e)) return;
         }
     }
 
@@ -108,7 +108,7 @@ private:
     // level from the parent's planes. False when the ray leaves the data.
     template <typename Ctx, typename T>
     OCT_HOSTDEV static bool advance(Ctx& ctx, const CellMaskView& m, GridWalker<T>& w, int& k, Int3& node,
-                                    uint64_t& word, uint64_t& parentWord, Event<T> e) {
+                                    uint64_t& word, Event<T> e) {
         const GridRay<T>& g = ctx.grid;
         while (!w.advanceTo(g, e)) {
             if (k == m.levels - 1) return false;
@@ -116,8 +116,7 @@ private:
             ++k;
             w.cell = node;  // the walker now stands on the node it left, one level up
             node = parentOf(node, 2);
-            word = parentWord;  // kept: no load waited on here
-            parentWord = k + 1 < m.levels ? m.nodeWord(k + 1, parentOf(node, 2)) : 0;  // read by the next way up
+            word = m.nodeWord(k, node);
             w.lo = {4 * node.x, 4 * node.y, 4 * node.z};
             w.hi = childHi(m, g, k, node);
             w.shift = 2 * k;
