@@ -180,7 +180,7 @@ CellMaskBuild DeviceScene::cellMask(float iso) const {
         if (bytes + kHeadroomBytes > freeBytes)
             throw GpuError("occupancy masks need " + mib(bytes) + " plus " + mib(kHeadroomBytes) +
                            " headroom, device has " + mib(freeBytes) + " free of " + mib(totalBytes) +
-                           "; render with --cell-masks off");
+                           "; render with --cell-masks off (wide always reads them)");
         OCT_CUDA_CHECK(cudaMalloc(&s.maskWords, bytes));
     }
     gpu::CudaEvent start, stop;
