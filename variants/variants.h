@@ -177,11 +177,10 @@ inline bool usesCellMasks(RendererKind k) {
 inline bool needsCellMasks(RendererKind k) {
     return withTraversal(k, [](auto t) { return detail::NeedsMasksTrait<decltype(t)>::value; });
 }
-// Whether a render of renderer k with p reads masks: p asks and k reads
-// them, or k always does.
-inline bool readsCellMasks(RendererKind k, const RenderParams& p) {
-    return (p.cellMasks && usesCellMasks(k)) || needsCellMasks(k);
-}
+// Whether a render of renderer k reads masks: they are asked for
+// (RenderParams::cellMasks) and k reads them, or k always does.
+inline bool readsCellMasks(RendererKind k, bool asked) { return (asked && usesCellMasks(k)) || needsCellMasks(k); }
+inline bool readsCellMasks(RendererKind k, const RenderParams& p) { return readsCellMasks(k, p.cellMasks); }
 // Whether the renderer enters the octree's macro cells, so that its sequence
 // of them is the reference's (verification compares them): every one but
 // dda (cells) and wide (the masks' 4^3-cell bricks), which verification

@@ -185,19 +185,11 @@ void printAutoTable(const AutoChoice& c, std::FILE* out) {
     std::fflush(out);
 }
 
-namespace {
-RenderParams masksParams(bool on) {
-    RenderParams p;
-    p.cellMasks = on;
-    return p;
-}
-}  // namespace
-
 nlohmann::json autoJson(const AutoChoice& c) {
     nlohmann::json cands = nlohmann::json::array();
     for (const AutoCandidate& a : c.candidates)
         cands.push_back({{"renderer", rendererName(a.kind)},
-                         {"cell_masks", readsCellMasks(a.kind, masksParams(a.cellMasks)) ? "on" : "off"},
+                         {"cell_masks", readsCellMasks(a.kind, a.cellMasks) ? "on" : "off"},
                          {"macro_levels", a.levels},
                          {"frame_ms", a.frameMs},
                          {"mean_ms", a.meanMs}});
@@ -209,7 +201,7 @@ nlohmann::json autoJson(const AutoChoice& c) {
             {"score", "mean frame time, lowest wins, ties to the earlier candidate"},
             {"candidates", cands},
             {"chosen_renderer", rendererName(c.kind())},
-            {"chosen_cell_masks", readsCellMasks(c.kind(), masksParams(c.cellMasks())) ? "on" : "off"},
+            {"chosen_cell_masks", readsCellMasks(c.kind(), c.cellMasks()) ? "on" : "off"},
             {"chosen_macro_levels", c.levels()},
             {"reason", c.reason()},
             {"seconds", c.seconds}};
