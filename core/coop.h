@@ -98,7 +98,7 @@ struct CoopRayContext : RayContext<T, SceneT> {
     uint32_t met = 0;  // non-empty macro cells met so far
     bool deferred = false;
 
-    OCT_HOSTDEV CoopRayContext(const SceneT& s, const Ray<T>& r) : Base(s, r) {}
+    OCT_HOSTDEV CoopRayContext(const SceneT& s, const Ray<T>& r, T tStart) : Base(s, r, nullptr, tStart) {}
 
     OCT_HOSTDEV bool walkMacroCellRun(MacroCellRun<T>& run, Int3 m, const Event<T>& e) {
         if (lanes != nullptr) return share(m, e);
@@ -158,7 +158,8 @@ private:
 // non-empty macro cells had none). Shared: run by every lane of the
 // deferred ray's group with the same arguments (lanes: that lane's view of
 // the group), skipping the first `budget` non-empty macro cells; every lane
-// gets the ray's result.
+// gets the ray's result. tStart: where the ray starts (its tile's beam
+// start, core/beam.h; 0: the eye).
 template <typename T>
 struct CoopResult {
     PixelResult<T> pixel{RGBA{0, 0, 0, 0}, false, {}, {0, 0, 0}};
@@ -167,11 +168,11 @@ struct CoopResult {
 
 template <typename Traversal, typename T, typename SceneT, typename Lanes>
 OCT_HOSTDEV CoopResult<T> traceCoop(const SceneT& scene, const Ray<T>& r, uint32_t budget, Lanes* lanes,
-                                    int pixel) {
+                                    int pixel, T tStart) {
     CoopResult<T> out;
     Vec3<T> h = vcast<T>(scene.volume.halfExtent());
     if (!intersectBox(r, -h, h, T(0), std::numeric_limits<T>::infinity()).hit) return out;
-    CoopRayContext<T, SceneT, Lanes> ctx(scene, r);
+    CoopRayContext<T, SceneT, Lanes> ctx(scene, r, tStart);
     ctx.pixel = pixel;
     ctx.budget = budget;
     ctx.lanes = lanes;

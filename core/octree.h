@@ -20,7 +20,7 @@ constexpr int kMinMacroLevels = 2;
 constexpr int kMaxMacroLevels = 5;
 // 3.2.1: 1024 voxels per axis with 2-level macro cells give at most 10
 // levels, the depth every stack is sized for; larger volumes need larger
-// macro cells. Node coordinates then fit 9 bits per axis (core/traversal.h).
+// macro cells. Node coordinates then fit 9 bits per axis (PackedNode).
 constexpr int kMaxTreeDepth = 10;
 static_assert(kMaxTreeDepth == 10, "OctreeLayout::levelOffset's constant holds ten octal ones");
 
@@ -98,6 +98,20 @@ inline bool makeOctreeLayout(Int3 dims, int macroLevels, OctreeLayout& out) {
     out = l;
     return true;
 }
+
+// Node coordinates packed into 32 bits: 9 bits per axis and 5 bits of level
+// (kMaxTreeDepth = 10 means levels 0..9, coordinates < 512). The thesis'
+// stack records use "32-bit coordinates for nodes" (3.2.1).
+struct PackedNode {
+    uint32_t bits;
+
+    OCT_HOSTDEV static PackedNode pack(int level, Int3 c) {
+        return {uint32_t(c.x) | (uint32_t(c.y) << 9) | (uint32_t(c.z) << 18) | (uint32_t(level) << 27)};
+    }
+    OCT_HOSTDEV int level() const { return int(bits >> 27); }
+    OCT_HOSTDEV Int3 coords() const { return {int(bits & 511u), int((bits >> 9) & 511u), int((bits >> 18) & 511u)}; }
+};
+static_assert(kMaxTreeDepth <= 10, "PackedNode holds 9-bit coordinates");
 
 // One node: min and max of every voxel that any trilinear cell under the node
 // touches, boundary voxels included (5.3). Empty nodes (no data under them)

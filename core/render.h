@@ -10,6 +10,7 @@
 // cells in the same order therefore produce bit-identical pixels.
 #pragma once
 
+#include "core/beam.h"
 #include "core/camera.h"
 #include "core/cell_mask.h"
 #include "core/grid.h"
@@ -53,6 +54,10 @@ struct RenderParams {
     // is the same either way; only the work to get it differs.
     bool cellMasks = false;
     CellMaskView cellMask;
+    // The beam's per-tile starts (core/beam.h, issue 32; --beam N): where the
+    // harness has computed them for this frame, every ray of a tile starts
+    // at its tile's distance instead of at the eye. Same image.
+    BeamView beam;
     ShadingParams shading;
 };
 
@@ -176,10 +181,11 @@ struct RayContext {
     Observer* observer = nullptr;
     int pixel = -1;  // y * width + x when rendering an image, else -1
 
-    OCT_HOSTDEV RayContext(const SceneT& s, const Ray<T>& r, Observer* obs = nullptr)
+    // tStart: where the ray starts (core/beam.h; 0: at the eye).
+    OCT_HOSTDEV RayContext(const SceneT& s, const Ray<T>& r, Observer* obs = nullptr, T tStart = T(0))
         : scene(s), ray(r), observer(obs) {
         Vec3<float> h = s.volume.halfExtent();
-        grid = makeGridRay<T>(r, vcast<T>(s.volume.spacing), vcast<T>(h), s.volume.cells());
+        grid = makeGridRay<T>(r, vcast<T>(s.volume.spacing), vcast<T>(h), s.volume.cells(), tStart);
     }
 
     OCT_HOSTDEV const OctreeLayout& layout() const { return scene.octree.layout; }
@@ -398,12 +404,14 @@ struct PixelResult {
 // rendering and ray-by-ray verification share. Rays that miss the data box
 // end here (5.4.2, "Initialization"); the widened slab test only ever errs
 // towards a hit, which the exact grid setup then settles.
-// `pixel` (y * width + x, or -1) is what per-pixel inputs are indexed by.
+// `pixel` (y * width + x, or -1) is what per-pixel inputs are indexed by;
+// tStart is where the ray starts (the beam's, core/beam.h; 0: the eye).
 template <typename Traversal, typename T, typename SceneT, typename Observer = NullObserver>
-OCT_HOSTDEV PixelResult<T> traceRay(const SceneT& scene, const Ray<T>& r, Observer* obs = nullptr, int pixel = -1) {
+OCT_HOSTDEV PixelResult<T> traceRay(const SceneT& scene, const Ray<T>& r, Observer* obs = nullptr, int pixel = -1,
+                                    T tStart = T(0)) {
     Vec3<T> h = vcast<T>(scene.volume.halfExtent());
     if (!intersectBox(r, -h, h, T(0), std::numeric_limits<T>::infinity()).hit) return {RGBA{0, 0, 0, 0}, false, {}, {0, 0, 0}};
-    RayContext<T, SceneT, Observer> ctx(scene, r, obs);
+    RayContext<T, SceneT, Observer> ctx(scene, r, obs, tStart);
     ctx.pixel = pixel;
     if (obs) obs->rayStart();
     if (ctx.grid.hit) Traversal::trace(ctx);
@@ -412,10 +420,11 @@ OCT_HOSTDEV PixelResult<T> traceRay(const SceneT& scene, const Ray<T>& r, Observ
     return {ctx.color, ctx.anyHit, n, ctx.firstHit};
 }
 
-// Renders pixel (x, y) of the scene's camera.
+// Renders pixel (x, y) of the scene's camera, from its tile's beam start.
 template <typename Traversal, typename T, typename SceneT, typename Observer = NullObserver>
 OCT_HOSTDEV PixelResult<T> renderPixel(const SceneT& scene, int x, int y, Observer* obs = nullptr) {
-    return traceRay<Traversal, T>(scene, scene.camera.template ray<T>(x, y), obs, y * scene.camera.width + x);
+    return traceRay<Traversal, T>(scene, scene.camera.template ray<T>(x, y), obs, y * scene.camera.width + x,
+                                  T(scene.params.beam.startAt(x, y)));
 }
 
 }  // namespace oct

@@ -12,20 +12,6 @@
 
 namespace oct {
 
-// Node coordinates packed into 32 bits: 9 bits per axis and 5 bits of level
-// (kMaxTreeDepth = 10 means levels 0..9, coordinates < 512). The thesis'
-// stack records use "32-bit coordinates for nodes" (3.2.1).
-struct PackedNode {
-    uint32_t bits;
-
-    OCT_HOSTDEV static PackedNode pack(int level, Int3 c) {
-        return {uint32_t(c.x) | (uint32_t(c.y) << 9) | (uint32_t(c.z) << 18) | (uint32_t(level) << 27)};
-    }
-    OCT_HOSTDEV int level() const { return int(bits >> 27); }
-    OCT_HOSTDEV Int3 coords() const { return {int(bits & 511u), int((bits >> 9) & 511u), int((bits >> 18) & 511u)}; }
-};
-static_assert(kMaxTreeDepth <= 10, "PackedNode holds 9-bit coordinates");
-
 // The node the traversal stands on.
 struct NodeRef {
     int level;

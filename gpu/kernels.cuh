@@ -183,7 +183,8 @@ __global__ void __maxnreg__(kCoopMaxRegisters) renderKernelCoop(const SceneT sce
         }
         if (trace) {
             const CoopResult<float> r =
-                traceCoop<Traversal, float>(scene, scene.camera.template ray<float>(x, y), budget, lanes, y * w + x);
+                traceCoop<Traversal, float>(scene, scene.camera.template ray<float>(x, y), budget, lanes, y * w + x,
+                                            scene.params.beam.startAt(x, y));
             deferred = r.deferred;
             if (writes && !deferred) storePixel(out, w, x, y, r.pixel.color);
         }

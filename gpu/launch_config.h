@@ -34,6 +34,8 @@ OCT_HOSTDEV OCT_INLINE unsigned spreadPixel(unsigned warp, unsigned lane, unsign
 constexpr int kTileW = 8, kTileH = 4;
 static_assert(kTileW * kTileH == 32, "a tile is one warp");
 
+constexpr int kMaxBeamTile = 256;
+
 struct LaunchConfig {
     int blockX = 16, blockY = 16;
     int maxRegisters = 0;  // one of kRegisterCaps (gpu/register_caps.h)
@@ -46,6 +48,11 @@ struct LaunchConfig {
     // lanes; -1 = off. Blocks and spread schedules, uncapped, whole warps,
     // opaque, the generic kernel on the default placement.
     int coopBudget = -1;
+    // The beam (core/beam.h, issue 32): a pre-pass over beam x beam pixel
+    // tiles gives each tile's rays a start no later than the first non-empty
+    // macro cell any of them can enter; 0 = off. Every renderer, every
+    // schedule; the pre-pass is part of the frame's time. Same image.
+    int beam = 0;
     int threads() const { return blockX * blockY; }
 };
 
@@ -76,6 +83,9 @@ inline LaunchProblem launchProblem(const LaunchConfig& l, bool cooperative, floa
             return {"--coop", "cooperative slow rays are opaque only (not with --transparent: a transparent ray "
                               "composites in ray order)"};
     }
+    if (l.beam < 0 || l.beam > kMaxBeamTile)
+        return {"--beam", "a beam tile is 1.." + std::to_string(kMaxBeamTile) + " pixels wide, or 0 for none, not " +
+                              std::to_string(l.beam)};
     return {};
 }
 
@@ -91,12 +101,14 @@ inline bool parseSchedule(const std::string& name, Schedule& s) {
 }
 
 // "256thr/16x16/reg0", with "/persistent" or "/spread" appended on those
-// schedules, "/treecache" with the shared-memory tree pre-cache and
-// "/coopN" with cooperative slow rays at budget N
+// schedules, "/treecache" with the shared-memory tree pre-cache,
+// "/coopN" with cooperative slow rays at budget N and "/beamN" with the
+// beam over N x N tiles
 inline std::string launchLabel(const LaunchConfig& c) {
     return std::to_string(c.threads()) + "thr/" + std::to_string(c.blockX) + "x" + std::to_string(c.blockY) + "/reg" +
            std::to_string(c.maxRegisters) + (c.schedule == Schedule::Blocks ? "" : std::string("/") + scheduleName(c.schedule)) +
-           (c.treeCache ? "/treecache" : "") + (c.coopBudget >= 0 ? "/coop" + std::to_string(c.coopBudget) : "");
+           (c.treeCache ? "/treecache" : "") + (c.coopBudget >= 0 ? "/coop" + std::to_string(c.coopBudget) : "") +
+           (c.beam > 0 ? "/beam" + std::to_string(c.beam) : "");
 }
 
 }  // namespace oct

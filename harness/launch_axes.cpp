@@ -96,6 +96,19 @@ const std::vector<LaunchAxis>& launchAxes() {
          },
          [](const LaunchConfig& l) { return std::to_string(l.coopBudget); },
          [](const LaunchConfig& l) { return Counters{{"coop_budget", l.coopBudget}}; }},
+        {"beam", "--beam",
+         "the beam (core/beam.h, issue 32): a pre-pass over N x N pixel tiles finds for each the distance no "
+         "later than the first non-empty macro cell any of its rays can enter, and its rays start there; "
+         "0 = off. Every renderer and schedule; the pre-pass is timed with the frame. Same image",
+         "--beams", "comma-separated beam tile sizes N (core/beam.h; 0 = off)", true,
+         [](CLI::Option* o) { o->check(CLI::Range(0, kMaxBeamTile))->type_name("INT"); },
+         [](const std::string& flag, const std::string& s, LaunchConfig& l) {
+             if (!wholeNumber(s, 0, kMaxBeamTile, l.beam))
+                 throw CLI::ValidationError(flag, "expected beam tiles 0.." + std::to_string(kMaxBeamTile) + ", got '" +
+                                                      s + "'");
+         },
+         [](const LaunchConfig& l) { return std::to_string(l.beam); },
+         [](const LaunchConfig& l) { return Counters{{"beam", l.beam}}; }},
     };
     return axes;
 }

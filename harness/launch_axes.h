@@ -37,7 +37,7 @@ struct LaunchAxis {
     std::vector<std::pair<std::string, double>> (*counters)(const LaunchConfig& l);
 };
 
-// Every launch axis, in the label's order: block, reg, schedule, tree_cache, coop.
+// Every launch axis, in the label's order: block, reg, schedule, tree_cache, coop, beam.
 const std::vector<LaunchAxis>& launchAxes();
 
 // LaunchConfig{} with the axes' texts (axis key -> text; an absent key keeps

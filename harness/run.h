@@ -25,7 +25,7 @@ struct RunSpec {
     int width = 512, height = 512;
     CameraParams camera;
     Placement placement;     // GPU only
-    LaunchConfig launch;     // GPU only; launch.treeCache and launch.coopBudget reach the CPU loop too
+    LaunchConfig launch;     // GPU only; launch.treeCache, coopBudget and beam reach the CPU loop too
     KernelRequest kernel = KernelRequest::Auto;
     OrbitSettings protocol;  // the thesis' FPS protocol (6.1): frames, step, warm-up, counting pass
 
@@ -39,6 +39,7 @@ struct RunSpec {
         s.kernel = kernel;
         s.treeCache = launch.treeCache;
         s.coopBudget = launch.coopBudget;
+        s.beam = launch.beam;
         return s;
     }
 };

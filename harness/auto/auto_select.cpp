@@ -94,6 +94,7 @@ CandidateTimer deviceTimer(const AutoSettings& a) {
         run.launch = a.launch;
         run.launch.treeCache = s.treeCache;
         run.launch.coopBudget = s.coopBudget;
+        run.launch.beam = s.beam;
         run.protocol.frames = int(angles.size());
         run.protocol.stepDeg = run.protocol.frames > 0 ? 360.0f / float(run.protocol.frames) : 0.0f;
         if (state->pv != &pv) {

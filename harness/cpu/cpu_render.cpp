@@ -76,13 +76,21 @@ public:
     }
 
     PixelResult<float> traceRay(RendererKind kind, const Ray<float>& ray, const RenderParams& p,
-                                std::vector<Int3>* macroCells, std::vector<Int3>* holdingCells) const override {
+                                std::vector<Int3>* macroCells, std::vector<Int3>* holdingCells,
+                                float tStart) const override {
         // Verification rays are given in world space; the camera is unused.
         SceneT scene{mView, mTree.view(), Camera{}, withMasks(kind, p)};
         RecordingObserver obs{{}, macroCells, holdingCells};
         return withTraversal(kind, [&](auto traversal) {
-            return oct::traceRay<decltype(traversal), float>(scene, ray, macroCells || holdingCells ? &obs : nullptr);
+            return oct::traceRay<decltype(traversal), float>(scene, ray, macroCells || holdingCells ? &obs : nullptr,
+                                                             -1, tStart);
         });
+    }
+
+    std::vector<float> beamStarts(const Camera& camera, float iso, int tile) const override {
+        std::vector<float> starts;
+        fillBeamStarts(camera, iso, tile, 0, starts);
+        return starts;
     }
 
     Frame renderCpu(RendererKind kind, const FrameSettings& s) const override {
@@ -143,6 +151,11 @@ private:
         std::vector<CounterTotals> totals(threads);
         std::vector<uint64_t> hits(threads, 0);
         auto t0 = std::chrono::steady_clock::now();
+        std::vector<float> starts;  // the beam's pre-pass, inside the frame's time (as on the GPU)
+        if (s.beam > 0) {
+            fillBeamStarts(scene.camera, s.render.iso, s.beam, s.threads, starts);
+            scene.params.beam = {starts.data(), s.beam, beamTiles(s.width, s.beam)};
+        }
         auto store = [&](int t, int x, int y, const PixelResult<T>& r) {
             const std::size_t i = std::size_t(y) * s.width + x;
             float* px = &f.rgba[i * 4];
@@ -200,7 +213,7 @@ private:
         RayCounters alone[32];
         for (int x = x0; x < x1; ++x) {
             const CoopResult<T> a = traceCoop<Tr, T, SceneX, EmulatedLanes<T>>(
-                scene, scene.camera.template ray<T>(x, y), budget, nullptr, y * s.width + x);
+                scene, scene.camera.template ray<T>(x, y), budget, nullptr, y * s.width + x, T(scene.params.beam.startAt(x, y)));
             if (a.deferred)
                 alone[k] = a.pixel.counters, late[k++] = x;
             else
@@ -211,7 +224,7 @@ private:
             EmulatedLanes<T> group;
             group.size = lanes;
             PixelResult<T> r = traceCoop<Tr, T>(scene, scene.camera.template ray<T>(late[i], y), budget, &group,
-                                                y * s.width + late[i])
+                                                y * s.width + late[i], T(scene.params.beam.startAt(late[i], y)))
                                    .pixel;
             r.counters = sumCounters(alone[i], r.counters);  // both phases' work
             out(late[i], r);
@@ -239,6 +252,21 @@ private:
     RenderParams withMasks(RendererKind kind, RenderParams p) const {
         p.cellMask = readsCellMasks(kind, p) ? cellMask(p.iso).view : CellMaskView{};
         return p;
+    }
+
+    // The beam's starts of every tile (core/beam.h), tiles shared out among
+    // `threads` threads (0: all).
+    void fillBeamStarts(const Camera& camera, float iso, int tile, int threads, std::vector<float>& starts) const {
+        if (tile < 1) throw std::invalid_argument("a beam tile is at least 1 pixel wide");
+        const int tx = beamTiles(camera.width, tile), ty = beamTiles(camera.height, tile);
+        starts.assign(std::size_t(tx) * std::size_t(ty), 0.0f);
+        const OctreeView<V> tree = mTree.view();
+        const Vec3<float> h = mView.halfExtent();
+        parallelChunks(oct::threadCount(threads), ty, 1, [&](int, int64_t y, int64_t) {
+            for (int x = 0; x < tx; ++x)
+                starts[std::size_t(y) * std::size_t(tx) + std::size_t(x)] =
+                    beamTileStart(tree, camera, tile, x, int(y), mView.spacing, h, iso);
+        });
     }
 
     struct MaskWords {

@@ -40,6 +40,10 @@ struct FrameSettings {
     // a cooperative mode (dda, march, oracle; isCooperative) ignore it.
     int coopBudget = -1;
     int coopGroupLanes = 0;
+    // The beam over beam x beam pixel tiles (core/beam.h; LaunchConfig::beam
+    // on the GPU): each tile's start computed at the frame's start, inside
+    // its time; 0 = off. Same image.
+    int beam = 0;
     // Set by a cooperative render: how many rays were deferred.
     uint64_t* coopDeferred = nullptr;
 };
@@ -95,12 +99,17 @@ public:
     // from any frame (issue 26 item 4: build, upload and frame times apart).
     virtual double buildMs() const = 0;
     virtual Frame renderCpu(RendererKind kind, const FrameSettings& s) const = 0;
-    // Traces one world-space ray; when macroCells is given, appends the
-    // non-empty macro cells the ray enters, in order (wide: its bricks); when
-    // holdingCells is, the cells whose cubic it builds, in order.
+    // Traces one world-space ray from tStart (a beam start, core/beam.h; 0:
+    // the eye); when macroCells is given, appends the non-empty macro cells
+    // the ray enters, in order (wide: its bricks); when holdingCells is, the
+    // cells whose cubic it builds, in order.
     virtual PixelResult<float> traceRay(RendererKind kind, const Ray<float>& ray, const RenderParams& p,
-                                        std::vector<Int3>* macroCells,
-                                        std::vector<Int3>* holdingCells = nullptr) const = 0;
+                                        std::vector<Int3>* macroCells, std::vector<Int3>* holdingCells = nullptr,
+                                        float tStart = 0.0f) const = 0;
+    // The beam's starts (core/beam.h) of the camera's image over tile x tile
+    // pixel tiles at isovalue iso: beamTiles(width) x beamTiles(height),
+    // row-major. What renderCpu computes with FrameSettings::beam.
+    virtual std::vector<float> beamStarts(const Camera& camera, float iso, int tile) const = 0;
     // The octree's MinMax<V> nodes in linear index order, layout().nodeCount()
     // of 2 * voxelBytes each: what the GPU side uploads (harness/gpu/).
     virtual const void* octreeNodes() const = 0;

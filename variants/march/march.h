@@ -66,24 +66,31 @@ struct MarchTraversal {
         const T len = length(g.d);  // cells per unit of t
         const T h = T(p.marchStep);
         if (!(h > T(0)) || !(len > T(0))) return;
-        Marcher<Ctx> m{ctx, g.entry.t, h / len, T(p.iso)};
+        // The lattice starts at the data box entry, wherever the ray starts
+        // (a beam start lies before every non-empty macro cell: core/beam.h).
+        Marcher<Ctx> m{ctx, dataEntryT(g), h / len, T(p.iso)};
         // The last lattice point inside the box: floor((exit - entry) / dt).
-        const T span = (g.exit.t - g.entry.t) / m.dt;
+        const T span = (g.exit.t - m.t0) / m.dt;
         const int last = span < T(1 << 30) ? int(std::floor(span)) : (1 << 30);
+        // The lattice points before the ray's start lie in empty macro cells,
+        // on one side of iso: starting one before the first past the start
+        // compares the same signs the march from the entry does.
+        const T skipped = (g.entry.t - m.t0) / m.dt;
+        const int first = skipped > T(1) ? int(minOf(std::floor(skipped) - T(1), T(last + 1))) : 0;
         if (!p.marchSkipEmpty) {
-            m.march(0, last);
+            m.march(first, last);
             return;
         }
         const OctreeLayout& l = ctx.layout();
         const int leaf = l.depth - 1;
         GridWalker<T> w;
         w.start(g, g.entry, Int3{0, 0, 0}, Int3{l.leaves.x - 1, l.leaves.y - 1, l.leaves.z - 1}, l.macroLevels - 1);
-        int next = 0;  // the first lattice point not yet assigned to a macro cell
+        int next = first;  // the first lattice point not yet assigned to a macro cell
         do {
             ++ctx.counters.macroCellsVisited;
             // Lattice points with t <= the macro cell's exit belong to it.
             const T out = w.nextEvent(g).t;
-            const T rel = (out - g.entry.t) / m.dt;
+            const T rel = (out - m.t0) / m.dt;
             const int end = rel < T(last) ? int(std::floor(rel)) : last;
             if (end >= next && ctx.mayContain(leaf, w.cell)) {
                 ++ctx.counters.macroCellsEntered;
@@ -102,6 +109,16 @@ struct MarchTraversal {
     }
 
 private:
+    // The t of the data box entry: g's entry had the ray started at the eye
+    // (makeGridRay with tStart 0), bit for bit.
+    template <typename T>
+    OCT_HOSTDEV static T dataEntryT(const GridRay<T>& g) {
+        T t = T(0);
+        OCT_UNROLL for (int a = 0; a < 3; ++a)
+            if (g.step[a] != 0) t = maxOf(t, g.planeT(a, g.entryPlane(a, 0, g.cells[a] - 1)));
+        return t;
+    }
+
     // The march over lattice points [i0, i1], continuing from the previous
     // sample when it is the lattice point i0 - 1.
     template <typename Ctx>

@@ -1,0 +1,155 @@
+// The beam (issue 32 item 3; Laine & Karras 2010, "Efficient Sparse Voxel
+// Octrees", 4.2): a coarse pass over N x N pixel tiles that gives each tile
+// a distance at which all of its rays may start, no later than the first
+// non-empty macro cell any of them can enter. Every traversal then starts
+// its rays there (makeGridRay's tStart) instead of at the eye.
+//
+// Exact by construction (docs/design.md, "The beam"):
+//  - The tile's rays lie in a circular cone: a pinhole camera's unnormalised
+//    directions are affine in the pixel coordinates (core/camera.h), so every
+//    ray through a pixel centre of the tile is a convex combination of the
+//    four corner pixels' rays, inside any convex cone that holds those four.
+//  - A ray of the cone that enters a box B at t (directions are unit
+//    vectors, t is the distance from the eye) has t >= dist(eye, B). The
+//    start is the least such distance over the non-empty macro cells whose
+//    boxes the cone may meet (a bounding-sphere test: it errs only towards
+//    "may meet"), each box grown by one cell on every side, so the start
+//    lies at least a cell short of every non-empty macro cell a ray of the
+//    tile enters: far more than the rounding of any plane's t.
+//  - A cell that holds the isovalue lies in a macro cell whose min/max holds
+//    it (the tree's build, 5.3; the masks' words agree: core/cell_mask.h), so
+//    everything a ray skips before its start is empty: the holding cells,
+//    their entry and exit events (the same plane events, core/grid.h), the
+//    non-empty macro cells and the pixel are the ones the ray has from the
+//    eye. Only the empty steps in front go.
+// No cone-box test, no distance and no float in here decides a pixel: they
+// only move the start, always towards the eye. tests/beam_test.cpp holds
+// every exact renderer to the same images, holding cells and macro cells
+// with and without the beam.
+#pragma once
+
+#include "core/camera.h"
+#include "core/octree.h"
+
+#include <limits>
+
+namespace oct {
+
+// The beam's starts as a renderer reads them (RenderParams::beam): one per
+// tile of `tile` x `tile` pixels, row-major, `tilesX` to a row; host or
+// device memory, as the renderer runs. No starts: every ray from the eye.
+struct BeamView {
+    const float* starts = nullptr;
+    int tile = 0;
+    int tilesX = 0;
+
+    OCT_HOSTDEV bool enabled() const { return starts != nullptr; }
+    OCT_HOSTDEV float startAt(int x, int y) const {
+        return starts != nullptr && x >= 0 && y >= 0 ? starts[(y / tile) * tilesX + x / tile] : 0.0f;
+    }
+};
+
+OCT_HOSTDEV OCT_INLINE int beamTiles(int pixels, int tile) { return (pixels + tile - 1) / tile; }
+
+// The cone about the rays of tile (tx, ty): apex the eye, unit axis, and
+// the cosine and sine of its half angle (widened by kBeamAngleSlack for
+// the rounding of the directions, in float and in double alike).
+struct BeamCone {
+    Vec3<float> apex, axis;
+    float cosHalf, sinHalf;
+};
+
+constexpr float kBeamAngleSlack = 1e-4f;  // radians
+
+OCT_HOSTDEV inline BeamCone beamCone(const Camera& cam, int tile, int tx, int ty) {
+    const int x0 = tx * tile, y0 = ty * tile;
+    const int x1 = minOf(x0 + tile, cam.width) - 1, y1 = minOf(y0 + tile, cam.height) - 1;
+    const Vec3<float> d[4] = {cam.ray<float>(x0, y0).d, cam.ray<float>(x1, y0).d, cam.ray<float>(x0, y1).d,
+                              cam.ray<float>(x1, y1).d};
+    BeamCone c;
+    c.apex = cam.eye;
+    c.axis = normalize(d[0] + d[1] + d[2] + d[3]);
+    float cosMin = 1.0f;
+    for (int i = 0; i < 4; ++i) cosMin = minOf(cosMin, dot(c.axis, d[i]));
+    const float half = std::acos(clampTo(cosMin, -1.0f, 1.0f)) + kBeamAngleSlack;
+    c.cosHalf = std::cos(half);
+    c.sinHalf = std::sin(half);
+    return c;
+}
+
+// Distance from p to the box [lo, hi] (0 inside).
+OCT_HOSTDEV OCT_INLINE float boxDistance(Vec3<float> p, Vec3<float> lo, Vec3<float> hi) {
+    Vec3<float> e;
+    OCT_UNROLL for (int a = 0; a < 3; ++a) e[a] = maxOf(maxOf(lo[a] - p[a], p[a] - hi[a]), 0.0f);
+    return length(e);
+}
+
+// May the cone meet the box [lo, hi]? Its bounding sphere (centre m, radius
+// r) against the cone: the angle between the axis and m's direction is at
+// most the half angle plus asin(r / |m - apex|). Errs only towards true.
+OCT_HOSTDEV inline bool coneMayMeet(const BeamCone& c, Vec3<float> lo, Vec3<float> hi) {
+    const Vec3<float> m = (lo + hi) * 0.5f - c.apex;
+    const float r = 0.5f * length(hi - lo), L = length(m);
+    if (!(L > r)) return true;
+    const float sinB = r / L, cosB = std::sqrt(maxOf(1.0f - sinB * sinB, 0.0f));
+    // cos(half + beta): both angles are below pi / 2 (a field of view under
+    // 180 degrees; L > r), so the sum is below pi and its cosine decreasing.
+    const float cosSum = c.cosHalf * cosB - c.sinHalf * sinB;
+    return dot(m, c.axis) >= L * (cosSum - 1e-5f);
+}
+
+// The start of the cone's rays: the least distance from the eye to a
+// non-empty macro cell (a leaf whose min/max holds iso) that the cone may
+// meet, each box grown by one cell; +inf when there is none (the tile's
+// rays then meet no holding cell). A depth-first branch and bound over the
+// tree, near children first; nodes no nearer than the best so far are cut.
+// Tree: any tree accessor (mayContain). World box of cells [lo, hi + 1]:
+// cell * spacing - halfExtent, as core/grid.h maps it.
+template <typename Tree>
+OCT_HOSTDEV float beamStart(const Tree& tree, const BeamCone& cone, Vec3<float> spacing, Vec3<float> halfExtent,
+                            float iso) {
+    const OctreeLayout& l = tree.layout;
+    float best = std::numeric_limits<float>::infinity();
+    // Up to 7 siblings wait per level, plus the 8 children of the deepest.
+    PackedNode stack[8 * kMaxTreeDepth];
+    int n = 0;
+    stack[n++] = PackedNode::pack(0, Int3{0, 0, 0});
+    // The child nearest the eye along the axis first: its bits are the
+    // axis' negative components.
+    const int nearest = (cone.axis.x < 0.0f ? 1 : 0) | (cone.axis.y < 0.0f ? 2 : 0) | (cone.axis.z < 0.0f ? 4 : 0);
+    while (n > 0) {
+        const PackedNode top = stack[--n];
+        const int level = top.level();
+        const Int3 c = top.coords();
+        const int size = l.nodeSize(level);
+        Vec3<float> lo, hi;
+        OCT_UNROLL for (int a = 0; a < 3; ++a) {
+            const int cLo = c[a] * size, cHi = minOf(cLo + size, l.cells[a]);
+            lo[a] = float(cLo - 1) * spacing[a] - halfExtent[a];
+            hi[a] = float(cHi + 1) * spacing[a] - halfExtent[a];
+        }
+        const float d = boxDistance(cone.apex, lo, hi);
+        if (!(d < best) || !coneMayMeet(cone, lo, hi) || !tree.mayContain(level, c, iso)) continue;
+        if (l.isLeafLevel(level)) {
+            best = d;
+            continue;
+        }
+        const int half = size / 2;
+        for (int i = 7; i >= 0; --i) {  // pushed far to near: popped near first
+            const int k = nearest ^ i;
+            const Int3 child{2 * c.x + (k & 1), 2 * c.y + ((k >> 1) & 1), 2 * c.z + ((k >> 2) & 1)};
+            if (child.x * half >= l.cells.x || child.y * half >= l.cells.y || child.z * half >= l.cells.z) continue;
+            stack[n++] = PackedNode::pack(level + 1, child);
+        }
+    }
+    return best;
+}
+
+// The start of every ray of tile (tx, ty) of the camera's image.
+template <typename Tree>
+OCT_HOSTDEV float beamTileStart(const Tree& tree, const Camera& cam, int tile, int tx, int ty, Vec3<float> spacing,
+                                Vec3<float> halfExtent, float iso) {
+    return beamStart(tree, beamCone(cam, tile, tx, ty), spacing, halfExtent, iso);
+}
+
+}  // namespace oct
