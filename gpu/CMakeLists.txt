@@ -22,7 +22,7 @@ set(OCTBENCH_CAPS_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
 file(CONFIGURE OUTPUT ${OCTBENCH_CAPS_DIR}/octbench_register_caps.h
      CONTENT "// Generated from CMake's OCTBENCH_REGISTER_CAPS (gpu/CMakeLists.txt)\n#define OCTBENCH_REGISTER_CAPS @OCTBENCH_REGISTER_CAPS_C@\n")
 
-add_library(octbench_kernels STATIC cell_mask.cu)
+add_library(octbench_kernels STATIC beam.cu cell_mask.cu)
 target_include_directories(octbench_kernels PUBLIC ${OCTBENCH_CAPS_DIR})
 target_link_libraries(octbench_kernels PUBLIC octbench_core CUDA::cudart_static)
 # Static runtime: a binary carried to a GPU host needs no matching libcudart.

@@ -81,6 +81,13 @@ struct RendererKernels {
 // cell of the reference renderer's first hit, or kNoOracleLeaf; untimed.
 void launchOracleHints(const DeviceSceneView& s, cudaStream_t stream, const FrameSpec& frame, uint32_t* hints);
 
+// The beam's starts of `frame` over tile x tile pixel tiles (gpu/beam.cu,
+// core/beam.h): beamTiles(width, tile) x beamTiles(height, tile) floats,
+// row-major, the CPU's; enqueued on `stream`, so a frame that follows on it
+// reads them (RenderParams::beam).
+void launchBeamStarts(const DeviceSceneView& s, cudaStream_t stream, const FrameSpec& frame, int tile,
+                      float* starts);
+
 // The occupancy masks of isovalue iso (gpu/cell_mask.cu, core/cell_mask.h):
 // cellMaskLevels(cells).totalWords words (the bricks, then the occupancy
 // tree's levels above them), the CPU's build bit for bit; enqueued on

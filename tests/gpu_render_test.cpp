@@ -299,6 +299,59 @@ TEST(GpuRender, CellMasksMatchCpuWordsAndImages) {
     }
 }
 
+// The beam (core/beam.h): the GPU's pre-pass and the kernels that start
+// there give the very image of the same kernel from the eye, bit for bit
+// (the same cells and events in the same kernel), on every schedule and
+// with cooperative slow rays; the holding cells are the same, the steps
+// fewer; and the CPU's beam image is the CPU's plain one.
+TEST(GpuRender, BeamGivesTheSameImage) {
+    OCT_REQUIRE_GPU();
+    auto v = std::make_shared<HostVolume>(makeMarschnerLobb(41));
+    for (int L : {2, 3}) {
+        auto pv = PreparedVolume::create(v, L);
+        DeviceScene scene(*pv, kPlacements[0]);
+        for (float angle : {0.0f, 33.0f}) {
+            FrameSettings s = frame(kMarschnerLobbIso, angle);
+            for (RendererKind k : kAllRenderers) {
+                FrameSettings b = s;
+                b.beam = 8;
+                EXPECT_TRUE(pv->renderCpu(k, s).rgba == pv->renderCpu(k, b).rgba) << rendererName(k) << " CPU";
+                for (Schedule sc : {Schedule::Blocks, Schedule::Spread, Schedule::Persistent})
+                    for (int tile : {5, 16}) {
+                        LaunchConfig plain{16, 8, 0}, beam{16, 8, 0};
+                        plain.schedule = beam.schedule = sc;
+                        beam.beam = tile;
+                        const bool count = sc != Schedule::Persistent;
+                        const GpuFrame a = renderGpu(k, scene, s, plain, count), c = renderGpu(k, scene, s, beam, count);
+                        const std::string tag = std::string(rendererName(k)) + " L" + std::to_string(L) + " " +
+                                                launchLabel(beam) + " angle " + std::to_string(angle);
+                        EXPECT_TRUE(a.rgba == c.rgba) << tag;
+                        if (!count) continue;
+                        EXPECT_EQ(c.counters.capHits(), 0u) << tag;
+                        EXPECT_EQ(c.counters.sum[RayCounterIndex::isoTests], a.counters.sum[RayCounterIndex::isoTests])
+                            << tag;
+                        EXPECT_LE(c.counters.sum[RayCounterIndex::cellsStepped] +
+                                      c.counters.sum[RayCounterIndex::macroCellsVisited] +
+                                      c.counters.sum[RayCounterIndex::nodesEntered] + c.counters.sum[RayCounterIndex::samples],
+                                  a.counters.sum[RayCounterIndex::cellsStepped] +
+                                      a.counters.sum[RayCounterIndex::macroCellsVisited] +
+                                      a.counters.sum[RayCounterIndex::nodesEntered] + a.counters.sum[RayCounterIndex::samples])
+                            << tag;
+                    }
+                if (isCooperative(k)) {
+                    FrameSettings g = s;
+                    g.kernel = KernelRequest::Generic;
+                    LaunchConfig coop{16, 8, 0};
+                    coop.coopBudget = 1;
+                    const GpuFrame a = renderGpu(k, scene, g, coop, false);
+                    coop.beam = 8;
+                    EXPECT_TRUE(a.rgba == renderGpu(k, scene, g, coop, false).rgba) << rendererName(k) << " coop beam";
+                }
+            }
+        }
+    }
+}
+
 // The event probe (gpu/probe.h): on the GPU each ray's stamps are the very
 // events the renderer's code makes on the CPU (the observer hooks of
 // core/render.h, recorded here by a CPU observer), in order, with and

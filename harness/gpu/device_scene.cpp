@@ -66,6 +66,7 @@ DeviceScene::Impl::~Impl() {
     if (nodesLinear) check(cudaFree(nodesLinear), "cudaFree");
     if (work) check(cudaFree(work), "cudaFree");
     if (maskWords) check(cudaFree(maskWords), "cudaFree");
+    if (beamStarts) check(cudaFree(beamStarts), "cudaFree");
     if (stream) check(cudaStreamDestroy(stream), "cudaStreamDestroy");
 }
 

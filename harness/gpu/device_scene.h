@@ -28,6 +28,11 @@ struct DeviceScene::Impl {
     mutable bool maskBuilt = false;
     mutable CellMaskBuild mask;
 
+    // The beam's starts of the frame being rendered (gpu/beam.cu), grown to
+    // the largest frame's tiles; written by each frame's pre-pass on `stream`.
+    mutable float* beamStarts = nullptr;
+    mutable std::size_t beamCapacity = 0;
+
     uint64_t volumeBytes = 0, treeBytes = 0;
     double uploadMs = 0;  // the constructor's wall time: allocations, copies, texture objects
 

@@ -32,8 +32,13 @@ using gpu::CudaEvent;
 using gpu::elapsedMs;
 
 // Counters do not depend on the launch shape, so the counting kernel (no
-// register cap) always runs in 16x16 blocks, which it can always launch.
-constexpr LaunchConfig kCountingLaunch{16, 16, 0};
+// register cap) always runs in 16x16 blocks, which it can always launch;
+// they depend on where rays start, so it runs with the launch's beam.
+LaunchConfig countingLaunch(const LaunchConfig& l) {
+    LaunchConfig c{16, 16, 0};
+    c.beam = l.beam;
+    return c;
+}
 
 // The frame at orbit angle angleDeg; the kernel builds its camera by the
 // CPU's recipe (core/scene.h), bit for bit.
@@ -109,11 +114,28 @@ void checkLaunch(RendererKind k, const LaunchConfig& l, const KernelInfo& info, 
                        " registers) allows 1.." + std::to_string(info.maxThreadsPerBlock) + " threads per block");
 }
 
+// With the launch's beam (core/beam.h), the frame's pre-pass first, on the
+// same stream: inside the frame's events, as it is part of the frame. Its
+// buffer grows on the first frame of a size (a warm-up frame, which every
+// timed run has).
 void launchFrame(RendererKind k, const DeviceScene::Impl& s, const gpu::FrameSpec& frame, const LaunchConfig& l,
                  float4* out, unsigned long long* counters, TileTime* times = nullptr) {
     dim3 block(unsigned(l.blockX), unsigned(l.blockY));
     unsigned* work = counters == nullptr && l.schedule == Schedule::Persistent ? s.work : nullptr;
     gpu::FrameSpec f = frame;
+    if (l.beam > 0) {
+        const int tilesX = beamTiles(f.width, l.beam);
+        const std::size_t tiles = std::size_t(tilesX) * std::size_t(beamTiles(f.height, l.beam));
+        if (tiles > s.beamCapacity) {
+            if (s.beamStarts) OCT_CUDA_CHECK(cudaFree(s.beamStarts));
+            s.beamStarts = nullptr;
+            s.beamCapacity = 0;
+            OCT_CUDA_CHECK(cudaMalloc(&s.beamStarts, tiles * sizeof(float)));
+            s.beamCapacity = tiles;
+        }
+        gpu::launchBeamStarts(s.view, s.stream, f, l.beam, s.beamStarts);
+        f.render.beam = {s.beamStarts, l.beam, tilesX};
+    }
     f.spreadLanes = l.schedule == Schedule::Spread;
     f.coopBudget = counters == nullptr ? coopBudgetOf(k, l) : -1;
     withTraversal(k, [&](auto t) {
@@ -198,7 +220,7 @@ GpuFrame renderFrame(RendererKind kind, const DeviceScene& scene, gpu::FrameSpec
     CudaEvent start, stop;
     if (counters) {
         OCT_CUDA_CHECK(cudaMemsetAsync(totals.p, 0, kCounterSlots * sizeof(unsigned long long), s.stream));
-        launchFrame(kind, s, frame, kCountingLaunch, out.p, totals.p);
+        launchFrame(kind, s, frame, countingLaunch(launch), out.p, totals.p);
     }
     launchFrame(kind, s, frame, launch, out.p, nullptr);  // warm-up: caches, clocks
     OCT_CUDA_CHECK(cudaEventRecord(start.e, s.stream));
@@ -348,7 +370,7 @@ OrbitTiming measureFps(RendererKind kind, const DeviceScene& scene, const FrameS
         DeviceBuffer<unsigned long long> totals(kCounterSlots);
         OCT_CUDA_CHECK(cudaMemsetAsync(totals.p, 0, kCounterSlots * sizeof(unsigned long long), s.stream));
         for (int i = 0; i < fps.frames; ++i)
-            launchFrame(kind, s, frameFor(i), kCountingLaunch, out.p, totals.p);
+            launchFrame(kind, s, frameFor(i), countingLaunch(launch), out.p, totals.p);
         readCounters(totals.p, s.stream, r.counters, r.hitPixels);  // synchronises
         r.haveCounters = true;
     }
