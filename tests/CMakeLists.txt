@@ -13,7 +13,7 @@ function(octbench_add_test name)
 endfunction()
 
 foreach(t io_test isosurface_test octree_test grid_test render_test variants_test golden_test cell_mask_test
-        probe_report_test)
+        probe_report_test beam_test)
   octbench_add_test(${t} ${t}.cpp)
 endforeach()
 octbench_add_test(resample_test resample_test.cpp)
