@@ -28,28 +28,13 @@
 // with and without the beam.
 #pragma once
 
+#include "core/beam_view.h"
 #include "core/camera.h"
 #include "core/octree.h"
 
 #include <limits>
 
 namespace oct {
-
-// The beam's starts as a renderer reads them (RenderParams::beam): one per
-// tile of `tile` x `tile` pixels, row-major, `tilesX` to a row; host or
-// device memory, as the renderer runs. No starts: every ray from the eye.
-struct BeamView {
-    const float* starts = nullptr;
-    int tile = 0;
-    int tilesX = 0;
-
-    OCT_HOSTDEV bool enabled() const { return starts != nullptr; }
-    OCT_HOSTDEV float startAt(int x, int y) const {
-        return starts != nullptr && x >= 0 && y >= 0 ? starts[(y / tile) * tilesX + x / tile] : 0.0f;
-    }
-};
-
-OCT_HOSTDEV OCT_INLINE int beamTiles(int pixels, int tile) { return (pixels + tile - 1) / tile; }
 
 // The cone about the rays of tile (tx, ty): apex the eye, unit axis, and
 // the cosine and sine of its half angle (widened by kBeamAngleSlack for
@@ -103,6 +88,11 @@ OCT_HOSTDEV inline bool coneMayMeet(const BeamCone& c, Vec3<float> lo, Vec3<floa
 // meet, each box grown by one cell; +inf when there is none (the tile's
 // rays then meet no holding cell). A depth-first branch and bound over the
 // tree, near children first; nodes no nearer than the best so far are cut.
+// A node's eight children are tested together (their min/max reads are
+// independent, so they are in flight at once: the pass waits for one read
+// per node expanded, not one per child), and only those that may hold the
+// isovalue, meet the cone and lie nearer than the best are pushed; leaves
+// are never pushed, they update the best at once.
 // Tree: any tree accessor (mayContain). World box of cells [lo, hi + 1]:
 // cell * spacing - halfExtent, as core/grid.h maps it.
 template <typename Tree>
@@ -110,17 +100,12 @@ OCT_HOSTDEV float beamStart(const Tree& tree, const BeamCone& cone, Vec3<float> 
                             float iso) {
     const OctreeLayout& l = tree.layout;
     float best = std::numeric_limits<float>::infinity();
-    // Up to 7 siblings wait per level, plus the 8 children of the deepest.
+    // The nodes to expand and their distances: up to 8 per level above the leaves.
     PackedNode stack[8 * kMaxTreeDepth];
+    float dist[8 * kMaxTreeDepth];
     int n = 0;
-    stack[n++] = PackedNode::pack(0, Int3{0, 0, 0});
-    // The child nearest the eye along the axis first: its bits are the
-    // axis' negative components.
-    const int nearest = (cone.axis.x < 0.0f ? 1 : 0) | (cone.axis.y < 0.0f ? 2 : 0) | (cone.axis.z < 0.0f ? 4 : 0);
-    while (n > 0) {
-        const PackedNode top = stack[--n];
-        const int level = top.level();
-        const Int3 c = top.coords();
+    // A node's box grown by a cell, its distance and whether the cone may meet it.
+    auto test = [&](int level, Int3 c, float& d) {
         const int size = l.nodeSize(level);
         Vec3<float> lo, hi;
         OCT_UNROLL for (int a = 0; a < 3; ++a) {
@@ -128,18 +113,40 @@ OCT_HOSTDEV float beamStart(const Tree& tree, const BeamCone& cone, Vec3<float> 
             lo[a] = float(cLo - 1) * spacing[a] - halfExtent[a];
             hi[a] = float(cHi + 1) * spacing[a] - halfExtent[a];
         }
-        const float d = boxDistance(cone.apex, lo, hi);
-        if (!(d < best) || !coneMayMeet(cone, lo, hi) || !tree.mayContain(level, c, iso)) continue;
-        if (l.isLeafLevel(level)) {
-            best = d;
-            continue;
-        }
-        const int half = size / 2;
-        for (int i = 7; i >= 0; --i) {  // pushed far to near: popped near first
-            const int k = nearest ^ i;
+        d = boxDistance(cone.apex, lo, hi);
+        return coneMayMeet(cone, lo, hi);
+    };
+    float d0;
+    if (test(0, Int3{0, 0, 0}, d0) && tree.mayContain(0, Int3{0, 0, 0}, iso)) {
+        if (l.isLeafLevel(0)) return d0;
+        stack[n] = PackedNode::pack(0, Int3{0, 0, 0}), dist[n++] = d0;
+    }
+    // The child nearest the eye along the axis first: its bits are the
+    // axis' negative components.
+    const int nearest = (cone.axis.x < 0.0f ? 1 : 0) | (cone.axis.y < 0.0f ? 2 : 0) | (cone.axis.z < 0.0f ? 4 : 0);
+    while (n > 0) {
+        --n;
+        if (!(dist[n] < best)) continue;
+        const int level = stack[n].level() + 1;  // the children's
+        const Int3 c = stack[n].coords();
+        const int size = l.nodeSize(level);
+        const bool leaves = l.isLeafLevel(level);
+        bool holds[8];
+        float d[8];
+        OCT_UNROLL for (int k = 0; k < 8; ++k) {
             const Int3 child{2 * c.x + (k & 1), 2 * c.y + ((k >> 1) & 1), 2 * c.z + ((k >> 2) & 1)};
-            if (child.x * half >= l.cells.x || child.y * half >= l.cells.y || child.z * half >= l.cells.z) continue;
-            stack[n++] = PackedNode::pack(level + 1, child);
+            const bool inside = child.x * size < l.cells.x && child.y * size < l.cells.y && child.z * size < l.cells.z;
+            holds[k] = inside && test(level, child, d[k]) && d[k] < best && tree.mayContain(level, child, iso);
+        }
+        OCT_UNROLL for (int i = 7; i >= 0; --i) {  // pushed far to near: popped near first
+            const int k = nearest ^ i;
+            if (!holds[k]) continue;
+            if (leaves) {
+                best = minOf(best, d[k]);
+            } else {
+                stack[n] = PackedNode::pack(level, Int3{2 * c.x + (k & 1), 2 * c.y + ((k >> 1) & 1), 2 * c.z + ((k >> 2) & 1)});
+                dist[n++] = d[k];
+            }
         }
     }
     return best;

@@ -10,7 +10,7 @@
 // cells in the same order therefore produce bit-identical pixels.
 #pragma once
 
-#include "core/beam.h"
+#include "core/beam_view.h"
 #include "core/camera.h"
 #include "core/cell_mask.h"
 #include "core/grid.h"

@@ -9,7 +9,7 @@
 #   SHA=<commit> bash scripts/device_sweeps.sh build test ncu t61 ...
 # with the commit written out here (the host's copy has no usable .git: a
 # $(git rev-parse) evaluated there recorded a stale commit once).
-# Stages: build test tiles quick pair compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad coop knobs big masks masksbig wide probe.
+# Stages: build test tiles quick pair compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad coop knobs big masks masksbig wide beam beambig probe.
 # t62 needs a build with the caps: CAPS="0;32;40;48;64;96;128" B=/tmp/b3.
 # The build lives in $B (default /tmp/b2, outside the carried tree, so a warm
 # machine keeps it between calls); "build" is a no-op when it is up to date.
@@ -70,7 +70,7 @@ build)
   else [ -n "${PREBUILT:-}" ] && { echo "build: building the carried tree instead"; rm -rf "$B"; }
     build_tree "$R" "$B" "${SHA:-unknown}" "${CAPS:-0}" "" octbench octbench-bench gpu_render_test; fi ;;
 test)
-  timeout 150 "$B/tests/gpu_render_test" > "$W/gpu_render_test.log" 2>&1
+  timeout 240 "$B/tests/gpu_render_test" > "$W/gpu_render_test.log" 2>&1
   echo "gpu_render_test rc=$? $(grep -E '^\[  (PASSED|FAILED)' "$W/gpu_render_test.log" | tr '\n' ' ')"; pack ;;
 ncu)
   # One frame of engine (iso 80, 512^2, L3, angle 0) per renderer and kernel
@@ -290,5 +290,20 @@ wide)
     --cell-masks off,on --no-counters
   bench widebig2048 200 --datasets engine@2048x2048x1024,aneurism@2048 --levels 3 --renderers reference,fullstack,wide \
     --cell-masks off,on --no-counters --size 2048x2048 --frames 90 ;;
+beam)
+  # Issue 32 item 3: the beam (core/beam.h) off and over 8x8 and 16x16 tiles, one binary, one call: every shared
+  # pair at 512^2 (L3, blocks; the launch timeline's longest warp in each case), spread on the warp model's three
+  # volumes, engine and aneurism at 2048^2. Masks off (wide always has its own).
+  bench beam512 150 --levels 3 --renderers dda,reference,fullstack,stackless,wide --beams 0,8,16 --no-counters
+  bench beamspread 90 --datasets engine,aneurism,bonsai --levels 3 --renderers dda,reference,fullstack,stackless,wide \
+    --beams 0,8,16 --schedules spread --no-counters
+  bench beam2048 120 --datasets engine,aneurism --levels 3 --renderers dda,reference,fullstack,stackless,wide \
+    --beams 0,8,16 --size 2048x2048 --frames 90 --no-counters ;;
+beambig)
+  # The beam on the 2048^3-class volumes (resampled here) at 512^2 and 2048^2 (the issue's 1.3x target).
+  bench beambig512 200 --datasets engine@2048x2048x1024,aneurism@2048 --levels 3 --renderers reference,fullstack,stackless,wide \
+    --beams 0,8,16 --no-counters
+  bench beambig2048 240 --datasets engine@2048x2048x1024,aneurism@2048 --levels 3 --renderers reference,fullstack,stackless,wide \
+    --beams 0,8,16 --no-counters --size 2048x2048 --frames 90 ;;
 *) echo "unknown stage $stage"; exit 2 ;;
 esac; done

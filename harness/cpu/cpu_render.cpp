@@ -1,5 +1,6 @@
 #include "harness/cpu/cpu_render.h"
 
+#include "core/beam.h"
 #include "core/coop.h"
 #include "core/octree_build.h"
 #include "core/scene.h"
