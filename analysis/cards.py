@@ -43,7 +43,7 @@ SIZES = (("512x512", "bench-fps.json", "512² FPS"), ("2048x2048", "bench-size20
 # The launch every card is compared at (octbench-bench's defaults, harness/bench/bench_options.cpp): row
 # fields of octbench_results' rows, then the knobs of bench_axes and of the label (missing: the default).
 LAUNCH = {"levels": 3, "block": "16x16", "reg": "reg0", "placement": "tex3d-tex2d", "schedule": "blocks",
-          "tree_cache": "none", "coop": "-1", "cell_masks": "off"}
+          "tree_cache": "none", "coop": "-1", "cell_masks": "off", "beam": "0"}
 AXIS_KNOBS = {"iso_test": "exact", "alpha": "1", "shading": "lit"}
 LABEL_KNOBS = {"march_step": 0.5, "march_refine": 4.0, "march_skip_empty": 0.0, "stackless_threshold": 0.001}
 KERNELS = ("auto", "generic")  # preferred first

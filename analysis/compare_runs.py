@@ -29,7 +29,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from octbench_results import label_pairs, load, write_text  # noqa: E402
 
 AXES = ("renderer", "dataset", "iso", "levels", "block", "reg", "placement", "size", "schedule", "kernel_request",
-        "tree_cache", "coop", "cell_masks")
+        "tree_cache", "coop", "cell_masks", "beam")
 # Label items that are settings of a benchmark (not its results).
 KNOBS = ("iso_test", "stackless_threshold", "alpha", "ert_alpha", "shading", "march_step", "march_refine",
          "march_skip_empty")
@@ -39,7 +39,7 @@ KNOBS = ("iso_test", "stackless_threshold", "alpha", "ert_alpha", "shading", "ma
 # (what ran, not what was asked): every other label item is an axis read from the data, so a bench axis
 # declared after this script (harness/launch_axes.cpp) needs no line here.
 READ = {"renderer", "dataset", "iso", "levels", "threads", "block", "reg", "placement", "size", "schedule",
-        "kernel_request", "tree_cache", "coop", "cell_masks"} | set(KNOBS)
+        "kernel_request", "tree_cache", "coop", "cell_masks", "beam"} | set(KNOBS)
 RESULTS = {"kernel", "chosen_renderer", "chosen_macro_levels", "auto_frames", "auto_ms"}
 
 

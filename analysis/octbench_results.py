@@ -72,7 +72,7 @@ AXIS_DEFAULTS = {"precache": "off", "kernel_request": "generic", "kernel": "gene
                  "schedule": "blocks", "iso_test": "exact", "alpha": "1", "shading": "lit"}
 STACKLESS_THESIS_THRESHOLD = "0.001"  # stackless-thesis' default threshold (octbench-bench --stackless-thresholds)
 DEFAULTS = {"schedule": AXIS_DEFAULTS["schedule"], "kernel_request": AXIS_DEFAULTS["kernel_request"],
-            "kernel": AXIS_DEFAULTS["kernel"], "tree_cache": "none", "coop": "-1", "cell_masks": "off"}
+            "kernel": AXIS_DEFAULTS["kernel"], "tree_cache": "none", "coop": "-1", "cell_masks": "off", "beam": "0"}
 # octbench-bench --tree-caches shared caches this many top levels (core/octree.h kCachedTopLevels);
 # the JSON does not record it.
 TREE_CACHE_LEVELS = 3
@@ -307,7 +307,8 @@ def _bench_row(b):
            "schedule": a["schedule"], "kernel_request": a["kernel_request"], "kernel": a["kernel"],
            "tree_cache": "shared" if a["precache"] == "on" else DEFAULTS["tree_cache"],
            "coop": pairs.get("coop", DEFAULTS["coop"]),
-           "cell_masks": pairs.get("cell_masks", DEFAULTS["cell_masks"])}  # occupancy masks (core/cell_mask.h)
+           "cell_masks": pairs.get("cell_masks", DEFAULTS["cell_masks"]),  # occupancy masks (core/cell_mask.h)
+           "beam": pairs.get("beam", DEFAULTS["beam"])}  # the beam's tile, "0": off (core/beam.h)
     if "chosen_renderer" in pairs:  # renderer=auto: what its calibration chose (levels: the chosen L)
         row["chosen_renderer"] = pairs["chosen_renderer"]
     return row
@@ -507,9 +508,10 @@ def find_bench_files(results_dir, skip_dir=None):
         # error/ holds issue 12's quality configurations (analysis/error_plot.py);
         # coop/ the cooperative slow-ray comparison (issue 26, compare_runs.py --axis coop);
         # masks/ the occupancy masks' (issue 31, compare_runs.py --axis cell_masks); wide/ the occupancy tree's
-        # runs (issue 32, renderer_table.py; masks off and on side by side); run-<commit>/ an earlier
+        # runs (issue 32, renderer_table.py; masks off and on side by side); beam/ the beam's (issue 32,
+        # compare_runs.py --axis beam, renderer_table.py); run-<commit>/ an earlier
         # run on the same card kept whole (results/README.md), read by pointing at it.
-        dirs[:] = sorted(d for d in dirs if d not in ("baseline", "spec", "error", "coop", "masks", "wide") and
+        dirs[:] = sorted(d for d in dirs if d not in ("baseline", "spec", "error", "coop", "masks", "wide", "beam") and
                          not d.startswith("run-") and
                          not (skip_dir and os.path.abspath(os.path.join(root, d)) == skip_dir))
         for f in sorted(files):

@@ -40,7 +40,7 @@ import octbench_results as obr  # noqa: E402
 AT_DEFAULTS = {"alpha": "1", "block": "16x16", "iso_test": "exact", "kernel": "generic", "kernel_request": "generic",
                "macro_levels": 3, "placement": "tex3d-tex2d", "precache": "off", "reg_cap": 0, "schedule": "blocks",
                "shading": "lit", "size": "512x512", "threads": 256}
-ROW_DEFAULTS = {"block": "16x16", "coop": "-1", "cell_masks": "off", "kernel": "generic", "kernel_request": "generic", "levels": 3,
+ROW_DEFAULTS = {"block": "16x16", "coop": "-1", "cell_masks": "off", "beam": "0", "kernel": "generic", "kernel_request": "generic", "levels": 3,
                 "placement": "tex3d-tex2d", "reg": "reg0", "schedule": "blocks", "size": "512x512",
                 "specialised": False, "threads": "256thr", "tree_cache": "none"}
 
@@ -53,7 +53,7 @@ L_OLD = "renderer=dda dataset=cranium iso=-142 levels=3 threads=256 block=16x16 
 N_NEW = "fps/stackless/engine@1024/L4/iso80/128thr/16x8/reg64/spread/treecache/coop2/tex3d-linear/1024x1024" + GB
 L_NEW = "renderer=stackless dataset=engine@1024 iso=80 levels=4 threads=128 block=16x8 reg=64 schedule=spread " \
         "tree_cache=shared coop=2 placement=tex3d-linear size=1024x1024 iso_test=exact alpha=1 shading=lit " \
-        "cell_masks=on kernel_request=auto kernel=opaque-exact-d7-topcache-nocount"
+        "cell_masks=on beam=8 kernel_request=auto kernel=opaque-exact-d7-topcache-nocount"
 N_KNOBS = "fps/stackless-thesis/engine/L3/iso80/256thr/16x16/reg0/tex3d-tex2d/512x512/linear/thr0.01/a0.3/generic" + GB
 L_KNOBS = "renderer=stackless-thesis dataset=engine iso=80 levels=3 threads=256 block=16x16 reg=0 schedule=blocks " \
           "tree_cache=none coop=-1 placement=tex3d-tex2d size=512x512 iso_test=linear stackless_threshold=0.01 " \
@@ -92,7 +92,7 @@ CASES = [
           precache_depth=3, kernel_request="auto", kernel="opaque-exact-d7-topcache-nocount"),
      dict(ROW_DEFAULTS, renderer="stackless", dataset="engine@1024", iso="80", levels=4, block="16x8",
           threads="128thr", reg="reg64", placement="tex3d-linear", size="1024x1024", schedule="spread",
-          tree_cache="shared", coop="2", cell_masks="on", kernel_request="auto",
+          tree_cache="shared", coop="2", cell_masks="on", beam="8", kernel_request="auto",
           kernel="opaque-exact-d7-topcache-nocount", specialised=True)),
     ("label of a quality-knob run",
      dict(COUNTERS, name=N_KNOBS, run_name=N_KNOBS, run_type="iteration", label=L_KNOBS, fps=3000.0, iso=80.0,

@@ -22,11 +22,11 @@ renderer_table = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(renderer_table)
 
 
-def bench(renderer, fps, masks="off", size="512x512", warp=100.0, mask_bytes=0, mask_ms=0.0):
+def bench(renderer, fps, masks="off", size="512x512", warp=100.0, mask_bytes=0, mask_ms=0.0, beam=0):
     label = (f"renderer={renderer} dataset=engine iso=80 levels=3 threads=256 block=16x16 reg=0 "
              f"placement=tex3d-tex2d size={size} schedule=blocks kernel_request=auto kernel=generic "
-             f"iso_test=exact alpha=1 shading=lit cell_masks={masks}")
-    return {"name": f"fps/{renderer}/engine/L3/iso80/{size}" + ("/masks" if masks == "on" else ""),
+             f"iso_test=exact alpha=1 shading=lit cell_masks={masks} beam={beam}")
+    return {"name": f"fps/{renderer}/engine/L3/iso80/{size}" + ("/masks" if masks == "on" else "") + (f"/beam{beam}" if beam else ""),
             "run_type": "iteration", "label": label, "fps": fps, "tile_max_us": warp, "mask_bytes": mask_bytes,
             "mask_build_ms": mask_ms}
 
@@ -43,13 +43,15 @@ class RendererTable(unittest.TestCase):
         with tempfile.TemporaryDirectory() as d:
             a = write(d, "a.json", "H200", [bench("dda", 4000, warp=110), bench("reference", 5000, warp=140),
                                             bench("reference", 5500, "on", warp=130, mask_bytes=2 ** 20, mask_ms=0.05),
-                                            bench("wide", 6000, "on", warp=90.5, mask_bytes=2 ** 20, mask_ms=0.05)])
+                                            bench("wide", 6000, "on", warp=90.5, mask_bytes=2 ** 20, mask_ms=0.05),
+                                            bench("reference", 4500, warp=120, beam=8)])
             b = write(d, "b.json", "H200", [bench("reference", 1500, size="2048x2048")])
             text = renderer_table.table([a, b])
-            self.assertIn("| dda | off | 4,000 (110.0), 0.80× | – |", text)
-            self.assertIn("| reference | off | 5,000 (140.0), 1.00× | 1,500, 1.00× |", text)
-            self.assertIn("| reference | on | 5,500 (130.0), 1.10× | – |", text)
-            self.assertIn("| wide | on | 6,000 (90.5), 1.20× | – |", text)
+            self.assertIn("| dda | off | 0 | 4,000 (110.0), 0.80× | – |", text)
+            self.assertIn("| reference | off | 0 | 5,000 (140.0), 1.00× | 1,500, 1.00× |", text)
+            self.assertIn("| reference | off | 8 | 4,500 (120.0), 0.90× | – |", text)
+            self.assertIn("| reference | on | 0 | 5,500 (130.0), 1.10× | – |", text)
+            self.assertIn("| wide | on | 0 | 6,000 (90.5), 1.20× | – |", text)
             self.assertLess(text.index("| dda |"), text.index("| wide |"))  # the registry's order
             self.assertIn("| engine iso 80 | 1.00 | 0.05 |", text)
             c = write(d, "c.json", "H100", [bench("dda", 1)])
