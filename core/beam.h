@@ -62,25 +62,30 @@ OCT_HOSTDEV inline BeamCone beamCone(const Camera& cam, int tile, int tx, int ty
     return c;
 }
 
-// Distance from p to the box [lo, hi] (0 inside).
-OCT_HOSTDEV OCT_INLINE float boxDistance(Vec3<float> p, Vec3<float> lo, Vec3<float> hi) {
+// Squared distance from p to the box [lo, hi] (0 inside).
+OCT_HOSTDEV OCT_INLINE float boxDistance2(Vec3<float> p, Vec3<float> lo, Vec3<float> hi) {
     Vec3<float> e;
     OCT_UNROLL for (int a = 0; a < 3; ++a) e[a] = maxOf(maxOf(lo[a] - p[a], p[a] - hi[a]), 0.0f);
-    return length(e);
+    return dot(e, e);
 }
 
 // May the cone meet the box [lo, hi]? Its bounding sphere (centre m, radius
-// r) against the cone: the angle between the axis and m's direction is at
-// most the half angle plus asin(r / |m - apex|). Errs only towards true.
+// r) against the cone, in the plane of the axis and m: with a = m's
+// distance along the axis and p its distance from the axis, m lies inside
+// the cone when q = p cos(half) - a sin(half) <= 0; else the sphere meets
+// the cone when it holds the apex, or when q (m's distance from the
+// cone's side) is at most r where the side's nearest point is past the apex
+// (a cos + p sin >= 0). One square root; a slack of 1e-5 of m's distance
+// for the rounding. Errs only towards true.
 OCT_HOSTDEV inline bool coneMayMeet(const BeamCone& c, Vec3<float> lo, Vec3<float> hi) {
     const Vec3<float> m = (lo + hi) * 0.5f - c.apex;
-    const float r = 0.5f * length(hi - lo), L = length(m);
-    if (!(L > r)) return true;
-    const float sinB = r / L, cosB = std::sqrt(maxOf(1.0f - sinB * sinB, 0.0f));
-    // cos(half + beta): both angles are below pi / 2 (a field of view under
-    // 180 degrees; L > r), so the sum is below pi and its cosine decreasing.
-    const float cosSum = c.cosHalf * cosB - c.sinHalf * sinB;
-    return dot(m, c.axis) >= L * (cosSum - 1e-5f);
+    const Vec3<float> h = (hi - lo) * 0.5f;
+    const float r2 = dot(h, h), m2 = dot(m, m);
+    if (!(m2 > r2)) return true;
+    const float a = dot(m, c.axis), p = std::sqrt(maxOf(m2 - a * a, 0.0f));
+    const float q = p * c.cosHalf - a * c.sinHalf - 1e-5f * (std::fabs(a) + p);
+    if (q <= 0.0f) return true;
+    return a * c.cosHalf + p * c.sinHalf >= 0.0f && q * q <= r2;
 }
 
 // The start of the cone's rays: the least distance from the eye to a
@@ -99,13 +104,13 @@ template <typename Tree>
 OCT_HOSTDEV float beamStart(const Tree& tree, const BeamCone& cone, Vec3<float> spacing, Vec3<float> halfExtent,
                             float iso) {
     const OctreeLayout& l = tree.layout;
-    float best = std::numeric_limits<float>::infinity();
-    // The nodes to expand and their distances: up to 8 per level above the leaves.
+    float best2 = std::numeric_limits<float>::infinity();  // squared distances throughout
+    // The nodes to expand and their squared distances: up to 8 per level above the leaves.
     PackedNode stack[8 * kMaxTreeDepth];
-    float dist[8 * kMaxTreeDepth];
+    float dist2[8 * kMaxTreeDepth];
     int n = 0;
-    // A node's box grown by a cell, its distance and whether the cone may meet it.
-    auto test = [&](int level, Int3 c, float& d) {
+    // A node's box grown by a cell: its squared distance, and whether the cone may meet it.
+    auto test = [&](int level, Int3 c, float& d2) {
         const int size = l.nodeSize(level);
         Vec3<float> lo, hi;
         OCT_UNROLL for (int a = 0; a < 3; ++a) {
@@ -113,43 +118,43 @@ OCT_HOSTDEV float beamStart(const Tree& tree, const BeamCone& cone, Vec3<float> 
             lo[a] = float(cLo - 1) * spacing[a] - halfExtent[a];
             hi[a] = float(cHi + 1) * spacing[a] - halfExtent[a];
         }
-        d = boxDistance(cone.apex, lo, hi);
+        d2 = boxDistance2(cone.apex, lo, hi);
         return coneMayMeet(cone, lo, hi);
     };
     float d0;
     if (test(0, Int3{0, 0, 0}, d0) && tree.mayContain(0, Int3{0, 0, 0}, iso)) {
-        if (l.isLeafLevel(0)) return d0;
-        stack[n] = PackedNode::pack(0, Int3{0, 0, 0}), dist[n++] = d0;
+        if (l.isLeafLevel(0)) return std::sqrt(d0);
+        stack[n] = PackedNode::pack(0, Int3{0, 0, 0}), dist2[n++] = d0;
     }
     // The child nearest the eye along the axis first: its bits are the
     // axis' negative components.
     const int nearest = (cone.axis.x < 0.0f ? 1 : 0) | (cone.axis.y < 0.0f ? 2 : 0) | (cone.axis.z < 0.0f ? 4 : 0);
     while (n > 0) {
         --n;
-        if (!(dist[n] < best)) continue;
+        if (!(dist2[n] < best2)) continue;
         const int level = stack[n].level() + 1;  // the children's
         const Int3 c = stack[n].coords();
         const int size = l.nodeSize(level);
         const bool leaves = l.isLeafLevel(level);
         bool holds[8];
-        float d[8];
+        float d2[8];
         OCT_UNROLL for (int k = 0; k < 8; ++k) {
             const Int3 child{2 * c.x + (k & 1), 2 * c.y + ((k >> 1) & 1), 2 * c.z + ((k >> 2) & 1)};
             const bool inside = child.x * size < l.cells.x && child.y * size < l.cells.y && child.z * size < l.cells.z;
-            holds[k] = inside && test(level, child, d[k]) && d[k] < best && tree.mayContain(level, child, iso);
+            holds[k] = inside && test(level, child, d2[k]) && d2[k] < best2 && tree.mayContain(level, child, iso);
         }
         OCT_UNROLL for (int i = 7; i >= 0; --i) {  // pushed far to near: popped near first
             const int k = nearest ^ i;
             if (!holds[k]) continue;
             if (leaves) {
-                best = minOf(best, d[k]);
+                best2 = minOf(best2, d2[k]);
             } else {
                 stack[n] = PackedNode::pack(level, Int3{2 * c.x + (k & 1), 2 * c.y + ((k >> 1) & 1), 2 * c.z + ((k >> 2) & 1)});
-                dist[n++] = d[k];
+                dist2[n++] = d2[k];
             }
         }
     }
-    return best;
+    return std::sqrt(best2);  // +inf stays +inf
 }
 
 // The start of every ray of tile (tx, ty) of the camera's image.

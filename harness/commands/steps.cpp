@@ -11,8 +11,10 @@
 // renderer code runs as for `render` (renderPixel over Scene, the generic
 // spec), opaque, with flat shading so that no gradient read is recorded.
 #include "harness/commands/commands.h"
+#include "core/beam.h"
 #include "core/octree.h"
 #include "core/scene.h"
+#include "gpu/launch_config.h"
 #include "harness/cpu/cpu_render.h"
 #include "harness/options.h"
 #include "harness/scenes.h"
@@ -46,6 +48,7 @@ struct StepsOptions {
     float iso = 0, angle = 0, elevation = 0;
     int macroLevels = 3;
     std::string cellMasks = "off";
+    int beam = 0;
 };
 
 template <typename V>
@@ -66,7 +69,12 @@ void writeSteps(const StepsOptions& o, RendererKind kind, const PreparedVolume& 
     CameraParams cam;
     cam.angleDeg = o.angle;
     cam.elevationDeg = o.elevation;
-    const auto scene = makeScene(vol, tree, cam, w, h, p);
+    auto scene = makeScene(vol, tree, cam, w, h, p);
+    std::vector<float> starts;  // the beam's (core/beam.h): each ray from its tile's start
+    if (o.beam > 0) {
+        starts = pv.beamStarts(scene.camera, o.iso, o.beam);
+        scene.params.beam = {starts.data(), o.beam, beamTiles(w, o.beam)};
+    }
     std::string steps;
     StepRecordingObserver recorder;
     recorder.steps = &steps;
@@ -101,7 +109,7 @@ int steps(const StepsOptions& o) {
         if (!os) throw std::runtime_error(o.out + ": cannot write");
         os << "# octbench steps: " << v->source << " iso " << o.iso << " renderer " << rendererName(kind) << " L "
            << o.macroLevels << " size " << w << 'x' << h << " angle " << o.angle << " elevation " << o.elevation
-           << " cell_masks " << o.cellMasks
+           << " cell_masks " << o.cellMasks << " beam " << o.beam
            << "\n# per pixel: x y hit steps (m/M leaf test empty/non-empty, n inner node test, E/N cell "
               "empty/non-empty, e cell a mask stepped over unread, - none)\n";
         withVoxelType(v->type, [&](auto tag) { writeSteps<decltype(tag)>(o, kind, *pv, w, h, os); });
@@ -127,6 +135,9 @@ Command addStepsCommand(CLI::App& app) {
         ->check(CLI::Range(kMinMacroLevels, kMaxMacroLevels))
         ->capture_default_str();
     addCellMaskOption(c, o->cellMasks);
+    c->add_option("--beam", o->beam, "each ray from its N x N tile's beam start (core/beam.h); 0 = from the eye")
+        ->check(CLI::Range(0, kMaxBeamTile))
+        ->capture_default_str();
     return {c, [o] { return steps(*o); }};
 }
 
