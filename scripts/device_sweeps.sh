@@ -298,7 +298,14 @@ beam)
   bench beamspread 90 --datasets engine,aneurism,bonsai --levels 3 --renderers dda,reference,fullstack,stackless,wide \
     --beams 0,8,16 --schedules spread --no-counters
   bench beam2048 120 --datasets engine,aneurism --levels 3 --renderers dda,reference,fullstack,stackless,wide \
-    --beams 0,8,16 --size 2048x2048 --frames 90 --no-counters ;;
+    --beams 0,8,16 --size 2048x2048 --frames 90 --no-counters
+  # The pre-pass alone (gpu/beam.cu): its kernel's duration under Nsight Compute, one frame each.
+  for sz in 512x512 2048x2048; do for bm in 8 16; do
+    timeout 60 ncu --kernel-name-base demangled -k regex:beamKernel -c 1 --metrics gpu__time_duration.sum \
+      "$O" render "$D/engine.nrrd" --iso 80 --renderer reference --device gpu --size $sz --beam $bm \
+      > "$W/ncu-beam-engine-$sz-$bm.log" 2>&1
+    echo "ncu beam $sz $bm rc=$? $(grep -m1 gpu__time_duration "$W/ncu-beam-engine-$sz-$bm.log")"
+  done; done; pack ;;
 beambig)
   # The beam on the 2048^3-class volumes (resampled here) at 512^2 and 2048^2 (the issue's 1.3x target).
   bench beambig512 200 --datasets engine@2048x2048x1024,aneurism@2048 --levels 3 --renderers reference,fullstack,stackless,wide \

@@ -101,7 +101,7 @@ TEST(BenchCase, NamesAndLabelsFromTheDeclaredKnobs) {
     EXPECT_EQ(bench::caseName(m), "fps/march/aneurism/L3/iso80/256thr/16x16/reg0/tex3d-tex2d/256x256/"
                                   "march_step0.0625-march_refine0-march_skip_empty0");
     EXPECT_EQ(bench::caseLabel(m), "renderer=march dataset=aneurism iso=80 levels=3 threads=256 block=16x16 reg=0 "
-                                   "schedule=blocks tree_cache=none coop=-1 placement=tex3d-tex2d size=256x256 "
+                                   "schedule=blocks tree_cache=none coop=-1 beam=0 placement=tex3d-tex2d size=256x256 "
                                    "iso_test=exact march_step=0.0625 march_refine=0 march_skip_empty=0 alpha=1 "
                                    "shading=lit cell_masks=off kernel_request=auto");
     bench::Case t = make("stackless-thesis");
@@ -166,61 +166,61 @@ TEST(Results, RunValuesHoldTheStatisticsAxesAndPerRayCounters) {
 // reg 0/64 x tree cache none/shared x coop -1/2 x blocks 16x16/32x8 (written
 // out below as those gave them; analysis/ and earlier results key on them).
 TEST(LaunchAxes, LabelsAndCountersAsTheHandWrittenCodeGaveThem) {
-    const std::string expected = R"(threads=256 block=16x16 reg=0 schedule=blocks tree_cache=none coop=-1 | block_x=16 block_y=16 reg_cap=0 persistent=0 spread=0 tree_cache=0 coop_budget=-1 tree_cache_nodes=0
-threads=256 block=16x16 reg=0 schedule=blocks tree_cache=none coop=2 | block_x=16 block_y=16 reg_cap=0 persistent=0 spread=0 tree_cache=0 coop_budget=2 tree_cache_nodes=0
-threads=256 block=16x16 reg=0 schedule=blocks tree_cache=shared coop=-1 | block_x=16 block_y=16 reg_cap=0 persistent=0 spread=0 tree_cache=1 coop_budget=-1 tree_cache_nodes=73
-threads=256 block=16x16 reg=0 schedule=blocks tree_cache=shared coop=2 | block_x=16 block_y=16 reg_cap=0 persistent=0 spread=0 tree_cache=1 coop_budget=2 tree_cache_nodes=73
-threads=256 block=16x16 reg=64 schedule=blocks tree_cache=none coop=-1 | block_x=16 block_y=16 reg_cap=64 persistent=0 spread=0 tree_cache=0 coop_budget=-1 tree_cache_nodes=0
-threads=256 block=16x16 reg=64 schedule=blocks tree_cache=none coop=2 | block_x=16 block_y=16 reg_cap=64 persistent=0 spread=0 tree_cache=0 coop_budget=2 tree_cache_nodes=0
-threads=256 block=16x16 reg=64 schedule=blocks tree_cache=shared coop=-1 | block_x=16 block_y=16 reg_cap=64 persistent=0 spread=0 tree_cache=1 coop_budget=-1 tree_cache_nodes=73
-threads=256 block=16x16 reg=64 schedule=blocks tree_cache=shared coop=2 | block_x=16 block_y=16 reg_cap=64 persistent=0 spread=0 tree_cache=1 coop_budget=2 tree_cache_nodes=73
-threads=256 block=16x16 reg=0 schedule=persistent tree_cache=none coop=-1 | block_x=16 block_y=16 reg_cap=0 persistent=1 spread=0 tree_cache=0 coop_budget=-1 tree_cache_nodes=0
-threads=256 block=16x16 reg=0 schedule=persistent tree_cache=none coop=2 | block_x=16 block_y=16 reg_cap=0 persistent=1 spread=0 tree_cache=0 coop_budget=2 tree_cache_nodes=0
-threads=256 block=16x16 reg=0 schedule=persistent tree_cache=shared coop=-1 | block_x=16 block_y=16 reg_cap=0 persistent=1 spread=0 tree_cache=1 coop_budget=-1 tree_cache_nodes=73
-threads=256 block=16x16 reg=0 schedule=persistent tree_cache=shared coop=2 | block_x=16 block_y=16 reg_cap=0 persistent=1 spread=0 tree_cache=1 coop_budget=2 tree_cache_nodes=73
-threads=256 block=16x16 reg=64 schedule=persistent tree_cache=none coop=-1 | block_x=16 block_y=16 reg_cap=64 persistent=1 spread=0 tree_cache=0 coop_budget=-1 tree_cache_nodes=0
-threads=256 block=16x16 reg=64 schedule=persistent tree_cache=none coop=2 | block_x=16 block_y=16 reg_cap=64 persistent=1 spread=0 tree_cache=0 coop_budget=2 tree_cache_nodes=0
-threads=256 block=16x16 reg=64 schedule=persistent tree_cache=shared coop=-1 | block_x=16 block_y=16 reg_cap=64 persistent=1 spread=0 tree_cache=1 coop_budget=-1 tree_cache_nodes=73
-threads=256 block=16x16 reg=64 schedule=persistent tree_cache=shared coop=2 | block_x=16 block_y=16 reg_cap=64 persistent=1 spread=0 tree_cache=1 coop_budget=2 tree_cache_nodes=73
-threads=256 block=16x16 reg=0 schedule=spread tree_cache=none coop=-1 | block_x=16 block_y=16 reg_cap=0 persistent=0 spread=1 tree_cache=0 coop_budget=-1 tree_cache_nodes=0
-threads=256 block=16x16 reg=0 schedule=spread tree_cache=none coop=2 | block_x=16 block_y=16 reg_cap=0 persistent=0 spread=1 tree_cache=0 coop_budget=2 tree_cache_nodes=0
-threads=256 block=16x16 reg=0 schedule=spread tree_cache=shared coop=-1 | block_x=16 block_y=16 reg_cap=0 persistent=0 spread=1 tree_cache=1 coop_budget=-1 tree_cache_nodes=73
-threads=256 block=16x16 reg=0 schedule=spread tree_cache=shared coop=2 | block_x=16 block_y=16 reg_cap=0 persistent=0 spread=1 tree_cache=1 coop_budget=2 tree_cache_nodes=73
-threads=256 block=16x16 reg=64 schedule=spread tree_cache=none coop=-1 | block_x=16 block_y=16 reg_cap=64 persistent=0 spread=1 tree_cache=0 coop_budget=-1 tree_cache_nodes=0
-threads=256 block=16x16 reg=64 schedule=spread tree_cache=none coop=2 | block_x=16 block_y=16 reg_cap=64 persistent=0 spread=1 tree_cache=0 coop_budget=2 tree_cache_nodes=0
-threads=256 block=16x16 reg=64 schedule=spread tree_cache=shared coop=-1 | block_x=16 block_y=16 reg_cap=64 persistent=0 spread=1 tree_cache=1 coop_budget=-1 tree_cache_nodes=73
-threads=256 block=16x16 reg=64 schedule=spread tree_cache=shared coop=2 | block_x=16 block_y=16 reg_cap=64 persistent=0 spread=1 tree_cache=1 coop_budget=2 tree_cache_nodes=73
-threads=256 block=32x8 reg=0 schedule=blocks tree_cache=none coop=-1 | block_x=32 block_y=8 reg_cap=0 persistent=0 spread=0 tree_cache=0 coop_budget=-1 tree_cache_nodes=0
-threads=256 block=32x8 reg=0 schedule=blocks tree_cache=none coop=2 | block_x=32 block_y=8 reg_cap=0 persistent=0 spread=0 tree_cache=0 coop_budget=2 tree_cache_nodes=0
-threads=256 block=32x8 reg=0 schedule=blocks tree_cache=shared coop=-1 | block_x=32 block_y=8 reg_cap=0 persistent=0 spread=0 tree_cache=1 coop_budget=-1 tree_cache_nodes=73
-threads=256 block=32x8 reg=0 schedule=blocks tree_cache=shared coop=2 | block_x=32 block_y=8 reg_cap=0 persistent=0 spread=0 tree_cache=1 coop_budget=2 tree_cache_nodes=73
-threads=256 block=32x8 reg=64 schedule=blocks tree_cache=none coop=-1 | block_x=32 block_y=8 reg_cap=64 persistent=0 spread=0 tree_cache=0 coop_budget=-1 tree_cache_nodes=0
-threads=256 block=32x8 reg=64 schedule=blocks tree_cache=none coop=2 | block_x=32 block_y=8 reg_cap=64 persistent=0 spread=0 tree_cache=0 coop_budget=2 tree_cache_nodes=0
-threads=256 block=32x8 reg=64 schedule=blocks tree_cache=shared coop=-1 | block_x=32 block_y=8 reg_cap=64 persistent=0 spread=0 tree_cache=1 coop_budget=-1 tree_cache_nodes=73
-threads=256 block=32x8 reg=64 schedule=blocks tree_cache=shared coop=2 | block_x=32 block_y=8 reg_cap=64 persistent=0 spread=0 tree_cache=1 coop_budget=2 tree_cache_nodes=73
-threads=256 block=32x8 reg=0 schedule=persistent tree_cache=none coop=-1 | block_x=32 block_y=8 reg_cap=0 persistent=1 spread=0 tree_cache=0 coop_budget=-1 tree_cache_nodes=0
-threads=256 block=32x8 reg=0 schedule=persistent tree_cache=none coop=2 | block_x=32 block_y=8 reg_cap=0 persistent=1 spread=0 tree_cache=0 coop_budget=2 tree_cache_nodes=0
-threads=256 block=32x8 reg=0 schedule=persistent tree_cache=shared coop=-1 | block_x=32 block_y=8 reg_cap=0 persistent=1 spread=0 tree_cache=1 coop_budget=-1 tree_cache_nodes=73
-threads=256 block=32x8 reg=0 schedule=persistent tree_cache=shared coop=2 | block_x=32 block_y=8 reg_cap=0 persistent=1 spread=0 tree_cache=1 coop_budget=2 tree_cache_nodes=73
-threads=256 block=32x8 reg=64 schedule=persistent tree_cache=none coop=-1 | block_x=32 block_y=8 reg_cap=64 persistent=1 spread=0 tree_cache=0 coop_budget=-1 tree_cache_nodes=0
-threads=256 block=32x8 reg=64 schedule=persistent tree_cache=none coop=2 | block_x=32 block_y=8 reg_cap=64 persistent=1 spread=0 tree_cache=0 coop_budget=2 tree_cache_nodes=0
-threads=256 block=32x8 reg=64 schedule=persistent tree_cache=shared coop=-1 | block_x=32 block_y=8 reg_cap=64 persistent=1 spread=0 tree_cache=1 coop_budget=-1 tree_cache_nodes=73
-threads=256 block=32x8 reg=64 schedule=persistent tree_cache=shared coop=2 | block_x=32 block_y=8 reg_cap=64 persistent=1 spread=0 tree_cache=1 coop_budget=2 tree_cache_nodes=73
-threads=256 block=32x8 reg=0 schedule=spread tree_cache=none coop=-1 | block_x=32 block_y=8 reg_cap=0 persistent=0 spread=1 tree_cache=0 coop_budget=-1 tree_cache_nodes=0
-threads=256 block=32x8 reg=0 schedule=spread tree_cache=none coop=2 | block_x=32 block_y=8 reg_cap=0 persistent=0 spread=1 tree_cache=0 coop_budget=2 tree_cache_nodes=0
-threads=256 block=32x8 reg=0 schedule=spread tree_cache=shared coop=-1 | block_x=32 block_y=8 reg_cap=0 persistent=0 spread=1 tree_cache=1 coop_budget=-1 tree_cache_nodes=73
-threads=256 block=32x8 reg=0 schedule=spread tree_cache=shared coop=2 | block_x=32 block_y=8 reg_cap=0 persistent=0 spread=1 tree_cache=1 coop_budget=2 tree_cache_nodes=73
-threads=256 block=32x8 reg=64 schedule=spread tree_cache=none coop=-1 | block_x=32 block_y=8 reg_cap=64 persistent=0 spread=1 tree_cache=0 coop_budget=-1 tree_cache_nodes=0
-threads=256 block=32x8 reg=64 schedule=spread tree_cache=none coop=2 | block_x=32 block_y=8 reg_cap=64 persistent=0 spread=1 tree_cache=0 coop_budget=2 tree_cache_nodes=0
-threads=256 block=32x8 reg=64 schedule=spread tree_cache=shared coop=-1 | block_x=32 block_y=8 reg_cap=64 persistent=0 spread=1 tree_cache=1 coop_budget=-1 tree_cache_nodes=73
-threads=256 block=32x8 reg=64 schedule=spread tree_cache=shared coop=2 | block_x=32 block_y=8 reg_cap=64 persistent=0 spread=1 tree_cache=1 coop_budget=2 tree_cache_nodes=73
+    const std::string expected = R"(threads=256 block=16x16 reg=0 schedule=blocks tree_cache=none coop=-1 beam=0 | block_x=16 block_y=16 reg_cap=0 persistent=0 spread=0 tree_cache=0 coop_budget=-1 beam=0 tree_cache_nodes=0
+threads=256 block=16x16 reg=0 schedule=blocks tree_cache=none coop=2 beam=0 | block_x=16 block_y=16 reg_cap=0 persistent=0 spread=0 tree_cache=0 coop_budget=2 beam=0 tree_cache_nodes=0
+threads=256 block=16x16 reg=0 schedule=blocks tree_cache=shared coop=-1 beam=0 | block_x=16 block_y=16 reg_cap=0 persistent=0 spread=0 tree_cache=1 coop_budget=-1 beam=0 tree_cache_nodes=73
+threads=256 block=16x16 reg=0 schedule=blocks tree_cache=shared coop=2 beam=0 | block_x=16 block_y=16 reg_cap=0 persistent=0 spread=0 tree_cache=1 coop_budget=2 beam=0 tree_cache_nodes=73
+threads=256 block=16x16 reg=64 schedule=blocks tree_cache=none coop=-1 beam=0 | block_x=16 block_y=16 reg_cap=64 persistent=0 spread=0 tree_cache=0 coop_budget=-1 beam=0 tree_cache_nodes=0
+threads=256 block=16x16 reg=64 schedule=blocks tree_cache=none coop=2 beam=0 | block_x=16 block_y=16 reg_cap=64 persistent=0 spread=0 tree_cache=0 coop_budget=2 beam=0 tree_cache_nodes=0
+threads=256 block=16x16 reg=64 schedule=blocks tree_cache=shared coop=-1 beam=0 | block_x=16 block_y=16 reg_cap=64 persistent=0 spread=0 tree_cache=1 coop_budget=-1 beam=0 tree_cache_nodes=73
+threads=256 block=16x16 reg=64 schedule=blocks tree_cache=shared coop=2 beam=0 | block_x=16 block_y=16 reg_cap=64 persistent=0 spread=0 tree_cache=1 coop_budget=2 beam=0 tree_cache_nodes=73
+threads=256 block=16x16 reg=0 schedule=persistent tree_cache=none coop=-1 beam=0 | block_x=16 block_y=16 reg_cap=0 persistent=1 spread=0 tree_cache=0 coop_budget=-1 beam=0 tree_cache_nodes=0
+threads=256 block=16x16 reg=0 schedule=persistent tree_cache=none coop=2 beam=0 | block_x=16 block_y=16 reg_cap=0 persistent=1 spread=0 tree_cache=0 coop_budget=2 beam=0 tree_cache_nodes=0
+threads=256 block=16x16 reg=0 schedule=persistent tree_cache=shared coop=-1 beam=0 | block_x=16 block_y=16 reg_cap=0 persistent=1 spread=0 tree_cache=1 coop_budget=-1 beam=0 tree_cache_nodes=73
+threads=256 block=16x16 reg=0 schedule=persistent tree_cache=shared coop=2 beam=0 | block_x=16 block_y=16 reg_cap=0 persistent=1 spread=0 tree_cache=1 coop_budget=2 beam=0 tree_cache_nodes=73
+threads=256 block=16x16 reg=64 schedule=persistent tree_cache=none coop=-1 beam=0 | block_x=16 block_y=16 reg_cap=64 persistent=1 spread=0 tree_cache=0 coop_budget=-1 beam=0 tree_cache_nodes=0
+threads=256 block=16x16 reg=64 schedule=persistent tree_cache=none coop=2 beam=0 | block_x=16 block_y=16 reg_cap=64 persistent=1 spread=0 tree_cache=0 coop_budget=2 beam=0 tree_cache_nodes=0
+threads=256 block=16x16 reg=64 schedule=persistent tree_cache=shared coop=-1 beam=0 | block_x=16 block_y=16 reg_cap=64 persistent=1 spread=0 tree_cache=1 coop_budget=-1 beam=0 tree_cache_nodes=73
+threads=256 block=16x16 reg=64 schedule=persistent tree_cache=shared coop=2 beam=0 | block_x=16 block_y=16 reg_cap=64 persistent=1 spread=0 tree_cache=1 coop_budget=2 beam=0 tree_cache_nodes=73
+threads=256 block=16x16 reg=0 schedule=spread tree_cache=none coop=-1 beam=0 | block_x=16 block_y=16 reg_cap=0 persistent=0 spread=1 tree_cache=0 coop_budget=-1 beam=0 tree_cache_nodes=0
+threads=256 block=16x16 reg=0 schedule=spread tree_cache=none coop=2 beam=0 | block_x=16 block_y=16 reg_cap=0 persistent=0 spread=1 tree_cache=0 coop_budget=2 beam=0 tree_cache_nodes=0
+threads=256 block=16x16 reg=0 schedule=spread tree_cache=shared coop=-1 beam=0 | block_x=16 block_y=16 reg_cap=0 persistent=0 spread=1 tree_cache=1 coop_budget=-1 beam=0 tree_cache_nodes=73
+threads=256 block=16x16 reg=0 schedule=spread tree_cache=shared coop=2 beam=0 | block_x=16 block_y=16 reg_cap=0 persistent=0 spread=1 tree_cache=1 coop_budget=2 beam=0 tree_cache_nodes=73
+threads=256 block=16x16 reg=64 schedule=spread tree_cache=none coop=-1 beam=0 | block_x=16 block_y=16 reg_cap=64 persistent=0 spread=1 tree_cache=0 coop_budget=-1 beam=0 tree_cache_nodes=0
+threads=256 block=16x16 reg=64 schedule=spread tree_cache=none coop=2 beam=0 | block_x=16 block_y=16 reg_cap=64 persistent=0 spread=1 tree_cache=0 coop_budget=2 beam=0 tree_cache_nodes=0
+threads=256 block=16x16 reg=64 schedule=spread tree_cache=shared coop=-1 beam=0 | block_x=16 block_y=16 reg_cap=64 persistent=0 spread=1 tree_cache=1 coop_budget=-1 beam=0 tree_cache_nodes=73
+threads=256 block=16x16 reg=64 schedule=spread tree_cache=shared coop=2 beam=0 | block_x=16 block_y=16 reg_cap=64 persistent=0 spread=1 tree_cache=1 coop_budget=2 beam=0 tree_cache_nodes=73
+threads=256 block=32x8 reg=0 schedule=blocks tree_cache=none coop=-1 beam=0 | block_x=32 block_y=8 reg_cap=0 persistent=0 spread=0 tree_cache=0 coop_budget=-1 beam=0 tree_cache_nodes=0
+threads=256 block=32x8 reg=0 schedule=blocks tree_cache=none coop=2 beam=0 | block_x=32 block_y=8 reg_cap=0 persistent=0 spread=0 tree_cache=0 coop_budget=2 beam=0 tree_cache_nodes=0
+threads=256 block=32x8 reg=0 schedule=blocks tree_cache=shared coop=-1 beam=0 | block_x=32 block_y=8 reg_cap=0 persistent=0 spread=0 tree_cache=1 coop_budget=-1 beam=0 tree_cache_nodes=73
+threads=256 block=32x8 reg=0 schedule=blocks tree_cache=shared coop=2 beam=0 | block_x=32 block_y=8 reg_cap=0 persistent=0 spread=0 tree_cache=1 coop_budget=2 beam=0 tree_cache_nodes=73
+threads=256 block=32x8 reg=64 schedule=blocks tree_cache=none coop=-1 beam=0 | block_x=32 block_y=8 reg_cap=64 persistent=0 spread=0 tree_cache=0 coop_budget=-1 beam=0 tree_cache_nodes=0
+threads=256 block=32x8 reg=64 schedule=blocks tree_cache=none coop=2 beam=0 | block_x=32 block_y=8 reg_cap=64 persistent=0 spread=0 tree_cache=0 coop_budget=2 beam=0 tree_cache_nodes=0
+threads=256 block=32x8 reg=64 schedule=blocks tree_cache=shared coop=-1 beam=0 | block_x=32 block_y=8 reg_cap=64 persistent=0 spread=0 tree_cache=1 coop_budget=-1 beam=0 tree_cache_nodes=73
+threads=256 block=32x8 reg=64 schedule=blocks tree_cache=shared coop=2 beam=0 | block_x=32 block_y=8 reg_cap=64 persistent=0 spread=0 tree_cache=1 coop_budget=2 beam=0 tree_cache_nodes=73
+threads=256 block=32x8 reg=0 schedule=persistent tree_cache=none coop=-1 beam=0 | block_x=32 block_y=8 reg_cap=0 persistent=1 spread=0 tree_cache=0 coop_budget=-1 beam=0 tree_cache_nodes=0
+threads=256 block=32x8 reg=0 schedule=persistent tree_cache=none coop=2 beam=0 | block_x=32 block_y=8 reg_cap=0 persistent=1 spread=0 tree_cache=0 coop_budget=2 beam=0 tree_cache_nodes=0
+threads=256 block=32x8 reg=0 schedule=persistent tree_cache=shared coop=-1 beam=0 | block_x=32 block_y=8 reg_cap=0 persistent=1 spread=0 tree_cache=1 coop_budget=-1 beam=0 tree_cache_nodes=73
+threads=256 block=32x8 reg=0 schedule=persistent tree_cache=shared coop=2 beam=0 | block_x=32 block_y=8 reg_cap=0 persistent=1 spread=0 tree_cache=1 coop_budget=2 beam=0 tree_cache_nodes=73
+threads=256 block=32x8 reg=64 schedule=persistent tree_cache=none coop=-1 beam=0 | block_x=32 block_y=8 reg_cap=64 persistent=1 spread=0 tree_cache=0 coop_budget=-1 beam=0 tree_cache_nodes=0
+threads=256 block=32x8 reg=64 schedule=persistent tree_cache=none coop=2 beam=0 | block_x=32 block_y=8 reg_cap=64 persistent=1 spread=0 tree_cache=0 coop_budget=2 beam=0 tree_cache_nodes=0
+threads=256 block=32x8 reg=64 schedule=persistent tree_cache=shared coop=-1 beam=0 | block_x=32 block_y=8 reg_cap=64 persistent=1 spread=0 tree_cache=1 coop_budget=-1 beam=0 tree_cache_nodes=73
+threads=256 block=32x8 reg=64 schedule=persistent tree_cache=shared coop=2 beam=0 | block_x=32 block_y=8 reg_cap=64 persistent=1 spread=0 tree_cache=1 coop_budget=2 beam=0 tree_cache_nodes=73
+threads=256 block=32x8 reg=0 schedule=spread tree_cache=none coop=-1 beam=0 | block_x=32 block_y=8 reg_cap=0 persistent=0 spread=1 tree_cache=0 coop_budget=-1 beam=0 tree_cache_nodes=0
+threads=256 block=32x8 reg=0 schedule=spread tree_cache=none coop=2 beam=0 | block_x=32 block_y=8 reg_cap=0 persistent=0 spread=1 tree_cache=0 coop_budget=2 beam=0 tree_cache_nodes=0
+threads=256 block=32x8 reg=0 schedule=spread tree_cache=shared coop=-1 beam=0 | block_x=32 block_y=8 reg_cap=0 persistent=0 spread=1 tree_cache=1 coop_budget=-1 beam=0 tree_cache_nodes=73
+threads=256 block=32x8 reg=0 schedule=spread tree_cache=shared coop=2 beam=0 | block_x=32 block_y=8 reg_cap=0 persistent=0 spread=1 tree_cache=1 coop_budget=2 beam=0 tree_cache_nodes=73
+threads=256 block=32x8 reg=64 schedule=spread tree_cache=none coop=-1 beam=0 | block_x=32 block_y=8 reg_cap=64 persistent=0 spread=1 tree_cache=0 coop_budget=-1 beam=0 tree_cache_nodes=0
+threads=256 block=32x8 reg=64 schedule=spread tree_cache=none coop=2 beam=0 | block_x=32 block_y=8 reg_cap=64 persistent=0 spread=1 tree_cache=0 coop_budget=2 beam=0 tree_cache_nodes=0
+threads=256 block=32x8 reg=64 schedule=spread tree_cache=shared coop=-1 beam=0 | block_x=32 block_y=8 reg_cap=64 persistent=0 spread=1 tree_cache=1 coop_budget=-1 beam=0 tree_cache_nodes=73
+threads=256 block=32x8 reg=64 schedule=spread tree_cache=shared coop=2 beam=0 | block_x=32 block_y=8 reg_cap=64 persistent=0 spread=1 tree_cache=1 coop_budget=2 beam=0 tree_cache_nodes=73
 )";
     std::vector<std::string> lines;
     for (std::size_t a = 0, b; (b = expected.find('\n', a)) != std::string::npos; a = b + 1)
         lines.push_back(expected.substr(a, b - a));
     ASSERT_EQ(lines.size(), 48u);
     const std::set<std::string> launchKeys = {"block_x", "block_y",    "reg_cap",     "persistent",
-                                              "spread",  "tree_cache", "coop_budget", "tree_cache_nodes"};
+                                              "spread",  "tree_cache", "coop_budget", "beam", "tree_cache_nodes"};
     std::size_t i = 0;
     for (const char* block : {"16x16", "32x8"})
         for (Schedule schedule : {Schedule::Blocks, Schedule::Persistent, Schedule::Spread})
@@ -264,7 +264,7 @@ threads=256 block=32x8 reg=64 schedule=spread tree_cache=shared coop=2 | block_x
                     "tile_p50_us tile_p99_us tile_max_us sm_busy tail_share longest_share registers local_bytes "
                     "static_smem_bytes occupancy active_warps_per_sm stack_bytes tree_depth volume_bytes tree_bytes "
                     "tree_build_ms upload_ms mask_bytes mask_build_ms load_ms resample_ms macro_levels iso block_x "
-                    "block_y reg_cap persistent spread tree_cache coop_budget tree_cache_nodes specialised width "
+                    "block_y reg_cap persistent spread tree_cache coop_budget beam tree_cache_nodes specialised width "
                     "height");
 }
 
@@ -279,10 +279,10 @@ TEST(LaunchAxes, EachKnobDeclaredOnce) {
         lists += std::string(" ") + a.listOption;
         defaults += " " + a.text(LaunchConfig{});
     }
-    EXPECT_EQ(keys, " block reg schedule tree_cache coop");
-    EXPECT_EQ(options, " --block --reg-cap --schedule --tree-cache(cpu) --coop(cpu)");
-    EXPECT_EQ(lists, " --blocks --regs --schedules --tree-caches --coops");
-    EXPECT_EQ(defaults, " 16x16 0 blocks none -1");
+    EXPECT_EQ(keys, " block reg schedule tree_cache coop beam");
+    EXPECT_EQ(options, " --block --reg-cap --schedule --tree-cache(cpu) --coop(cpu) --beam(cpu)");
+    EXPECT_EQ(lists, " --blocks --regs --schedules --tree-caches --coops --beams");
+    EXPECT_EQ(defaults, " 16x16 0 blocks none -1 0");
     auto refusal = [](std::size_t axis, const std::string& text) {
         const LaunchAxis& a = launchAxes().at(axis);
         LaunchConfig l;
@@ -301,11 +301,14 @@ TEST(LaunchAxes, EachKnobDeclaredOnce) {
     EXPECT_EQ(refusal(4, "-2"), "--coops: expected budgets -1..1048576, got '-2'");
     EXPECT_EQ(refusal(4, "1048577"), "--coops: expected budgets -1..1048576, got '1048577'");
     EXPECT_EQ(refusal(4, "1048576"), "accepted");
+    EXPECT_EQ(refusal(5, "257"), "--beams: expected beam tiles 0..256, got '257'");
+    EXPECT_EQ(refusal(5, "-1"), "--beams: expected beam tiles 0..256, got '-1'");
+    EXPECT_EQ(refusal(5, "16"), "accepted");
     EXPECT_EQ(refusal(1, "64"), gpuRegisterCapCompiled(64) ? "accepted" : "--regs: cap 64 is not compiled (see "
                                                                            "OCTBENCH_REGISTER_CAPS)");
     // The product: first axis outermost; each LaunchConfig's texts are the items it came from.
     const std::vector<LaunchConfig> p =
-        launchProduct({{"16x16", "32x8"}, {"0"}, {"blocks", "spread"}, {"none", "shared"}, {"-1", "4"}});
+        launchProduct({{"16x16", "32x8"}, {"0"}, {"blocks", "spread"}, {"none", "shared"}, {"-1", "4"}, {"0"}});
     ASSERT_EQ(p.size(), 16u);
     EXPECT_EQ(launchLabel(p[0]), "256thr/16x16/reg0");
     EXPECT_EQ(launchLabel(p[1]), "256thr/16x16/reg0/coop4");
