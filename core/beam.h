@@ -88,26 +88,34 @@ OCT_HOSTDEV inline bool coneMayMeet(const BeamCone& c, Vec3<float> lo, Vec3<floa
     return a * c.cosHalf + p * c.sinHalf >= 0.0f && q * q <= r2;
 }
 
-// The start of the cone's rays: the least distance from the eye to a
-// non-empty macro cell (a leaf whose min/max holds iso) that the cone may
-// meet, each box grown by one cell; +inf when there is none (the tile's
-// rays then meet no holding cell). A depth-first branch and bound over the
-// tree, near children first; nodes no nearer than the best so far are cut.
-// A node's eight children are tested together (their min/max reads are
-// independent, so they are in flight at once: the pass waits for one read
-// per node expanded, not one per child), and only those that may hold the
-// isovalue, meet the cone and lie nearer than the best are pushed; leaves
-// are never pushed, they update the best at once.
+// The node expansions a tile's pre-pass may spend (below): each tests a
+// node's eight children. Measured on an H100 (6b2435d, results/.../beam/):
+// an exhaustive search took 188 us at 512^2 over 8x8 tiles, more than the
+// frame it served, its slowest tile a cone along the silhouette.
+constexpr int kBeamBudget = 16;
+
+// The start of the cone's rays: no more than the least distance from the
+// eye to a non-empty macro cell (a leaf whose min/max holds iso) that the
+// cone may meet, each box grown by one cell; +inf when there is none (the
+// tile's rays then meet no holding cell). A best-first search over the
+// tree: the frontier holds the nodes (leaves too) that may hold iso and
+// that the cone may meet, with their distances; the nearest is expanded
+// next. Every candidate leaf lies under a frontier node, no nearer than it,
+// so the nearest frontier distance is a lower bound at every step: exact
+// when the nearest is a leaf, and what is returned when kBeamBudget
+// expansions are spent (the slowest tile's cost is bounded, the start only
+// earlier). A node's eight children are tested together: their min/max
+// reads are independent, in flight at once.
 // Tree: any tree accessor (mayContain). World box of cells [lo, hi + 1]:
 // cell * spacing - halfExtent, as core/grid.h maps it.
 template <typename Tree>
 OCT_HOSTDEV float beamStart(const Tree& tree, const BeamCone& cone, Vec3<float> spacing, Vec3<float> halfExtent,
                             float iso) {
     const OctreeLayout& l = tree.layout;
-    float best2 = std::numeric_limits<float>::infinity();  // squared distances throughout
-    // The nodes to expand and their squared distances: up to 8 per level above the leaves.
-    PackedNode stack[8 * kMaxTreeDepth];
-    float dist2[8 * kMaxTreeDepth];
+    // The frontier and its squared distances: one entry out and up to eight in per expansion.
+    constexpr int kFrontier = 8 * kBeamBudget + 1;
+    PackedNode node[kFrontier];
+    float dist2[kFrontier];
     int n = 0;
     // A node's box grown by a cell: its squared distance, and whether the cone may meet it.
     auto test = [&](int level, Int3 c, float& d2) {
@@ -122,39 +130,33 @@ OCT_HOSTDEV float beamStart(const Tree& tree, const BeamCone& cone, Vec3<float> 
         return coneMayMeet(cone, lo, hi);
     };
     float d0;
-    if (test(0, Int3{0, 0, 0}, d0) && tree.mayContain(0, Int3{0, 0, 0}, iso)) {
-        if (l.isLeafLevel(0)) return std::sqrt(d0);
-        stack[n] = PackedNode::pack(0, Int3{0, 0, 0}), dist2[n++] = d0;
-    }
-    // The child nearest the eye along the axis first: its bits are the
-    // axis' negative components.
-    const int nearest = (cone.axis.x < 0.0f ? 1 : 0) | (cone.axis.y < 0.0f ? 2 : 0) | (cone.axis.z < 0.0f ? 4 : 0);
-    while (n > 0) {
+    if (test(0, Int3{0, 0, 0}, d0) && tree.mayContain(0, Int3{0, 0, 0}, iso))
+        node[n] = PackedNode::pack(0, Int3{0, 0, 0}), dist2[n++] = d0;
+    for (int spent = 0; n > 0; ++spent) {
+        int m = 0;  // the nearest frontier entry
+        for (int i = 1; i < n; ++i) m = dist2[i] < dist2[m] ? i : m;
+        const PackedNode top = node[m];
+        const float bound = dist2[m];
+        if (l.isLeafLevel(top.level()) || spent == kBeamBudget) return std::sqrt(bound);
         --n;
-        if (!(dist2[n] < best2)) continue;
-        const int level = stack[n].level() + 1;  // the children's
-        const Int3 c = stack[n].coords();
+        node[m] = node[n], dist2[m] = dist2[n];
+        const int level = top.level() + 1;  // the children's
+        const Int3 c = top.coords();
         const int size = l.nodeSize(level);
-        const bool leaves = l.isLeafLevel(level);
         bool holds[8];
         float d2[8];
         OCT_UNROLL for (int k = 0; k < 8; ++k) {
             const Int3 child{2 * c.x + (k & 1), 2 * c.y + ((k >> 1) & 1), 2 * c.z + ((k >> 2) & 1)};
             const bool inside = child.x * size < l.cells.x && child.y * size < l.cells.y && child.z * size < l.cells.z;
-            holds[k] = inside && test(level, child, d2[k]) && d2[k] < best2 && tree.mayContain(level, child, iso);
+            holds[k] = inside && test(level, child, d2[k]) && tree.mayContain(level, child, iso);
         }
-        OCT_UNROLL for (int i = 7; i >= 0; --i) {  // pushed far to near: popped near first
-            const int k = nearest ^ i;
-            if (!holds[k]) continue;
-            if (leaves) {
-                best2 = minOf(best2, d2[k]);
-            } else {
-                stack[n] = PackedNode::pack(level, Int3{2 * c.x + (k & 1), 2 * c.y + ((k >> 1) & 1), 2 * c.z + ((k >> 2) & 1)});
+        OCT_UNROLL for (int k = 0; k < 8; ++k)
+            if (holds[k]) {
+                node[n] = PackedNode::pack(level, Int3{2 * c.x + (k & 1), 2 * c.y + ((k >> 1) & 1), 2 * c.z + ((k >> 2) & 1)});
                 dist2[n++] = d2[k];
             }
-        }
     }
-    return std::sqrt(best2);  // +inf stays +inf
+    return std::numeric_limits<float>::infinity();  // no candidate: the cone meets no non-empty macro cell
 }
 
 // The start of every ray of tile (tx, ty) of the camera's image.
