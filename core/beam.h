@@ -145,10 +145,14 @@ OCT_HOSTDEV float beamStart(const Tree& tree, const BeamCone& cone, Vec3<float> 
         const int size = l.nodeSize(level);
         bool holds[8];
         float d2[8];
+        // No short-circuit: every child's read is issued whatever the others' tests say, so the eight
+        // are in flight together (a node outside the data is in the full tree, empty: lo > hi).
         OCT_UNROLL for (int k = 0; k < 8; ++k) {
             const Int3 child{2 * c.x + (k & 1), 2 * c.y + ((k >> 1) & 1), 2 * c.z + ((k >> 2) & 1)};
             const bool inside = child.x * size < l.cells.x && child.y * size < l.cells.y && child.z * size < l.cells.z;
-            holds[k] = inside && test(level, child, d2[k]) && tree.mayContain(level, child, iso);
+            const bool may = tree.mayContain(level, child, iso);
+            const bool meets = test(level, child, d2[k]);
+            holds[k] = inside & meets & may;
         }
         OCT_UNROLL for (int k = 0; k < 8; ++k)
             if (holds[k]) {
