@@ -94,23 +94,40 @@ OCT_HOSTDEV inline bool coneMayMeet(const BeamCone& c, Vec3<float> lo, Vec3<floa
 // frame it served, its slowest tile a cone along the silhouette.
 constexpr int kBeamBudget = 16;
 
+// The lanes that search one tile together (beamStart): kSize of them, each
+// testing the children k with k % kSize == its rank and scanning every
+// kSize-th frontier entry; from(v, lane) is lane's v, nearest() the group's
+// least (distance, index) pair. Here one lane does it all (the CPU); the
+// GPU's group of 8 is gpu/beam.cu's. Every lane holds the same frontier
+// and decides the same, so any group size gives the same start.
+struct SerialBeamLanes {
+    static constexpr int kSize = 1;
+    OCT_HOSTDEV int rank() const { return 0; }
+    template <typename T>
+    OCT_HOSTDEV T from(T v, int /*lane*/) const { return v; }
+    OCT_HOSTDEV void nearest(float& /*d2*/, int& /*index*/) const {}
+};
+
 // The start of the cone's rays: no more than the least distance from the
 // eye to a non-empty macro cell (a leaf whose min/max holds iso) that the
 // cone may meet, each box grown by one cell; +inf when there is none (the
 // tile's rays then meet no holding cell). A best-first search over the
 // tree: the frontier holds the nodes (leaves too) that may hold iso and
-// that the cone may meet, with their distances; the nearest is expanded
-// next. Every candidate leaf lies under a frontier node, no nearer than it,
-// so the nearest frontier distance is a lower bound at every step: exact
-// when the nearest is a leaf, and what is returned when kBeamBudget
-// expansions are spent (the slowest tile's cost is bounded, the start only
-// earlier). A node's eight children are tested together: their min/max
-// reads are independent, in flight at once.
+// that the cone may meet, with their distances; the nearest (the lowest
+// index among equals) is expanded next. Every candidate leaf lies under a
+// frontier node, no nearer than it, so the nearest frontier distance is a
+// lower bound at every step: exact when the nearest is a leaf, and what is
+// returned when kBeamBudget expansions are spent (the slowest tile's cost
+// is bounded, the start only earlier). A node's eight children are tested
+// together, shared out among the lanes; their min/max reads are issued
+// unconditionally, in flight at once.
 // Tree: any tree accessor (mayContain). World box of cells [lo, hi + 1]:
 // cell * spacing - halfExtent, as core/grid.h maps it.
-template <typename Tree>
+template <typename Tree, typename Lanes = SerialBeamLanes>
 OCT_HOSTDEV float beamStart(const Tree& tree, const BeamCone& cone, Vec3<float> spacing, Vec3<float> halfExtent,
-                            float iso) {
+                            float iso, const Lanes& lanes = {}) {
+    constexpr int kLanes = Lanes::kSize, kMine = 8 / kLanes;  // the children each lane tests
+    static_assert(8 % kLanes == 0, "the lanes share a node's eight children evenly");
     const OctreeLayout& l = tree.layout;
     // The frontier and its squared distances: one entry out and up to eight in per expansion.
     constexpr int kFrontier = 8 * kBeamBudget + 1;
@@ -133,41 +150,44 @@ OCT_HOSTDEV float beamStart(const Tree& tree, const BeamCone& cone, Vec3<float> 
     if (test(0, Int3{0, 0, 0}, d0) && tree.mayContain(0, Int3{0, 0, 0}, iso))
         node[n] = PackedNode::pack(0, Int3{0, 0, 0}), dist2[n++] = d0;
     for (int spent = 0; n > 0; ++spent) {
-        int m = 0;  // the nearest frontier entry
-        for (int i = 1; i < n; ++i) m = dist2[i] < dist2[m] ? i : m;
+        float bound = std::numeric_limits<float>::infinity();
+        int m = kFrontier;  // the nearest frontier entry: this lane's share, then the group's
+        for (int i = lanes.rank(); i < n; i += kLanes)
+            if (dist2[i] < bound || m == kFrontier) bound = dist2[i], m = i;
+        lanes.nearest(bound, m);
         const PackedNode top = node[m];
-        const float bound = dist2[m];
         if (l.isLeafLevel(top.level()) || spent == kBeamBudget) return std::sqrt(bound);
         --n;
         node[m] = node[n], dist2[m] = dist2[n];
         const int level = top.level() + 1;  // the children's
         const Int3 c = top.coords();
         const int size = l.nodeSize(level);
-        bool holds[8];
-        float d2[8];
-        // No short-circuit: every child's read is issued whatever the others' tests say, so the eight
-        // are in flight together (a node outside the data is in the full tree, empty: lo > hi).
-        OCT_UNROLL for (int k = 0; k < 8; ++k) {
+        bool mine[kMine];
+        float mineD2[kMine];
+        // No short-circuit: every child's read is issued whatever the others' tests say (a node
+        // outside the data is in the full tree, empty: lo > hi).
+        OCT_UNROLL for (int j = 0; j < kMine; ++j) {
+            const int k = j * kLanes + lanes.rank();
             const Int3 child{2 * c.x + (k & 1), 2 * c.y + ((k >> 1) & 1), 2 * c.z + ((k >> 2) & 1)};
             const bool inside = child.x * size < l.cells.x && child.y * size < l.cells.y && child.z * size < l.cells.z;
             const bool may = tree.mayContain(level, child, iso);
-            const bool meets = test(level, child, d2[k]);
-            holds[k] = inside & meets & may;
+            const bool meets = test(level, child, mineD2[j]);
+            mine[j] = inside & meets & may;
         }
-        OCT_UNROLL for (int k = 0; k < 8; ++k)
-            if (holds[k]) {
+        OCT_UNROLL for (int k = 0; k < 8; ++k)  // every lane pushes every child the same way
+            if (lanes.from(mine[k / kLanes], k % kLanes)) {
                 node[n] = PackedNode::pack(level, Int3{2 * c.x + (k & 1), 2 * c.y + ((k >> 1) & 1), 2 * c.z + ((k >> 2) & 1)});
-                dist2[n++] = d2[k];
+                dist2[n++] = lanes.from(mineD2[k / kLanes], k % kLanes);
             }
     }
     return std::numeric_limits<float>::infinity();  // no candidate: the cone meets no non-empty macro cell
 }
 
 // The start of every ray of tile (tx, ty) of the camera's image.
-template <typename Tree>
+template <typename Tree, typename Lanes = SerialBeamLanes>
 OCT_HOSTDEV float beamTileStart(const Tree& tree, const Camera& cam, int tile, int tx, int ty, Vec3<float> spacing,
-                                Vec3<float> halfExtent, float iso) {
-    return beamStart(tree, beamCone(cam, tile, tx, ty), spacing, halfExtent, iso);
+                                Vec3<float> halfExtent, float iso, const Lanes& lanes = {}) {
+    return beamStart(tree, beamCone(cam, tile, tx, ty), spacing, halfExtent, iso, lanes);
 }
 
 }  // namespace oct

@@ -4,6 +4,7 @@
 #include "harness/data_dir.h"
 #include "harness/datasets.h"
 #include "gpu/register_caps.h"
+#include "harness/gpu/device_scene.h"
 #include "harness/gpu/gpu_render.h"
 #include "harness/check/image_diff.h"
 #include "harness/record/results.h"
@@ -299,11 +300,17 @@ TEST(GpuRender, CellMasksMatchCpuWordsAndImages) {
     }
 }
 
+static Vec3<float> halfExtent(const HostVolume& v) {  // as VolumeView computes it: the camera's frame
+    return {0.5f * float(v.dims[0] - 1) * float(v.spacing[0]), 0.5f * float(v.dims[1] - 1) * float(v.spacing[1]),
+            0.5f * float(v.dims[2] - 1) * float(v.spacing[2])};
+}
+
 // The beam (core/beam.h): the GPU's pre-pass and the kernels that start
 // there give the very image of the same kernel from the eye, bit for bit
 // (the same cells and events in the same kernel), on every schedule and
 // with cooperative slow rays; the holding cells are the same, the steps
-// fewer; and the CPU's beam image is the CPU's plain one.
+// fewer; the device's starts are the CPU's (up to the device's acos, cos
+// and sin in the cone); and the CPU's beam image is the CPU's plain one.
 TEST(GpuRender, BeamGivesTheSameImage) {
     OCT_REQUIRE_GPU();
     auto v = std::make_shared<HostVolume>(makeMarschnerLobb(41));
@@ -326,6 +333,17 @@ TEST(GpuRender, BeamGivesTheSameImage) {
                         const std::string tag = std::string(rendererName(k)) + " L" + std::to_string(L) + " " +
                                                 launchLabel(beam) + " angle " + std::to_string(angle);
                         EXPECT_TRUE(a.rgba == c.rgba) << tag;
+                        if (sc == Schedule::Blocks) {  // the device's starts (8 lanes a tile) are the CPU's (1 lane)
+                            const Camera cam = orbitCamera(halfExtent(*v), s.camera, s.width, s.height);
+                            const std::vector<float> cpu = pv->beamStarts(cam, s.render.iso, tile);
+                            std::vector<float> gpu(cpu.size());
+                            ASSERT_EQ(cudaMemcpy(gpu.data(), scene.impl().beamStarts, gpu.size() * sizeof(float),
+                                                 cudaMemcpyDeviceToHost),
+                                      cudaSuccess);
+                            std::size_t same = 0;
+                            for (std::size_t i = 0; i < cpu.size(); ++i) same += gpu[i] == cpu[i] ? 1 : 0;
+                            EXPECT_GE(double(same), 0.99 * double(cpu.size())) << tag << ": beam starts";
+                        }
                         if (!count) continue;
                         EXPECT_EQ(c.counters.capHits(), 0u) << tag;
                         EXPECT_EQ(c.counters.sum[RayCounterIndex::isoTests], a.counters.sum[RayCounterIndex::isoTests])
