@@ -1,10 +1,11 @@
 // The beam's pre-pass on the device (core/beam.h, issue 32): a group of 8
 // lanes per N x N pixel tile runs beamTileStart, the function the CPU runs
-// with one lane (the same decisions, so the same start), over the
-// scene's own tree accessor and the camera the render kernel gets, so the
-// starts are the CPU's bit for bit (up to the device's sqrt/acos/cos/sin:
-// they only move a start, which stays a cell short of every non-empty
-// macro cell; tests/beam_test.cpp, gpu_render_test).
+// with one lane (the same decisions on the same values), over the scene's
+// own tree accessor and the camera the render kernel gets. The starts are
+// the CPU's but for the device's rounding (FMA contraction, its sqrt, acos,
+// cos and sin), which may order two frontier nodes the other way: 2-3% of
+// tiles differ (H100, 2d82d34), each start still a lower bound
+// (tests/beam_test.cpp, gpu_render_test).
 #include "core/beam.h"
 #include "gpu/cuda_check.h"
 #include "gpu/kernels.cuh"

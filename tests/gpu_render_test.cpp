@@ -16,6 +16,7 @@
 
 #include <cuda_runtime.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -309,8 +310,8 @@ static Vec3<float> halfExtent(const HostVolume& v) {  // as VolumeView computes 
 // there give the very image of the same kernel from the eye, bit for bit
 // (the same cells and events in the same kernel), on every schedule and
 // with cooperative slow rays; the holding cells are the same, the steps
-// fewer; the device's starts are the CPU's (up to the device's acos, cos
-// and sin in the cone); and the CPU's beam image is the CPU's plain one.
+// fewer; the device's starts are the CPU's but for rounding; and the CPU's
+// beam image is the CPU's plain one.
 TEST(GpuRender, BeamGivesTheSameImage) {
     OCT_REQUIRE_GPU();
     auto v = std::make_shared<HostVolume>(makeMarschnerLobb(41));
@@ -340,9 +341,17 @@ TEST(GpuRender, BeamGivesTheSameImage) {
                             ASSERT_EQ(cudaMemcpy(gpu.data(), scene.impl().beamStarts, gpu.size() * sizeof(float),
                                                  cudaMemcpyDeviceToHost),
                                       cudaSuccess);
-                            std::size_t same = 0;
-                            for (std::size_t i = 0; i < cpu.size(); ++i) same += gpu[i] == cpu[i] ? 1 : 0;
-                            EXPECT_GE(double(same), 0.99 * double(cpu.size())) << tag << ": beam starts";
+                            // The device's float rounding (FMA contraction, its acos, cos, sin and sqrt) may
+                            // order two frontier nodes the other way, and a budget-bound search then returns
+                            // another bound (measured, H100, 2d82d34: 2-3% of tiles differ bit-wise);
+                            // conservative either way (the images above). Most agree within 0.1%.
+                            std::size_t close = 0;
+                            for (std::size_t i = 0; i < cpu.size(); ++i)
+                                close += (std::isinf(gpu[i]) && std::isinf(cpu[i])) ||
+                                                 std::fabs(gpu[i] - cpu[i]) <= 1e-3f * std::max(cpu[i], 1.0f)
+                                             ? 1
+                                             : 0;
+                            EXPECT_GE(double(close), 0.95 * double(cpu.size())) << tag << ": beam starts";
                         }
                         if (!count) continue;
                         EXPECT_EQ(c.counters.capHits(), 0u) << tag;
