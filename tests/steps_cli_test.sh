@@ -74,7 +74,7 @@ def rows(name):
 for r in ("reference", "fullstack", "dda"):
     h, plain = rows(r)
     hm, masked = rows(r + "-masks")
-    assert hm.endswith("cell_masks on") and h.endswith("cell_masks off"), (h, hm)
+    assert hm.endswith("cell_masks on beam 0") and h.endswith("cell_masks off beam 0"), (h, hm)
     assert plain.keys() == masked.keys()
     for p, (hit, s) in plain.items():
         want = s if r == "dda" else s.replace("E", "e")
@@ -82,6 +82,30 @@ for r in ("reference", "fullstack", "dda"):
     assert r == "dda" or any("e" in s for _, s in masked.values()), r
 PY
 then echo "ok: --cell-masks on: the same steps, E stepped over unread as e (dda: unchanged)"; else echo "FAIL: masked steps"; fail=1; fi
+# --beam 4 (core/beam.h): the same pixels, hits and non-empty cells (N) in the same order; dda steps fewer
+# empty cells (E) in all.
+for r in reference dda; do
+  "$bin" steps $ml --iso 0.5 --renderer $r --size 32x16 --angle 30 --elevation 20 --macro-levels 2 --beam 4 \
+    --out "$tmp/$r-beam.txt" >"$tmp/$r-beam.log" 2>&1 || { echo "FAIL: steps --beam 4 $r"; fail=1; }
+done
+if /usr/bin/python3 - "$tmp" <<'PY'
+import sys
+d = sys.argv[1]
+def rows(name):
+    lines = open(f"{d}/{name}.txt").read().splitlines()
+    return lines[0], {tuple(l.split()[:2]): tuple(l.split()[2:]) for l in lines[2:]}
+for r in ("reference", "dda"):
+    h, plain = rows(r)
+    hb, beam = rows(r + "-beam")
+    assert hb.endswith("beam 4"), hb
+    assert plain.keys() == beam.keys()
+    held = lambda s: "".join(c for c in s if c not in "Emn-")  # the non-empty leaf tests (M) and cells (N)
+    for p, (hit, s) in plain.items():
+        assert beam[p][0] == hit and held(beam[p][1]) == held(s), (r, p, s, beam[p])
+    if r == "dda":
+        assert sum(s.count("E") for _, s in beam.values()) < sum(s.count("E") for _, s in plain.values())
+PY
+then echo "ok: --beam 4: the same hits and non-empty cells, fewer empty steps"; else echo "FAIL: beam steps"; fail=1; fi
 # octbench probe (GPU only): its input refused before any GPU is looked for (CLI11's validation exit
 # code), then, on a machine without one, the GPU's absence named.
 probe() { "$bin" probe $ml --iso 0.5 "$@" >"$tmp/probe.log" 2>&1; }
