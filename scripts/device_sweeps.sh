@@ -9,7 +9,7 @@
 #   SHA=<commit> bash scripts/device_sweeps.sh build test ncu t61 ...
 # with the commit written out here (the host's copy has no usable .git: a
 # $(git rev-parse) evaluated there recorded a stale commit once).
-# Stages: build test tiles quick pair compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad coop knobs big masks masksbig wide beam beambig probe.
+# Stages: build test tiles quick pair compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad coop knobs big masks masksbig wide beam beambig beamcheck probe.
 # t62 needs a build with the caps: CAPS="0;32;40;48;64;96;128" B=/tmp/b3.
 # The build lives in $B (default /tmp/b2, outside the carried tree, so a warm
 # machine keeps it between calls); "build" is a no-op when it is up to date.
@@ -305,6 +305,13 @@ beam)
       "$O" render "$D/engine.nrrd" --iso 80 --renderer reference --device gpu --size $sz --beam $bm \
       > "$W/ncu-beam-engine-$sz-$bm.log" 2>&1
     echo "ncu beam $sz $bm rc=$? $(grep -m1 gpu__time_duration "$W/ncu-beam-engine-$sz-$bm.log")"
+  done; done; pack ;;
+beamcheck)
+  # compute-sanitizer over the beam's pre-pass (8 lanes a tile, shuffles) and the kernels that start there.
+  for tool in memcheck synccheck; do for r in reference wide; do
+    timeout 120 compute-sanitizer --tool $tool --error-exitcode 9 "$O" render "$D/engine.nrrd" --iso 80 --renderer $r \
+      --device gpu --size 256x256 --beam 8 > "$W/sanitize-beam-$tool-$r.log" 2>&1
+    echo "sanitize beam $tool $r rc=$? $(grep -m1 'ERROR SUMMARY' "$W/sanitize-beam-$tool-$r.log")"
   done; done; pack ;;
 beambig)
   # The beam on the 2048^3-class volumes (resampled here) at 512^2 and 2048^2 (the issue's 1.3x target).
