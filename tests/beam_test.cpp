@@ -21,29 +21,12 @@ using namespace oct::test;
 
 namespace {
 
-// The data box's half extent as VolumeView computes it (the camera's frame).
-Vec3<float> halfExtentOf(const PreparedVolume& pv) {
-    const HostVolume& v = pv.volume();
-    return {0.5f * float(v.dims[0] - 1) * float(v.spacing[0]), 0.5f * float(v.dims[1] - 1) * float(v.spacing[1]),
-            0.5f * float(v.dims[2] - 1) * float(v.spacing[2])};
-}
-
-FrameSettings frameAt(float iso, float angle, float elevation, int w, int h) {
-    FrameSettings s;
-    s.width = w;
-    s.height = h;
-    s.camera.angleDeg = angle;
-    s.camera.elevationDeg = elevation;
-    s.render.iso = iso;
-    return s;
-}
-
 // Per pixel of s's camera: each exact renderer from its tile's start against
 // itself from the eye (cells, macro cells, colour); per renderer the
 // whole image with and without the beam. Returns the tiles with a finite
 // start past the eye's data entry, for the caller's "it skips" check.
 int expectBeamExact(const PreparedVolume& pv, const FrameSettings& s, int tile, const std::string& what) {
-    const Camera cam = orbitCamera(halfExtentOf(pv), s.camera, s.width, s.height);
+    const Camera cam = orbitCamera(halfExtentOf(pv.volume()), s.camera, s.width, s.height);
     const std::vector<float> starts = pv.beamStarts(cam, s.render.iso, tile);
     const int tilesX = beamTiles(s.width, tile);
     EXPECT_EQ(starts.size(), std::size_t(tilesX) * std::size_t(beamTiles(s.height, tile))) << what;
@@ -91,7 +74,7 @@ TEST(Beam, MarschnerLobbEveryMacroSize) {
     for (int L = kMinMacroLevels; L <= kMaxMacroLevels; ++L) {
         auto pv = PreparedVolume::create(v, L);
         for (int tile : {1, 4, 13}) {
-            const FrameSettings s = frameAt(kMarschnerLobbIso, 33.0f + 20.0f * float(L), 17.0f, 61, 47);
+            const FrameSettings s = frameSettings(61, 47, kMarschnerLobbIso, 33.0f + 20.0f * float(L), 17.0f);
             EXPECT_GT(expectBeamExact(*pv, s, tile, "marschner-lobb L" + std::to_string(L)), 0);
         }
     }
@@ -112,12 +95,12 @@ TEST(Beam, TrickyVolumesAndCompositing) {
     for (const Case& c : cases) {
         auto pv = PreparedVolume::create(c.v, 2);
         for (float angle : {0.0f, 90.0f, 211.0f}) {
-            FrameSettings s = frameAt(c.iso, angle, angle == 90.0f ? 0.0f : -23.0f, 53, 40);
+            FrameSettings s = frameSettings(53, 40, c.iso, angle, angle == 90.0f ? 0.0f : -23.0f);
             expectBeamExact(*pv, s, 8, std::string(c.name) + " angle " + std::to_string(angle));
             s.render.alpha = 0.4f;  // every crossing composited, front to back
             expectBeamExact(*pv, s, 3, std::string(c.name) + " transparent");
         }
-        FrameSettings d = frameAt(c.iso, 45.0f, 10.0f, 40, 32);
+        FrameSettings d = frameSettings(40, 32, c.iso, 45.0f, 10.0f);
         d.precision = Precision::Double;
         FrameSettings db = d;
         db.beam = 8;
@@ -139,14 +122,14 @@ TEST(Beam, SkipsEmptySpace) {
                 ball[(std::size_t(z) * dims.y + y) * dims.x + x] = uint8_t(std::max(0.0f, 200.0f - 12.0f * r));
             }
     auto pv = PreparedVolume::create(makeHost(dims, VoxelType::U8, ball, {1, 1, 1}), 3);
-    const FrameSettings s = frameAt(100.0f, 30.0f, 12.0f, 96, 96);
+    const FrameSettings s = frameSettings(96, 96, 100.0f, 30.0f, 12.0f);
     FrameSettings b = s;
     b.beam = 8;
     const Frame plain = pv->renderCpu(kDdaRenderer, s), beam = pv->renderCpu(kDdaRenderer, b);
     EXPECT_TRUE(plain.rgba == beam.rgba);
     EXPECT_LT(double(beam.counters[RayCounterIndex::cellsStepped]),
               0.8 * double(plain.counters[RayCounterIndex::cellsStepped]));
-    const Camera cam = orbitCamera(halfExtentOf(*pv), s.camera, s.width, s.height);
+    const Camera cam = orbitCamera(halfExtentOf(pv->volume()), s.camera, s.width, s.height);
     int none = 0;
     for (float t : pv->beamStarts(cam, s.render.iso, 8)) none += std::isinf(t) ? 1 : 0;
     EXPECT_GT(none, 0);  // the frame's corners see no ball
@@ -157,8 +140,8 @@ TEST(Beam, SkipsEmptySpace) {
 TEST(Beam, ConeBoundsAreConservative) {
     auto pv = PreparedVolume::create(blobsU8({33, 33, 33}, 5), 2);
     for (float angle = 0.0f; angle < 360.0f; angle += 37.0f) {
-        const FrameSettings s = frameAt(140.0f, angle, 31.0f, 64, 64);
-        const Camera cam = orbitCamera(halfExtentOf(*pv), s.camera, s.width, s.height);
+        const FrameSettings s = frameSettings(64, 64, 140.0f, angle, 31.0f);
+        const Camera cam = orbitCamera(halfExtentOf(pv->volume()), s.camera, s.width, s.height);
         for (int tile : {2, 7, 64}) {
             const std::vector<float> starts = pv->beamStarts(cam, s.render.iso, tile);
             const int tilesX = beamTiles(s.width, tile);
@@ -182,7 +165,7 @@ TEST(Beam, SharedVolumes) {
     int skipping = 0;
     for (const auto& [d, v] : sets) {
         auto pv = PreparedVolume::create(v, 3);
-        const FrameSettings s = frameAt(d.iso, 47.0f, 15.0f, 64, 48);
+        const FrameSettings s = frameSettings(64, 48, d.iso, 47.0f, 15.0f);
         skipping += expectBeamExact(*pv, s, 8, std::string(d.file) + " iso " + std::to_string(d.iso)) > 0 ? 1 : 0;
     }
     EXPECT_EQ(skipping, int(sets.size()));  // every volume has tiles that start inside

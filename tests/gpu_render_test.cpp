@@ -11,6 +11,7 @@
 #include "harness/scenes.h"
 #include "core/scene.h"
 #include "harness/record/tile_times.h"
+#include "tests/test_volumes.h"
 
 #include <gtest/gtest.h>
 
@@ -301,11 +302,6 @@ TEST(GpuRender, CellMasksMatchCpuWordsAndImages) {
     }
 }
 
-static Vec3<float> halfExtent(const HostVolume& v) {  // as VolumeView computes it: the camera's frame
-    return {0.5f * float(v.dims[0] - 1) * float(v.spacing[0]), 0.5f * float(v.dims[1] - 1) * float(v.spacing[1]),
-            0.5f * float(v.dims[2] - 1) * float(v.spacing[2])};
-}
-
 // The beam (core/beam.h): the GPU's pre-pass and the kernels that start
 // there give the very image of the same kernel from the eye, bit for bit
 // (the same cells and events in the same kernel), on every schedule and
@@ -335,7 +331,7 @@ TEST(GpuRender, BeamGivesTheSameImage) {
                                                 launchLabel(beam) + " angle " + std::to_string(angle);
                         EXPECT_TRUE(a.rgba == c.rgba) << tag;
                         if (sc == Schedule::Blocks) {  // the device's starts (8 lanes a tile) are the CPU's (1 lane)
-                            const Camera cam = orbitCamera(halfExtent(*v), s.camera, s.width, s.height);
+                            const Camera cam = orbitCamera(test::halfExtentOf(*v), s.camera, s.width, s.height);
                             const std::vector<float> cpu = pv->beamStarts(cam, s.render.iso, tile);
                             std::vector<float> gpu(cpu.size());
                             ASSERT_EQ(cudaMemcpy(gpu.data(), scene.impl().beamStarts, gpu.size() * sizeof(float),

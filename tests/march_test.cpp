@@ -10,6 +10,7 @@
 #include "harness/cpu/cpu_render.h"
 #include "harness/check/error_metrics.h"
 #include "harness/scenes.h"
+#include "tests/test_volumes.h"
 #include "truth/ground_truth.h"
 
 #include <gtest/gtest.h>
@@ -35,12 +36,7 @@ std::unique_ptr<PreparedVolume> marschnerLobb(int n = 41) {
 }
 
 FrameSettings frame(int w, int h, float iso, float angle, float elevation = 25.0f) {
-    FrameSettings s;
-    s.width = w;
-    s.height = h;
-    s.camera.angleDeg = angle;
-    s.camera.elevationDeg = elevation;
-    s.render.iso = iso;
+    FrameSettings s = test::frameSettings(w, h, iso, angle, elevation);
     s.threads = 2;
     s.recordHits = true;
     return s;

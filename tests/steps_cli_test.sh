@@ -61,9 +61,13 @@ for r in march oracle all; do
 done
 # --cell-masks on (core/cell_mask.h): the same pixels, hits and non-empty cells, every E an e (a cell the
 # mask steps over unread), no leaf test changed on this (NaN-free) volume; dda reads no masks.
+# --beam 4 (core/beam.h): the same pixels, hits, non-empty leaf tests and cells in the same order; dda
+# steps fewer empty cells (E) in all.
 for r in reference fullstack dda; do
-  "$bin" steps $ml --iso 0.5 --renderer $r --size 32x16 --angle 30 --elevation 20 --macro-levels 2 --cell-masks on \
-    --out "$tmp/$r-masks.txt" >"$tmp/$r-masks.log" 2>&1 || { echo "FAIL: steps --cell-masks on $r"; fail=1; }
+  for v in "masks --cell-masks on" "beam --beam 4"; do
+    "$bin" steps $ml --iso 0.5 --renderer $r --size 32x16 --angle 30 --elevation 20 --macro-levels 2 ${v#* } \
+      --out "$tmp/$r-${v%% *}.txt" >"$tmp/$r-${v%% *}.log" 2>&1 || { echo "FAIL: steps ${v#* } $r"; fail=1; }
+  done
 done
 if /usr/bin/python3 - "$tmp" <<'PY'
 import sys
@@ -71,41 +75,23 @@ d = sys.argv[1]
 def rows(name):
     lines = open(f"{d}/{name}.txt").read().splitlines()
     return lines[0], {tuple(l.split()[:2]): tuple(l.split()[2:]) for l in lines[2:]}
+held = lambda s: "".join(c for c in s if c not in "Emn-")  # the non-empty leaf tests (M) and cells (N)
 for r in ("reference", "fullstack", "dda"):
     h, plain = rows(r)
     hm, masked = rows(r + "-masks")
-    assert hm.endswith("cell_masks on beam 0") and h.endswith("cell_masks off beam 0"), (h, hm)
-    assert plain.keys() == masked.keys()
+    hb, beam = rows(r + "-beam")
+    assert hm.endswith("cell_masks on beam 0") and h.endswith("cell_masks off beam 0") and hb.endswith("beam 4"), \
+        (h, hm, hb)
+    assert plain.keys() == masked.keys() == beam.keys()
     for p, (hit, s) in plain.items():
         want = s if r == "dda" else s.replace("E", "e")
-        assert masked[p] == (hit, want), (r, p, s, masked[p])
+        assert masked[p] == (hit, want), ("masks", r, p, s, masked[p])
+        assert beam[p][0] == hit and held(beam[p][1]) == held(s), ("beam", r, p, s, beam[p])
     assert r == "dda" or any("e" in s for _, s in masked.values()), r
+    assert r != "dda" or sum(s.count("E") for _, s in beam.values()) < sum(s.count("E") for _, s in plain.values())
 PY
-then echo "ok: --cell-masks on: the same steps, E stepped over unread as e (dda: unchanged)"; else echo "FAIL: masked steps"; fail=1; fi
-# --beam 4 (core/beam.h): the same pixels, hits and non-empty cells (N) in the same order; dda steps fewer
-# empty cells (E) in all.
-for r in reference dda; do
-  "$bin" steps $ml --iso 0.5 --renderer $r --size 32x16 --angle 30 --elevation 20 --macro-levels 2 --beam 4 \
-    --out "$tmp/$r-beam.txt" >"$tmp/$r-beam.log" 2>&1 || { echo "FAIL: steps --beam 4 $r"; fail=1; }
-done
-if /usr/bin/python3 - "$tmp" <<'PY'
-import sys
-d = sys.argv[1]
-def rows(name):
-    lines = open(f"{d}/{name}.txt").read().splitlines()
-    return lines[0], {tuple(l.split()[:2]): tuple(l.split()[2:]) for l in lines[2:]}
-for r in ("reference", "dda"):
-    h, plain = rows(r)
-    hb, beam = rows(r + "-beam")
-    assert hb.endswith("beam 4"), hb
-    assert plain.keys() == beam.keys()
-    held = lambda s: "".join(c for c in s if c not in "Emn-")  # the non-empty leaf tests (M) and cells (N)
-    for p, (hit, s) in plain.items():
-        assert beam[p][0] == hit and held(beam[p][1]) == held(s), (r, p, s, beam[p])
-    if r == "dda":
-        assert sum(s.count("E") for _, s in beam.values()) < sum(s.count("E") for _, s in plain.values())
-PY
-then echo "ok: --beam 4: the same hits and non-empty cells, fewer empty steps"; else echo "FAIL: beam steps"; fail=1; fi
+then echo "ok: --cell-masks on: the same steps, E stepped over unread as e (dda: unchanged); --beam 4: the same hits and non-empty steps, dda fewer empty ones"
+else echo "FAIL: masked or beam steps"; fail=1; fi
 # octbench probe (GPU only): its input refused before any GPU is looked for (CLI11's validation exit
 # code), then, on a machine without one, the GPU's absence named.
 probe() { "$bin" probe $ml --iso 0.5 "$@" >"$tmp/probe.log" 2>&1; }

@@ -1,9 +1,11 @@
 // Small synthetic volumes the exactness tests share (cell_mask_test,
 // beam_test): sparse blobs, float data with NaN, +-Inf, -0.0 and values
-// equal to the isovalue 2, and an int16 ramp.
+// equal to the isovalue 2, and an int16 ramp; and the frame settings and
+// camera frame those tests (and march_test, gpu_render_test) view them with.
 #pragma once
 
 #include "core/math.h"
+#include "harness/cpu/cpu_render.h"
 #include "io/volume_io.h"
 
 #include <algorithm>
@@ -74,6 +76,23 @@ inline std::shared_ptr<HostVolume> rampI16(Int3 dims) {
             for (int x = 0; x < dims.x; ++x)
                 d[(std::size_t(z) * dims.y + y) * dims.x + x] = int16_t((x * 37 + y * 11 - z * 23) % 200 - 100);
     return makeHost(dims, VoxelType::I16, d, {1, 1, 1});
+}
+
+// A w x h frame at orbit angle and elevation (degrees), isovalue iso; the rest FrameSettings' defaults.
+inline FrameSettings frameSettings(int w, int h, float iso, float angle, float elevation) {
+    FrameSettings s;
+    s.width = w;
+    s.height = h;
+    s.camera.angleDeg = angle;
+    s.camera.elevationDeg = elevation;
+    s.render.iso = iso;
+    return s;
+}
+
+// The data box's half extent as VolumeView computes it: the orbit camera's frame (core/camera.h).
+inline Vec3<float> halfExtentOf(const HostVolume& v) {
+    return {0.5f * float(v.dims[0] - 1) * float(v.spacing[0]), 0.5f * float(v.dims[1] - 1) * float(v.spacing[1]),
+            0.5f * float(v.dims[2] - 1) * float(v.spacing[2])};
 }
 
 }  // namespace oct::test
