@@ -30,7 +30,7 @@ usage: scripts/study.sh [--out DIR] [--quick] [--build DIR] [--data DIR] [--dry-
 
   --out DIR    where the results go (default: results/<gpu-slug>/, the GPU's name in lower case with each
                run of other characters than a-z0-9 one '-', e.g. results/nvidia-h100-80gb-hbm3/)
-  --quick      a short study: 4 volumes, 90-frame orbits, fewer axes (13 s on an H200; the full one 429 s on an H100)
+  --quick      a short study: 4 volumes, 90-frame orbits, fewer axes (13 s on an H200; the full one 436 s on an H100)
   --build DIR  the build folder holding harness/octbench-bench (default: build/, made by scripts/build.sh)
   --data DIR   the datasets (default: $OCTBENCH_DATA, else ../shared/data)
   --dry-run    print the stages and their commands, run nothing
@@ -44,7 +44,8 @@ Stages (each octbench-bench in shards; rerun the same command to resume):
   sched     schedules (blocks, persistent, spread) and cooperative slow rays (--coops -1,2)
   size2048  the throughput regime: 2048x2048, 90 frames
   scaled    engine and aneurism as shipped and resampled to 512 and 1024 on the longest side
-Then: tables.md, thesis/ (tables, plots, claims), coop.md, schedules.md, scaling.md, STUDY.md and
+  beam      the beam (--beams 0,8,16) at 2048x2048 on engine and aneurism (full study only; into beam/)
+Then: tables.md, thesis/ (tables, plots, claims), coop.md, schedules.md, scaling.md, beam/beam{8,16}.md, STUDY.md and
 cards.md (this card beside every committed card under results/) in the folder.
 EOF
 }
@@ -82,7 +83,8 @@ DATA_ARGS=(); [ -n "$DATA" ] && DATA_ARGS=(--data "$DATA")
 # its done-marker exists; SECONDS is one shard's length as measured at 3697531 (../shared/gpu-runs/3697531/:
 # RUN.md; each shard's start is its merged file's context, octbench_shards): the full study on an H100
 # 80GB HBM3, 429 s for all 13 shards (fps 10 s each, levels 31, blocks 88, cache 12, sched 53, size2048 6,
-# scaled the remaining 27 s, the analysis included); --quick on an H200, 13 s (fps 2 each, levels 2,
+# scaled the remaining 27 s, the analysis included), and the beam's shard 7 s at 2d82d34 (436 s in all);
+# --quick on an H200, 13 s (fps 2 each, levels 2,
 # sched 2, size2048 1, scaled the remaining 4). MEASURED names the card in the progress line.
 FAILED=0
 stage() {
@@ -106,8 +108,9 @@ if [ $DRY = 0 ]; then
   [ -x "$BENCH" ] || { echo "study.sh: no $BENCH (build first: bash scripts/build.sh, on a machine with nvcc)" >&2; exit 1; }
   "$BENCH" --octbench-help > /dev/null || { echo "study.sh: $BENCH does not run" >&2; exit 1; }
 fi
-if [ $QUICK = 1 ]; then MEASURED="an H200 at 3697531" TOTAL=13; else MEASURED="an H100 at 3697531" TOTAL=429; fi
-echo "study: $( [ $QUICK = 1 ] && echo quick || echo full ) study into $OUTDIR ($TOTAL s in all measured on $MEASURED)"
+if [ $QUICK = 1 ]; then MEASURED="an H200 at 3697531" TOTAL=13 ALSO=""
+else MEASURED="an H100 at 3697531" TOTAL=436 ALSO=", the beam at 2d82d34"; fi
+echo "study: $( [ $QUICK = 1 ] && echo quick || echo full ) study into $OUTDIR ($TOTAL s in all measured on $MEASURED$ALSO)"
 K=--no-counters
 if [ $QUICK = 1 ]; then
   Q=(--frames 90 --warmup 5)
@@ -130,6 +133,11 @@ else
   stage size2048 1 6 --frames 90 $K --levels 3 --datasets engine,aneurism --size 2048x2048
   stage scaled 1 27 $K --levels 3 --datasets engine,engine@512,engine@1024,aneurism,aneurism@512,aneurism@1024 \
     --renderers dda,reference,fullstack,stackless,wide,oracle --schedules blocks,spread
+  # The beam (issue 32, core/beam.h) at 2048^2, in beam/ of its own (the tables read no beam runs);
+  # measured at 2d82d34 (results/nvidia-h100-80gb-hbm3/beam/: its bench-beam2048).
+  mkdir -p "$OUTDIR/beam/shards"
+  OUTDIR=$OUTDIR/beam MEASURED="an H100 at 2d82d34" stage beam 1 7 --frames 90 $K --levels 3 --datasets engine,aneurism \
+    --renderers dda,reference,fullstack,stackless,wide --beams 0,8,16 --size 2048x2048
 fi
 [ $DRY = 1 ] && { echo "dry run: nothing measured"; exit 0; }
 
@@ -153,6 +161,12 @@ if [ -f "$OUTDIR/bench-sched.json" ]; then
     --out "$OUTDIR/schedules.md"
 fi
 [ -f "$OUTDIR/bench-scaled.json" ] && analyse - $PY "$R/analysis/scaling.py" "$OUTDIR/bench-scaled.json" --out "$OUTDIR/scaling.md"
+if ls "$OUTDIR"/beam/shards/beam-*-of-*.json > /dev/null 2>&1; then
+  analyse - $PY "$R/analysis/merge_results.py" -o "$OUTDIR/beam/bench-beam.json" "$OUTDIR"/beam/shards/beam-*-of-*.json
+  for b in 8 16; do
+    analyse - $PY "$R/analysis/compare_runs.py" "$OUTDIR/beam/bench-beam.json" --axis beam=0,$b --out "$OUTDIR/beam/beam$b.md"
+  done
+fi
 analyse - $PY "$R/analysis/thesis_tables.py" "$OUTDIR"
 card=$(nvidia-smi --query-gpu=name,driver_version --format=csv,noheader 2>/dev/null | head -1 || echo "unknown")
 # The commit the binary was built from, as its results say (the source tree's git may be another commit, or a
@@ -168,7 +182,8 @@ print(c.get("octbench_git_sha", "unknown") + (" (dirty)" if c.get("octbench_git_
   echo "Made by \`scripts/study.sh $( [ $QUICK = 1 ] && echo --quick )\` on $(date -u +%F), card ${card%%,*}, driver${card#*,},"
   echo "commit $commit (the binary's). Every bench JSON carries the same in its context (gpu, cuda_driver,"
   echo "octbench_git_sha). Shards are in shards/; the merged files are bench-STAGE.json; tables.md,"
-  echo "coop.md, schedules.md, scaling.md and thesis/ are regenerated from them; cards.md puts this card"
+  echo "coop.md, schedules.md, scaling.md, beam/ (the beam's runs apart) and thesis/ are regenerated from them;"
+  echo "cards.md puts this card"
   echo "beside every committed card under results/ (analysis/cards.py)."
 } > "$OUTDIR/STUDY.md"
 # The last analysis step: this card beside the committed ones (results/*/), FPS at 512x512 and G rays/s at
