@@ -10,13 +10,14 @@ namespace oct {
 // The beam's starts as a renderer reads them (RenderParams::beam): one per
 // tile of `tile` x `tile` pixels, row-major, `tilesX` to a row; host or
 // device memory, as the renderer runs. No starts: every ray from the eye.
+// (x, y): a pixel of the frame.
 struct BeamView {
     const float* starts = nullptr;
     int tile = 0;
     int tilesX = 0;
 
     OCT_HOSTDEV float startAt(int x, int y) const {
-        return starts != nullptr && x >= 0 && y >= 0 ? starts[(y / tile) * tilesX + x / tile] : 0.0f;
+        return starts != nullptr ? starts[(y / tile) * tilesX + x / tile] : 0.0f;
     }
 };
 

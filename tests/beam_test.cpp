@@ -23,15 +23,18 @@ namespace {
 
 // Per pixel of s's camera: each exact renderer from its tile's start against
 // itself from the eye (cells, macro cells, colour); per renderer the
-// whole image with and without the beam. Returns the tiles with a finite
-// start past the eye's data entry, for the caller's "it skips" check.
+// whole image with and without the beam. Returns the tiles whose finite
+// start lies past the eye's distance to the data box (inside the data), for
+// the caller's "it skips" check.
 int expectBeamExact(const PreparedVolume& pv, const FrameSettings& s, int tile, const std::string& what) {
     const Camera cam = orbitCamera(halfExtentOf(pv.volume()), s.camera, s.width, s.height);
     const std::vector<float> starts = pv.beamStarts(cam, s.render.iso, tile);
     const int tilesX = beamTiles(s.width, tile);
     EXPECT_EQ(starts.size(), std::size_t(tilesX) * std::size_t(beamTiles(s.height, tile))) << what;
+    const Vec3<float> h = halfExtentOf(pv.volume());
+    const float dataEntry = std::sqrt(boxDistance2(cam.eye, -h, h));  // no ray of the frame enters the data sooner
     int inside = 0;
-    for (float t : starts) inside += t > 0.0f && std::isfinite(t) ? 1 : 0;
+    for (float t : starts) inside += t > dataEntry && std::isfinite(t) ? 1 : 0;
     std::vector<Int3> ref, refCells, got, gotCells;
     int mismatches = 0;
     for (int y = 0; y < s.height; ++y)

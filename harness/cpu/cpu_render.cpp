@@ -95,9 +95,10 @@ public:
     }
 
     Frame renderCpu(RendererKind kind, const FrameSettings& s) const override {
-        LaunchConfig coop;  // the CPU's launch: its budget only (launchProblem, the one home of the rule)
-        coop.coopBudget = s.coopBudget;
-        if (const LaunchProblem p = launchProblem(coop, isCooperative(kind), s.render.alpha))
+        LaunchConfig cpu;  // the CPU's launch: its budget and beam only (launchProblem, the one home of the rules)
+        cpu.coopBudget = s.coopBudget;
+        cpu.beam = s.beam;
+        if (const LaunchProblem p = launchProblem(cpu, isCooperative(kind), s.render.alpha))
             throw std::invalid_argument(p.reason);
         if (s.coopGroupLanes < 0 || s.coopGroupLanes > 32)
             throw std::invalid_argument("cooperative lanes per ray must be 1..32");
