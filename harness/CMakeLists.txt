@@ -60,7 +60,7 @@ endif()
 add_library(octbench_app STATIC options.cpp launch_axes.cpp session.cpp record/results.cpp auto/auto_select.cpp
             commands/info.cpp commands/render.cpp commands/run.cpp commands/verify.cpp commands/sweep.cpp
             commands/resample.cpp commands/error.cpp commands/stability.cpp commands/steps.cpp
-            commands/probe.cpp)
+            commands/probe.cpp check/stability_session.cpp)
 add_dependencies(octbench_app octbench_git_info)
 target_link_libraries(octbench_app PUBLIC octbench_backend CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(octbench_app PRIVATE ${OCTBENCH_WARNINGS})

@@ -91,25 +91,31 @@ struct OrbitTiming {
     KernelFacts kernel;      // the timed kernel
 };
 
-// One prepared volume on the device, rendered with one placement and a
-// launch configuration (set at open, changed by setLaunch). Throws GpuError
-// when the scene cannot be uploaded. Every command reaches the GPU here:
-// render, run, sweep, stability, auto and octbench-bench.
+// One prepared volume on the device, rendered with one placement; each
+// frame's launch is its FrameSettings' (the one home of the launch's knobs).
+// Throws GpuError when the scene cannot be uploaded. Every command reaches
+// the GPU here: render, run, sweep, stability, auto, the probe and
+// octbench-bench.
 class GpuSession {
 public:
     virtual ~GpuSession() = default;
-    static std::unique_ptr<GpuSession> open(const PreparedVolume& pv, Placement placement, const LaunchConfig& launch);
+    static std::unique_ptr<GpuSession> open(const PreparedVolume& pv, Placement placement);
 
     virtual std::string deviceLabel() const = 0;  // the GPU's name
     virtual SceneFacts scene() const = 0;
-    // The launch of the calls after it (octbench-bench: one scene, many launches).
-    virtual void setLaunch(const LaunchConfig& launch) = 0;
+    // Chooses the timed kernel of kind's frames under s (its launch,
+    // compositing, shading, kernel request and size) and checks the launch
+    // against it and the device, once: the frames, orbits and timelines
+    // after it with the same settings run that kernel unchosen (issue 33).
+    // Throws GpuError when the launch cannot run here.
+    virtual void prepare(RendererKind kind, const FrameSettings& s) = 0;
     // One frame with counters; `kernel`, when given, gets what ran.
     virtual Frame render(RendererKind kind, const FrameSettings& s, KernelFacts* kernel = nullptr) = 0;
     // One frame through `camera` itself (its width x height pixels) instead
-    // of an orbit camera: e.g. a 1x1 camera whose pixel is one world ray
-    // (the stability suite, harness/check/truth_scene.h); `kernel` as for render.
-    virtual Frame render(RendererKind kind, const Camera& camera, const RenderParams& p,
+    // of an orbit camera, under `launch`: e.g. a 1x1 camera whose pixel is
+    // one world ray (the stability suite, harness/check/truth_scene.h);
+    // `kernel` as for render.
+    virtual Frame render(RendererKind kind, const Camera& camera, const RenderParams& p, const LaunchConfig& launch,
                          KernelFacts* kernel = nullptr) = 0;
     virtual OrbitTiming orbit(RendererKind kind, const FrameSettings& s, const OrbitSettings& orbit) = 0;
     // One more timed launch of s's frame that records each warp's (blocks)

@@ -18,7 +18,7 @@ std::vector<std::pair<std::string, std::string>> gpuProvenance() {
     return {{"gpu", "none: this build has no CUDA kernels"}};
 }
 
-std::unique_ptr<GpuSession> GpuSession::open(const PreparedVolume&, Placement, const LaunchConfig&) {
+std::unique_ptr<GpuSession> GpuSession::open(const PreparedVolume&, Placement) {
     throw GpuError("this build has no CUDA kernels");
 }
 

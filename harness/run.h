@@ -25,7 +25,7 @@ struct RunSpec {
     int width = 512, height = 512;
     CameraParams camera;
     Placement placement;     // GPU only
-    LaunchConfig launch;     // GPU only; launch.treeCache, coopBudget and beam reach the CPU loop too
+    LaunchConfig launch;     // the GPU's; its treeCache, coopBudget and beam reach the CPU loop too
     KernelRequest kernel = KernelRequest::Auto;
     OrbitSettings protocol;  // the thesis' FPS protocol (6.1): frames, step, warm-up, counting pass
 
@@ -37,9 +37,7 @@ struct RunSpec {
         s.camera = camera;
         s.render = params;
         s.kernel = kernel;
-        s.treeCache = launch.treeCache;
-        s.coopBudget = launch.coopBudget;
-        s.beam = launch.beam;
+        s.launch = launch;
         return s;
     }
 };

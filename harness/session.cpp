@@ -14,11 +14,17 @@ FrameSettings settingsOf(const RunSpec& run, const CpuOptions& cpu) {
     FrameSettings s = run.frame();
     s.threads = cpu.threads;
     s.precision = cpu.precision;
+    s.recordHits = cpu.recordHits;
     return s;
 }
 
 void refuse(const LaunchProblem& p) {
     if (p) throw std::invalid_argument(std::string(p.flag) + ": " + p.reason);
+}
+
+// A frame through its own camera has no beam tiles (Session::frame(run, camera)).
+void refuseCameraBeam(const RunSpec& run) {
+    if (run.launch.beam > 0) refuse({"--beam", "a frame through its own camera has no beam tiles"});
 }
 
 // Masks are built for a renderer that reads them only; a run without them
@@ -42,6 +48,28 @@ public:
         refuse(prepare(run));
         Frame f = mPv.renderCpu(run.renderer, settingsOf(run, mCpu));
         if (result) *result = frameResult(f, KernelFacts{}, facts(run));
+        return f;
+    }
+
+    Frame frame(const RunSpec& run, const Camera& camera) override {
+        refuse(prepare(run));
+        refuseCameraBeam(run);
+        if (mCpu.precision != Precision::Float)
+            throw std::invalid_argument("a frame through its own camera traces float rays");
+        Frame f;
+        f.width = camera.width;
+        f.height = camera.height;
+        f.rgba.resize(std::size_t(camera.width) * std::size_t(camera.height) * 4);
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int y = 0; y < camera.height; ++y)
+            for (int x = 0; x < camera.width; ++x) {
+                const PixelResult<float> r = mPv.traceRay(run.renderer, camera.ray<float>(x, y), run.params, nullptr);
+                float* px = &f.rgba[(std::size_t(y) * std::size_t(camera.width) + std::size_t(x)) * 4];
+                px[0] = r.color.r, px[1] = r.color.g, px[2] = r.color.b, px[3] = r.color.a;
+                f.hitPixels += r.hit ? 1 : 0;
+                f.counters.add(r.counters);
+            }
+        f.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         return f;
     }
 
@@ -83,7 +111,7 @@ private:
 class GpuRunSession final : public Session {
 public:
     GpuRunSession(const PreparedVolume& pv, const RunSpec& base)
-        : mSession(GpuSession::open(pv, base.placement, base.launch)), mPlacement(base.placement) {}
+        : mSession(GpuSession::open(pv, base.placement)), mPlacement(base.placement) {}
 
     Device device() const override { return Device::Gpu; }
     std::string deviceLabel() const override { return mSession->deviceLabel(); }
@@ -95,7 +123,11 @@ public:
         if (placementLabel(run.placement) != placementLabel(mPlacement))
             return {"--placement", "this session's scene lies as " + placementLabel(mPlacement) + ", not " +
                                        placementLabel(run.placement) + " (open another)"};
-        mSession->setLaunch(run.launch);
+        try {  // the kernel chosen once, the launch checked against it (GpuSession::prepare)
+            mSession->prepare(run.renderer, run.frame());
+        } catch (const GpuError& e) {
+            return {"--device", e.what()};
+        }
         return {};
     }
 
@@ -105,6 +137,12 @@ public:
         Frame f = mSession->render(run.renderer, run.frame(), &kernel);
         if (result) *result = frameResult(f, kernel, masksOf(mSession->scene(), run));
         return f;
+    }
+
+    Frame frame(const RunSpec& run, const Camera& camera) override {
+        refuse(prepare(run));
+        refuseCameraBeam(run);
+        return mSession->render(run.renderer, camera, run.params, run.launch);
     }
 
     // The protocol in one call (measureFps): warm-up, the timed frames, then the counting pass.

@@ -1,8 +1,9 @@
 // One prepared volume on one device, run after run (issue 33): the commands'
 // one way to a frame or an orbit, on the CPU or the GPU, with RunSpec as the
-// only currency. open() uploads the scene once (the GPU; placement and launch
-// from `base`); prepare(run) says why the run cannot run (validate in
-// harness/run.h, then the device's own limits) or nothing; frame(run) renders
+// only currency. open() uploads the scene once (the GPU; its placement from
+// `base`); prepare(run) says why the run cannot run (validate in
+// harness/run.h, then, on the GPU, the device's own limits: the kernel is
+// chosen there, once, and kept for the run's frames) or nothing; frame(run) renders
 // the run's first frame with counters and fills a RunResult (the row's
 // numbers, harness/record/results.h runRow); orbit(run) runs the thesis' FPS
 // protocol (run.protocol: frames, step, warm-up, counting; the CPU counts
@@ -22,6 +23,7 @@ namespace oct {
 struct CpuOptions {
     int threads = 0;  // 0 = all hardware threads
     Precision precision = Precision::Float;
+    bool recordHits = false;  // frames fill Frame::hitPoints (the error metrics)
     // Checked before each frame of an orbit: once set, the orbit ends early
     // (its result is then partial; sweep's ^C discards it).
     const volatile std::sig_atomic_t* stop = nullptr;
@@ -43,6 +45,12 @@ public:
     // The run's first frame (angle run.camera.angleDeg) with counters; `result`, when given, its row's numbers.
     virtual Frame frame(const RunSpec& run, RunResult* result = nullptr) = 0;
     virtual RunResult orbit(const RunSpec& run) = 0;
+    // One frame of run's renderer and params, with counters, through `camera`
+    // itself (its width x height pixels) instead of run's orbit camera: e.g.
+    // a 1x1 camera whose pixel is one world ray (the stability suite,
+    // harness/check/truth_scene.h rayCamera). Rays from the eye (no beam);
+    // float rays on the CPU, one thread.
+    virtual Frame frame(const RunSpec& run, const Camera& camera) = 0;
     // The GPU's session, for what only it does (tile timelines, the probe); null on the CPU.
     virtual GpuSession* gpu() = 0;
 };

@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
 # Configures and builds octbench in ./build (Release). The CUDA kernels are
 # compiled too when nvcc is found (PATH, $CUDACXX or /usr/local/cuda); they
-# need a GPU only to run. Extra arguments go to cmake's configure step.
+# need a GPU only to run (Ninja builds a new ./build; an existing one keeps
+# its generator). Extra arguments go to cmake's configure step.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh
 args=(-DCMAKE_BUILD_TYPE=Release)
+# Ninja where a new build directory is made: it compiles one target's files
+# while another's still compile (make waits for each library first).
+[ ! -f build/CMakeCache.txt ] && command -v ninja >/dev/null && args+=(-G Ninja)
 if [ -z "${CUDACXX:-}" ] && ! command -v nvcc >/dev/null && [ -x /usr/local/cuda/bin/nvcc ]; then
   args+=(-DCMAKE_CUDA_COMPILER=/usr/local/cuda/bin/nvcc)
 fi

@@ -9,7 +9,7 @@
 #   SHA=<commit> bash scripts/device_sweeps.sh build test ncu t61 ...
 # with the commit written out here (the host's copy has no usable .git: a
 # $(git rev-parse) evaluated there recorded a stale commit once).
-# Stages: build test tiles quick pair compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad coop knobs big masks masksbig wide beam beambig beamcheck probe.
+# Stages: build test tiles quick pair compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad coop knobs big masks masksbig wide beam beambig beamcheck session probe.
 # t62 needs a build with the caps: CAPS="0;32;40;48;64;96;128" B=/tmp/b3.
 # The build lives in $B (default /tmp/b2, outside the carried tree, so a warm
 # machine keeps it between calls); "build" is a no-op when it is up to date.
@@ -306,6 +306,21 @@ beam)
       > "$W/ncu-beam-engine-$sz-$bm.log" 2>&1
     echo "ncu beam $sz $bm rc=$? $(grep -m1 gpu__time_duration "$W/ncu-beam-engine-$sz-$bm.log")"
   done; done; pack ;;
+session)
+  # Issue 33: the commands through Session on the GPU (the kernel chosen once in prepare, the launch in
+  # FrameSettings): render of every renderer with --stats and --tile-times, auto, the probe's --slowest,
+  # error's CPU sessions, and a launch the device refuses (exit 1 with the reason).
+  timeout 60 "$O" render "$D/engine.nrrd" --iso 80 --renderer all --device gpu --stats "$W/session-render.json" \
+    --tile-times "$W/session-tiles.csv" > "$W/session-render.log" 2>&1; echo "session render all rc=$?"
+  timeout 60 "$O" render "$D/engine.nrrd" --iso 80 --renderer all --device gpu --schedule spread --beam 8 \
+    --cell-masks on > "$W/session-render-spread.log" 2>&1; echo "session render spread beam masks rc=$?"
+  timeout 90 "$O" render "$D/engine.nrrd" --iso 80 --renderer auto --device gpu > "$W/session-auto.log" 2>&1
+  echo "session auto rc=$? $(grep -m1 'chosen' "$W/session-auto.log")"
+  timeout 60 "$O" probe "$D/engine.nrrd" --iso 80 --renderer reference --slowest 1 > "$W/session-probe.log" 2>&1
+  echo "session probe rc=$?"
+  timeout 60 "$O" render "$D/engine.nrrd" --iso 80 --renderer reference --device gpu --block 32x32 \
+    > "$W/session-refused.log" 2>&1; echo "session refused rc=$? (1 expected): $(tail -1 "$W/session-refused.log")"
+  tail -4 "$W/session-render.log"; pack ;;
 beamcheck)
   # compute-sanitizer over the beam's pre-pass (8 lanes a tile, shuffles) and the kernels that start there.
   for tool in memcheck synccheck; do for r in reference wide; do

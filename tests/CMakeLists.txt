@@ -57,6 +57,7 @@ add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
 # through every exact renderer; `octbench stability` on the command line.
 octbench_add_test(ground_truth_test ground_truth_test.cpp)
 octbench_add_test(stability_test stability_test.cpp)
+target_link_libraries(stability_test PRIVATE octbench_app)  # the device path over Session
 # Fixed-step marching, the double CPU path and the error metrics (issue #12).
 octbench_add_test(march_test march_test.cpp)
 add_test(NAME error_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/error_cli_test.sh $<TARGET_FILE:octbench>)

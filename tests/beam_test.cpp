@@ -57,7 +57,7 @@ int expectBeamExact(const PreparedVolume& pv, const FrameSettings& s, int tile, 
             }
         }
     FrameSettings b = s;
-    b.beam = tile;
+    b.launch.beam = tile;
     for (RendererKind k : kAllRenderers) {
         const Frame plain = pv.renderCpu(k, s), beam = pv.renderCpu(k, b);
         EXPECT_TRUE(plain.rgba == beam.rgba) << what << " tile " << tile << ": " << rendererName(k) << " image";
@@ -106,7 +106,7 @@ TEST(Beam, TrickyVolumesAndCompositing) {
         FrameSettings d = frameSettings(40, 32, c.iso, 45.0f, 10.0f);
         d.precision = Precision::Double;
         FrameSettings db = d;
-        db.beam = 8;
+        db.launch.beam = 8;
         for (RendererKind k : kAllRenderers)
             EXPECT_TRUE(pv->renderCpu(k, d).rgba == pv->renderCpu(k, db).rgba) << c.name << " double " << rendererName(k);
     }
@@ -116,18 +116,16 @@ TEST(Beam, TrickyVolumesAndCompositing) {
 // steps every cell from the box entry) steps far fewer cells, and tiles
 // that see no surface start past the data (+inf).
 TEST(Beam, SkipsEmptySpace) {
-    const Int3 dims{64, 64, 64};
-    std::vector<uint8_t> ball(std::size_t(dims.x) * dims.y * dims.z);
-    for (int z = 0; z < dims.z; ++z)
-        for (int y = 0; y < dims.y; ++y)
-            for (int x = 0; x < dims.x; ++x) {
-                const float r = std::sqrt(float((x - 32) * (x - 32) + (y - 30) * (y - 30) + (z - 33) * (z - 33)));
-                ball[(std::size_t(z) * dims.y + y) * dims.x + x] = uint8_t(std::max(0.0f, 200.0f - 12.0f * r));
-            }
-    auto pv = PreparedVolume::create(makeHost(dims, VoxelType::U8, ball, {1, 1, 1}), 3);
+    auto pv = PreparedVolume::create(fieldU8({64, 64, 64},
+                                             [](int x, int y, int z) {
+                                                 const float r = std::sqrt(float((x - 32) * (x - 32) + (y - 30) * (y - 30) +
+                                                                                 (z - 33) * (z - 33)));
+                                                 return uint8_t(std::max(0.0f, 200.0f - 12.0f * r));
+                                             }),
+                                     3);
     const FrameSettings s = frameSettings(96, 96, 100.0f, 30.0f, 12.0f);
     FrameSettings b = s;
-    b.beam = 8;
+    b.launch.beam = 8;
     const Frame plain = pv->renderCpu(kDdaRenderer, s), beam = pv->renderCpu(kDdaRenderer, b);
     EXPECT_TRUE(plain.rgba == beam.rgba);
     EXPECT_LT(double(beam.counters[RayCounterIndex::cellsStepped]),

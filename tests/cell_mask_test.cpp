@@ -272,7 +272,7 @@ TEST(CellMask, ImagesBitIdenticalEveryRenderer) {
                 }
             }
             if (alpha == 1.0f) {
-                m.coopBudget = s.coopBudget = 2;
+                m.launch.coopBudget = s.launch.coopBudget = 2;
                 for (RendererKind k : kAllRenderers) {
                     if (!isCooperative(k)) continue;
                     EXPECT_EQ(pv->renderCpu(k, s).rgba, pv->renderCpu(k, m).rgba) << what << " coop " << rendererName(k);

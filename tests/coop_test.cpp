@@ -34,7 +34,7 @@ uint64_t expectCoopIdentical(const PreparedVolume& pv, FrameSettings s, int budg
                              const std::string& what) {
     const Frame ref = pv.renderCpu(kReferenceRenderer, s);
     uint64_t deferred = 0;
-    s.coopBudget = budget;
+    s.launch.coopBudget = budget;
     s.coopGroupLanes = lanes;
     s.coopDeferred = &deferred;
     for (RendererKind k : kAllRenderers) {
@@ -47,7 +47,7 @@ uint64_t expectCoopIdentical(const PreparedVolume& pv, FrameSettings s, int budg
             EXPECT_TRUE(f.rgba == ref.rgba) << tag << ": differs from the reference";
         } else {  // stackless-thesis: its own plain image
             FrameSettings plain = s;
-            plain.coopBudget = -1;
+            plain.launch.coopBudget = -1;
             plain.coopDeferred = nullptr;
             EXPECT_TRUE(f.rgba == pv.renderCpu(k, plain).rgba) << tag << ": differs from its plain image";
         }
@@ -116,11 +116,11 @@ TEST(Coop, SharedDatasets) {
 TEST(Coop, PlainWhereNothingIsShared) {
     auto pv = PreparedVolume::create(std::make_shared<HostVolume>(makeMarschnerLobb(17)), 2);
     FrameSettings s = frame(kMarschnerLobbIso, 0.0f, 16);
-    s.coopBudget = 1;
+    s.launch.coopBudget = 1;
     uint64_t deferred = 99;
     s.coopDeferred = &deferred;
     FrameSettings plain = s;
-    plain.coopBudget = -1;
+    plain.launch.coopBudget = -1;
     EXPECT_TRUE(pv->renderCpu(kDdaRenderer, s).rgba == pv->renderCpu(kDdaRenderer, plain).rgba);
     EXPECT_EQ(deferred, 99u);  // dda walks no macro cells: rendered plainly, nothing counted
     s.render.alpha = 0.5f;

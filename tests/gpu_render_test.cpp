@@ -47,12 +47,22 @@ FrameSettings frame(float iso, float angle) {
     return s;
 }
 
+// s's frame under launch l (FrameSettings::launch), and rendered so.
+FrameSettings under(FrameSettings s, const LaunchConfig& l) {
+    s.launch = l;
+    return s;
+}
+GpuFrame renderUnder(RendererKind k, const DeviceScene& scene, const FrameSettings& s, const LaunchConfig& l,
+                     bool counters = true) {
+    return renderGpu(k, scene, under(s, l), counters);
+}
+
 void expectAgrees(const PreparedVolume& pv, const FrameSettings& s, const std::string& what) {
     for (RendererKind k : kAllRenderers) {
         const Frame cpu = pv.renderCpu(k, s);
         for (Placement p : kPlacements) {
             DeviceScene scene(pv, p);
-            const GpuFrame gpu = renderGpu(k, scene, s, LaunchConfig{8, 4, 0});
+            const GpuFrame gpu = renderUnder(k, scene, s, LaunchConfig{8, 4, 0});
             const ImageDiff d = compareImages(cpu, gpu);
             const std::string tag = what + " " + rendererName(k) + " " + placementLabel(p);
             EXPECT_TRUE(d.passes()) << tag << ": hit agreement " << d.hitAgreement() << ", " << d.colourMismatches
@@ -67,7 +77,7 @@ void expectAgrees(const PreparedVolume& pv, const FrameSettings& s, const std::s
         LaunchConfig persistent{16, 8, 0};
         persistent.schedule = Schedule::Persistent;
         for (int repeat = 0; repeat < 2; ++repeat) {  // the tile counter must reset itself between launches
-            const GpuFrame gpu = renderGpu(k, scene, s, persistent, false);
+            const GpuFrame gpu = renderUnder(k, scene, s, persistent, false);
             const ImageDiff d = compareImages(cpu, gpu);
             EXPECT_TRUE(d.passes()) << what << " " << rendererName(k) << " persistent: hit agreement "
                                     << d.hitAgreement() << ", " << d.colourMismatches << " colour mismatches";
@@ -75,7 +85,7 @@ void expectAgrees(const PreparedVolume& pv, const FrameSettings& s, const std::s
         // The spread schedule runs the blocks launch's kernel with its lanes on other pixels: bit-identical.
         LaunchConfig blocks{16, 8, 0}, spread{16, 8, 0};
         spread.schedule = Schedule::Spread;
-        const GpuFrame a = renderGpu(k, scene, s, blocks, false), b = renderGpu(k, scene, s, spread, false);
+        const GpuFrame a = renderUnder(k, scene, s, blocks, false), b = renderUnder(k, scene, s, spread, false);
         ASSERT_EQ(a.rgba.size(), b.rgba.size());
         EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0)
             << what << " " << rendererName(k) << " spread";
@@ -88,13 +98,13 @@ void expectAgrees(const PreparedVolume& pv, const FrameSettings& s, const std::s
         if (isCooperative(k) && s.render.alpha >= 1.0f) {
             FrameSettings g = s;
             g.kernel = KernelRequest::Generic;
-            const GpuFrame plain = renderGpu(k, scene, g, blocks, false);
+            const GpuFrame plain = renderUnder(k, scene, g, blocks, false);
             for (int budget : {0, 2})
                 for (Schedule sc : {Schedule::Blocks, Schedule::Spread}) {
                     LaunchConfig coop{16, 8, 0};
                     coop.schedule = sc;
                     coop.coopBudget = budget;
-                    const GpuFrame c = renderGpu(k, scene, g, coop, false);
+                    const GpuFrame c = renderUnder(k, scene, g, coop, false);
 #if OCTBENCH_CUDA_FMAD
                     const ImageDiff d = compareImages(plain, c);
                     EXPECT_TRUE(d.passes()) << what << " " << rendererName(k) << " " << launchLabel(coop) << ": hit "
@@ -138,13 +148,13 @@ TEST(GpuRender, BlockShapesGiveOneImage) {
     auto pv = PreparedVolume::create(v, 3);
     DeviceScene scene(*pv);
     const FrameSettings s = frame(kMarschnerLobbIso, 10.0f);
-    const GpuFrame ref = renderGpu(kReferenceRenderer, scene, s, LaunchConfig{16, 16, 0});
+    const GpuFrame ref = renderUnder(kReferenceRenderer, scene, s, LaunchConfig{16, 16, 0});
     // 1024 threads need at most 64 registers each: uncapped kernels refuse.
-    EXPECT_THROW(renderGpu(kReferenceRenderer, scene, s, LaunchConfig{32, 32, 0}), GpuError);
+    EXPECT_THROW(renderUnder(kReferenceRenderer, scene, s, LaunchConfig{32, 32, 0}), GpuError);
     for (LaunchConfig c : {LaunchConfig{32, 1, 0}, LaunchConfig{7, 5, 0}, LaunchConfig{32, 32, 64},
                            LaunchConfig{1, 64, 0}, LaunchConfig{16, 16, 64}}) {
         if (!registerCapCompiled(c.maxRegisters)) continue;  // a build with fewer OCTBENCH_REGISTER_CAPS
-        const GpuFrame f = renderGpu(kReferenceRenderer, scene, s, c);
+        const GpuFrame f = renderUnder(kReferenceRenderer, scene, s, c);
         EXPECT_TRUE(f.rgba == ref.rgba) << launchLabel(c);
         EXPECT_EQ(f.counters.sum, ref.counters.sum) << launchLabel(c);
         EXPECT_EQ(f.hitPixels, ref.hitPixels) << launchLabel(c);
@@ -160,7 +170,7 @@ TEST(GpuRender, FpsProtocolCountsEveryFrame) {
     OrbitSettings fps;
     fps.frames = 12;
     fps.warmupFrames = 2;
-    const OrbitTiming r = measureFps(kReferenceRenderer, scene, s, LaunchConfig{}, fps);
+    const OrbitTiming r = measureFps(kReferenceRenderer, scene, s, fps);
     ASSERT_EQ(r.frameMs.size(), 12u);
     const FpsStats st = fpsStats(r.frameMs, r.raysPerFrame);
     EXPECT_GT(st.avgFps, 0.0);
@@ -189,7 +199,7 @@ TEST(GpuRender, TileTimesStampEveryWarpOnce) {
         for (RendererKind k : {kRendererOf<DdaTraversal>, kRendererOf<FullStackTraversal>}) {
             LaunchConfig l{16, 8, 0};
             l.schedule = sc;
-            const TileTimeline t = recordTileTimes(k, scene, s, l);
+            const TileTimeline t = recordTileTimes(k, scene, under(s, l));
             const std::size_t expect = sc == Schedule::Persistent ? std::size_t(26 * 40) : std::size_t(13 * 20 * 4);
             ASSERT_EQ(t.records.size(), expect) << scheduleName(sc);
             EXPECT_EQ(t.perBlock, sc != Schedule::Persistent);
@@ -236,9 +246,9 @@ TEST(GpuRender, SpecialisedKernelsMatchGeneric) {
                             s.render.isoTest = test;
                             s.render.shading.lit = lit;
                             s.kernel = KernelRequest::Generic;
-                            const GpuFrame g = renderGpu(k, scene, s, l, false);
+                            const GpuFrame g = renderUnder(k, scene, s, l, false);
                             s.kernel = KernelRequest::Auto;
-                            const GpuFrame a = renderGpu(k, scene, s, l, false);
+                            const GpuFrame a = renderUnder(k, scene, s, l, false);
                             const std::string tag = std::string(file) + " " + rendererName(k) + " " +
                                                     a.Frame::kernel.name + " " + scheduleName(sc);
                             EXPECT_EQ(a.Frame::kernel.specialised,
@@ -284,8 +294,8 @@ TEST(GpuRender, CellMasksMatchCpuWordsAndImages) {
             }
             for (RendererKind k : kAllRenderers) {
                 const std::string tag = std::string(rendererName(k)) + " L" + std::to_string(L) + " " + placementLabel(p);
-                const GpuFrame plain = renderGpu(k, scene, s, LaunchConfig{16, 8, 0});
-                const GpuFrame masked = renderGpu(k, scene, m, LaunchConfig{16, 8, 0});
+                const GpuFrame plain = renderUnder(k, scene, s, LaunchConfig{16, 8, 0});
+                const GpuFrame masked = renderUnder(k, scene, m, LaunchConfig{16, 8, 0});
                 EXPECT_EQ(masked.counters.capHits(), 0u) << tag;
                 EXPECT_EQ(masked.counters.sum[RayCounterIndex::isoTests], plain.counters.sum[RayCounterIndex::isoTests])
                     << tag;
@@ -318,7 +328,7 @@ TEST(GpuRender, BeamGivesTheSameImage) {
             FrameSettings s = frame(kMarschnerLobbIso, angle);
             for (RendererKind k : kAllRenderers) {
                 FrameSettings b = s;
-                b.beam = 8;
+                b.launch.beam = 8;
                 EXPECT_TRUE(pv->renderCpu(k, s).rgba == pv->renderCpu(k, b).rgba) << rendererName(k) << " CPU";
                 for (Schedule sc : {Schedule::Blocks, Schedule::Spread, Schedule::Persistent})
                     for (int tile : {5, 16}) {
@@ -326,7 +336,7 @@ TEST(GpuRender, BeamGivesTheSameImage) {
                         plain.schedule = beam.schedule = sc;
                         beam.beam = tile;
                         const bool count = sc != Schedule::Persistent;
-                        const GpuFrame a = renderGpu(k, scene, s, plain, count), c = renderGpu(k, scene, s, beam, count);
+                        const GpuFrame a = renderUnder(k, scene, s, plain, count), c = renderUnder(k, scene, s, beam, count);
                         const std::string tag = std::string(rendererName(k)) + " L" + std::to_string(L) + " " +
                                                 launchLabel(beam) + " angle " + std::to_string(angle);
                         EXPECT_TRUE(a.rgba == c.rgba) << tag;
@@ -366,9 +376,9 @@ TEST(GpuRender, BeamGivesTheSameImage) {
                     g.kernel = KernelRequest::Generic;
                     LaunchConfig coop{16, 8, 0};
                     coop.coopBudget = 1;
-                    const GpuFrame a = renderGpu(k, scene, g, coop, false);
+                    const GpuFrame a = renderUnder(k, scene, g, coop, false);
                     coop.beam = 8;
-                    EXPECT_TRUE(a.rgba == renderGpu(k, scene, g, coop, false).rgba) << rendererName(k) << " coop beam";
+                    EXPECT_TRUE(a.rgba == renderUnder(k, scene, g, coop, false).rgba) << rendererName(k) << " coop beam";
                 }
             }
         }

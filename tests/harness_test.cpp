@@ -8,6 +8,9 @@
 #include "harness/launch_axes.h"
 #include "harness/options.h"
 #include "harness/record/results.h"
+#include "harness/scenes.h"
+#include "harness/session.h"
+#include "tests/test_volumes.h"
 
 #include <gtest/gtest.h>
 
@@ -126,13 +129,13 @@ TEST(BenchCase, NamesAndLabelsFromTheDeclaredKnobs) {
     bench::Case r = make("reference");
     r.run.kernel = KernelRequest::Generic;
     EXPECT_EQ(bench::caseName(r), "fps/reference/aneurism/L3/iso80/256thr/16x16/reg0/tex3d-tex2d/256x256/generic");
-    // The run's frame is what a render reads: its params, size, kernel request, and the launch's CPU-side knobs.
+    // The run's frame is what a render reads: its params, size, kernel request, and the launch.
     r.run.launch.coopBudget = 2;
     const FrameSettings f = r.run.frame();
     EXPECT_EQ(f.width, 256);
     EXPECT_EQ(f.render.iso, 80.0f);
     EXPECT_EQ(f.kernel, KernelRequest::Generic);
-    EXPECT_EQ(f.coopBudget, 2);
+    EXPECT_EQ(f.launch.coopBudget, 2);
 }
 
 // One timed run's values under the bench's key set (results.h runValues).
@@ -438,4 +441,32 @@ TEST(Validate, LaunchRulesNameTheirOption) {
     } catch (const CLI::ValidationError& e) {
         EXPECT_NE(std::string(e.what()).find("--schedule"), std::string::npos) << e.what();
     }
+}
+
+// Session::frame(run, camera): a frame through its own camera is the orbit
+// frame of that camera, pixel for pixel (the stability suite's device path);
+// a beam or double rays there are refused.
+TEST(Session, FrameThroughItsOwnCamera) {
+    auto pv = PreparedVolume::create(std::make_shared<HostVolume>(makeMarschnerLobb(17)), 2);
+    RunSpec run;
+    run.macroLevels = 2;
+    run.params.iso = kMarschnerLobbIso;
+    run.width = 9, run.height = 7;
+    run.camera.angleDeg = 30.0f, run.camera.elevationDeg = 10.0f;
+    auto session = Session::open(Device::Cpu, *pv, run);
+    const Camera cam = orbitCamera(test::halfExtentOf(pv->volume()), run.camera, run.width, run.height);
+    for (RendererKind k : {kReferenceRenderer, kDdaRenderer}) {
+        run.renderer = k;
+        const Frame orbit = session->frame(run), own = session->frame(run, cam);
+        EXPECT_GT(own.hitPixels, 0u) << rendererName(k);
+        EXPECT_EQ(own.hitPixels, orbit.hitPixels) << rendererName(k);
+        EXPECT_TRUE(own.rgba == orbit.rgba) << rendererName(k);
+        EXPECT_EQ(own.counters.sum, orbit.counters.sum) << rendererName(k);
+    }
+    RunSpec beam = run;
+    beam.launch.beam = 8;
+    EXPECT_THROW(session->frame(beam, cam), std::invalid_argument);
+    CpuOptions doubles;
+    doubles.precision = Precision::Double;
+    EXPECT_THROW(Session::open(Device::Cpu, *pv, run, doubles)->frame(run, cam), std::invalid_argument);
 }

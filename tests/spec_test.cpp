@@ -215,7 +215,7 @@ TEST(Spec, TopCacheHoldsTheTreesTopLevels) {
             FrameSettings s = frame(150.0f * 8 - 900, 1.0f, IsoTest::Exact, KernelRequest::Generic);
             const Frame g = pv->renderCpu(k, s);
             s.kernel = KernelRequest::Auto;
-            s.treeCache = true;
+            s.launch.treeCache = true;
             const Frame c = pv->renderCpu(k, s);
             EXPECT_TRUE(c.kernel.key.topCache) << c.kernel.name;
             EXPECT_TRUE(c.rgba == g.rgba) << rendererName(k) << " L" << levels << ": the tree cache changed the image";

@@ -5,6 +5,7 @@
 // failures run as DISABLED_ tests (--gtest_also_run_disabled_tests).
 #include "harness/cpu/cpu_render.h"
 #include "harness/check/stability.h"
+#include "harness/check/stability_session.h"
 #include "tests/truth_scene.h"
 
 #include <gtest/gtest.h>
@@ -74,46 +75,16 @@ TEST(Stability, RegistryNamesAreUniqueAndDescribed) {
 }
 
 // The device path of `octbench stability --device gpu` with the CPU standing
-// in for the GPU: the same HostVolume conversion and PreparedVolume
-// (macroLevels), orbit jobs as FrameSettings frames (renderCpu), ray jobs as
-// their camera's one ray (traceRay), then the suite's per-pixel comparison.
-// Being the same code on the same device, every renderer must agree with its
-// CPU twin bit for bit: a mismatch is a bug in the plumbing, not the GPU.
-namespace {
-class CpuAsDevice final : public DeviceRenderer {
-public:
-    std::string label() const override { return "cpu-as-device"; }
-    DeviceImage render(RendererKind kind, const Job& job, bool masks) override {
-        if (mVolume != job.volume) {  // held, so a new volume never reuses its address
-            mPrepared = PreparedVolume::create(hostVolume(*job.volume), macroLevels(*job.volume));
-            mVolume = job.volume;
-        }
-        RenderParams p;
-        p.iso = job.iso;
-        p.cellMasks = masks;  // PreparedVolume's masks: the CPU backend's path
-        DeviceImage img;
-        if (job.orbit) {
-            FrameSettings fs = job.orbitFrame(masks);
-            fs.threads = 1;
-            Frame f = mPrepared->renderCpu(kind, fs);
-            img.rgba = std::move(f.rgba);
-            img.capHits = f.counters.capHits();
-        } else {
-            PixelResult<float> r = mPrepared->traceRay(kind, job.camera.ray<float>(0, 0), p, nullptr);
-            img.rgba = {r.color.r, r.color.g, r.color.b, r.color.a};
-            img.capHits = r.counters.capHits;
-        }
-        return img;
-    }
-
-private:
-    std::shared_ptr<const AnyVolume> mVolume;
-    std::unique_ptr<PreparedVolume> mPrepared;
-};
-}  // namespace
-
+// in for the GPU: the same SessionRenderer (harness/check/stability_session.h)
+// over a CPU Session, orbit jobs as frames of their run, ray jobs as frames
+// through their camera (Session::frame(run, camera)), then the suite's
+// per-pixel comparison. Being the same code on the same device, every
+// renderer must agree with its CPU twin bit for bit: a mismatch is a bug in
+// the plumbing, not the GPU.
 TEST(Stability, DevicePathAgreesWithItsCpuTwin) {
-    CpuAsDevice dev;
+    CpuOptions one;
+    one.threads = 1;
+    SessionRenderer dev(Device::Cpu, one);
     RunOptions o;
     o.doubleRays = false;
     o.device = &dev;

@@ -29,6 +29,16 @@ template <typename V>
     return v;
 }
 
+// A uint8 volume of unit spacing whose voxel (x, y, z) is value(x, y, z).
+template <typename F>
+std::shared_ptr<HostVolume> fieldU8(Int3 dims, F&& value) {
+    std::vector<uint8_t> d(std::size_t(dims.x) * dims.y * dims.z);
+    for (int z = 0; z < dims.z; ++z)
+        for (int y = 0; y < dims.y; ++y)
+            for (int x = 0; x < dims.x; ++x) d[(std::size_t(z) * dims.y + y) * dims.x + x] = value(x, y, z);
+    return makeHost(dims, VoxelType::U8, d, {1, 1, 1});
+}
+
 // Sparse blobs over an empty background (uint8), non-multiple-of-4 dims.
 inline std::shared_ptr<HostVolume> blobsU8(Int3 dims, uint32_t seed) {
     std::mt19937 rng(seed);

@@ -91,10 +91,7 @@ CandidateTimer deviceTimer(const AutoSettings& a) {
         run.camera.angleDeg = angles.empty() ? s.camera.angleDeg : angles[0];
         run.kernel = s.kernel;
         run.placement = a.placement;
-        run.launch = a.launch;
-        run.launch.treeCache = s.treeCache;
-        run.launch.coopBudget = s.coopBudget;
-        run.launch.beam = s.beam;
+        run.launch = s.launch;
         run.protocol.frames = int(angles.size());
         run.protocol.stepDeg = run.protocol.frames > 0 ? 360.0f / float(run.protocol.frames) : 0.0f;
         if (state->pv != &pv) {

@@ -56,7 +56,6 @@ struct AutoSettings {
     int frames = kDefaultAutoFrames;
     Device device = Device::Cpu;  // resolved: Cpu or Gpu
     Placement placement{};        // GPU only
-    LaunchConfig launch{};        // GPU only
 };
 
 struct AutoChoice {

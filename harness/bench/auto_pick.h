@@ -52,12 +52,16 @@ public:
         fs.width = width;
         fs.height = height;
         fs.render.iso = d.iso;
+        // The candidates run under the case's launch, but for the tree
+        // pre-cache, which only the specialised kernels have: the picked
+        // renderer's timed kernel takes it (cooperative launches never pick).
+        fs.launch = launch;
+        fs.launch.treeCache = false;
         AutoSettings a;
         a.levels = levels;
         a.frames = frames;
         a.device = Device::Gpu;
         a.placement = placement;
-        a.launch = launch;
         std::fprintf(stderr, "octbench-bench: auto: calibrating %s\n", key.c_str());
         const AutoChoice c = calibrate(cache.volume(dir, name, d.file), fs, a);
         printAutoTable(c, stderr);

@@ -72,16 +72,6 @@ struct Job {
     std::string label;
     Tolerance tol;
     int pixels() const { return camera.width * camera.height; }
-    // An orbit job's frame as a device renders it: its size and orbit camera, its iso, masks as asked.
-    FrameSettings orbitFrame(bool masks) const {
-        FrameSettings fs;
-        fs.width = camera.width;
-        fs.height = camera.height;
-        fs.camera = orbitParams;
-        fs.render.iso = iso;
-        fs.render.cellMasks = masks;
-        return fs;
-    }
 };
 
 // What a case's function yields its volumes and rays into.
@@ -123,8 +113,8 @@ struct Case {
 const std::vector<Case>& cases();
 const Case* findCase(const std::string& name);
 
-// Where a renderer's GPU image comes from (harness/commands/stability.cpp
-// implements it over GpuSession). Images are float RGBA, row 0 at the top.
+// Where a renderer's GPU image comes from (harness/check/stability_session.h
+// implements it over Session). Images are float RGBA, row 0 at the top.
 struct DeviceImage {
     std::vector<float> rgba;
     uint64_t capHits = 0;

@@ -21,6 +21,7 @@
 #include "harness/record/results.h"
 #include "harness/run.h"
 #include "harness/scenes.h"
+#include "harness/session.h"
 
 #include <algorithm>
 #include <chrono>
@@ -147,22 +148,26 @@ std::vector<float> parseAngles(const std::string& s) {
     return a;
 }
 
-FrameSettings settingsFor(const ErrorConfig& c, const FrameSettings& base) {
-    FrameSettings s = base;
-    s.precision = c.precision;
-    s.recordHits = true;
-    s.render = c.run.params;  // the configuration's settings, on the command's isovalue
-    s.render.iso = base.render.iso;
-    return s;
+// A configuration's run at one angle: its renderer and settings, the
+// command's isovalue, size, camera and macro cells.
+RunSpec runAt(const ErrorConfig& c, const RunSpec& base, float angle) {
+    RunSpec run = c.run;
+    run.params.iso = base.params.iso;
+    run.width = base.width;
+    run.height = base.height;
+    run.camera = base.camera;
+    run.camera.angleDeg = angle;
+    run.macroLevels = base.macroLevels;
+    return run;
 }
 
 // The ground truth of a configuration: opaque, or transparent without early
-// termination.
-FrameSettings truthSettings(const FrameSettings& base, bool transparent) {
+// termination, in double precision.
+ErrorConfig truthConfig(bool transparent) {
     ErrorConfig t{"truth", "truth", kReferenceRenderer};
     t.precision = Precision::Double;
     if (transparent) t.run.params.alpha = kErtTruthAlpha, t.run.params.ertAlpha = 1.0f;
-    return settingsFor(t, base);
+    return t;
 }
 
 // One CSV row's accumulators over the angles.
@@ -206,7 +211,7 @@ std::string knobCells(const ErrorConfig& c) {
     return s;
 }
 
-std::string csvRow(const std::string& volume, float iso, const Row& r, const FrameSettings& base, int angles,
+std::string csvRow(const std::string& volume, float iso, const Row& r, const RunSpec& base, int angles,
                    int threads) {
     const ErrorConfig& c = r.config;
     const ErrorMetrics& m = r.metrics;
@@ -229,17 +234,30 @@ std::string csvRow(const std::string& volume, float iso, const Row& r, const Fra
 }
 
 int runError(const ErrorOptions& o) {
-    FrameSettings base;
+    RunSpec base;  // the command's part of every configuration's run
     parseSize("--size", o.size, base.width, base.height);
     base.camera.elevationDeg = o.elevation;
-    base.render.iso = o.iso;
-    base.threads = o.threads;
+    base.params.iso = o.iso;
     const std::vector<float> angles = parseAngles(o.angles);
     const std::vector<ErrorConfig> configs = parseConfigs(o.configs);
     if (o.out.empty()) throw CLI::ValidationError("--out", "a results directory is required");
     auto v = std::make_shared<HostVolume>(loadVolumeOrBuiltin(o.volume));
     auto pv = PreparedVolume::create(v, o.macroLevels);
-    const int threads = threadCount(base.threads);  // core/parallel.h
+    base.macroLevels = pv->layout().macroLevels;
+    const int threads = threadCount(o.threads);  // core/parallel.h
+    // The frames through two CPU sessions (harness/session.h): float and
+    // double rays, each frame with its hit points.
+    std::unique_ptr<Session> sessions[2];
+    for (Precision p : {Precision::Float, Precision::Double}) {
+        CpuOptions cpu;
+        cpu.threads = o.threads;
+        cpu.precision = p;
+        cpu.recordHits = true;
+        sessions[p == Precision::Double] = Session::open(Device::Cpu, *pv, base, cpu);
+    }
+    auto frameOf = [&](const ErrorConfig& c, const RunSpec& run) {
+        return sessions[c.precision == Precision::Double]->frame(run);
+    };
     std::filesystem::create_directories(o.out);
     const std::string label = volumeLabel(*v, o.volume);
     const std::string stem = o.out + "/error-" + label + "-" + fmt(o.iso);
@@ -252,14 +270,13 @@ int runError(const ErrorOptions& o) {
     std::fprintf(stderr, "octbench error: %s iso %g, %dx%d, %zu angle(s), %zu configurations, CPU %d thread(s)\n",
                  v->source.c_str(), double(o.iso), base.width, base.height, angles.size(), configs.size(), threads);
     for (float angle : angles) {
-        FrameSettings at = base;
-        at.camera.angleDeg = angle;
         Frame truth[2];  // opaque, transparent
         for (int t = 0; t < 2; ++t) {
             if (!(t ? anyTransparent : anyOpaque)) continue;
-            const FrameSettings ts = truthSettings(at, t == 1);
-            truth[t] = pv->renderCpu(kReferenceRenderer, ts);
-            const TruthCheck tc = checkTruth(*v, truth[t], ts, o.checkPixels);
+            const ErrorConfig truthOf = truthConfig(t == 1);
+            const RunSpec run = runAt(truthOf, base, angle);
+            truth[t] = frameOf(truthOf, run);
+            const TruthCheck tc = checkTruth(*v, truth[t], run.frame(), o.checkPixels);
             std::fprintf(stderr,
                          "  angle %g %s truth: %.0f ms; vs brute-force caster on %d pixels: %d hit/miss differ (%d "
                          "ill-conditioned), max depth difference %.3g cells (well-conditioned %.3g; %d over %.0e, "
@@ -285,13 +302,13 @@ int runError(const ErrorOptions& o) {
         }
         for (std::size_t i = 0; i < rows.size(); ++i) {
             Row& r = rows[i];
-            const FrameSettings fs = settingsFor(r.config, at);
-            const Frame f = pv->renderCpu(r.config.kind(), fs);
+            const RunSpec run = runAt(r.config, base, angle);
+            const Frame f = frameOf(r.config, run);
             r.metrics.add(f, truth[r.config.transparent() ? 1 : 0]);
             // The frame time: the median of --repeats renders (a shared
             // machine's noise), the first one included.
             std::vector<double> ms{f.milliseconds};
-            for (int k = 1; k < o.repeats; ++k) ms.push_back(pv->renderCpu(r.config.kind(), fs).milliseconds);
+            for (int k = 1; k < o.repeats; ++k) ms.push_back(frameOf(r.config, run).milliseconds);
             const double mid = median(ms);  // harness/record/median.h
             r.frameMs.push_back(mid);
             r.counters.merge(f.counters);
@@ -308,13 +325,7 @@ int runError(const ErrorOptions& o) {
         csv << csvRow(label, o.iso, r, base, int(angles.size()), threads) << '\n';
         // The configuration's row (harness/record/results.h runRow): its frames are the angles, each the
         // median of --repeats; the spec's angle is the first (the file's `angles` has them all).
-        RunSpec spec = r.config.run;
-        spec.params.iso = o.iso;
-        spec.width = base.width;
-        spec.height = base.height;
-        spec.camera.angleDeg = angles.front();
-        spec.camera.elevationDeg = o.elevation;
-        spec.macroLevels = pv->layout().macroLevels;
+        RunSpec spec = runAt(r.config, base, angles.front());
         spec.protocol.frames = int(angles.size());
         spec.protocol.warmupFrames = 0;
         RunResult result;

@@ -85,15 +85,14 @@ int probe(const ProbeOptions& o) {
     s.camera.elevationDeg = o.elevation;
     s.render.iso = o.iso;
     s.render.cellMasks = parseCellMasks("--cell-masks", o.cellMasks);
-    LaunchConfig launch;
-    if (!parseSchedule(o.schedule, launch.schedule) || launch.schedule == Schedule::Persistent)
+    if (!parseSchedule(o.schedule, s.launch.schedule) || s.launch.schedule == Schedule::Persistent)
         throw CLI::ValidationError("--schedule", "expected blocks or spread, got '" + o.schedule + "'");
     const std::vector<std::array<int, 2>> given = o.pixels.empty() ? std::vector<std::array<int, 2>>{}
                                                                     : parsePixels(o.pixels);
     resolveDevice(Device::Gpu);  // refuses with the reason where there is no usable GPU
     auto v = std::make_shared<HostVolume>(loadVolumeOrBuiltin(o.volume));
     auto pv = PreparedVolume::create(v, o.macroLevels);
-    auto session = GpuSession::open(*pv, Placement{}, launch);
+    auto session = GpuSession::open(*pv, Placement{});
     std::printf("%s, iso %g, %dx%d, angle %g, L%d, cell masks %s, GPU %s\n", v->source.c_str(), o.iso, s.width,
                 s.height, o.angle, o.macroLevels, o.cellMasks.c_str(), session->deviceLabel().c_str());
     nlohmann::json out;
@@ -119,8 +118,8 @@ int probe(const ProbeOptions& o) {
             });
             for (std::size_t j = 0; j < order.size() && int(j) < o.slowest; ++j) {
                 const TileTime& r = records[order[j]];
-                const PixelRect p = tileRegion(launch, s.width, s.height, order[j]);
-                if (launch.schedule == Schedule::Spread) {  // the warp's own 32 pixels (spreadPixel)
+                const PixelRect p = tileRegion(s.launch, s.width, s.height, order[j]);
+                if (s.launch.schedule == Schedule::Spread) {  // the warp's own 32 pixels (spreadPixel)
                     const unsigned n = spreadWarpCount(unsigned(s.width) * unsigned(s.height));
                     for (unsigned lane = 0; lane < 32; ++lane) {
                         const unsigned px = spreadPixel(unsigned(order[j]), lane, n);

@@ -137,7 +137,7 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
             kernelFactsJson(result.counted.kernel, extra);
             extra["vs_cpu"] = diffJson(compareImages(f, pv.renderCpu(k, s)));
             result.tiles =
-                g->tileTimes(k, s, tileCsv.empty() ? "" : outPathFor(tileCsv, rendererName(k), kinds.size() > 1));
+                g->tileTimes(k, run.frame(), tileCsv.empty() ? "" : outPathFor(tileCsv, rendererName(k), kinds.size() > 1));
             extra["tile_times"] = tileTimesJson(result.tiles);
             tileLines.push_back(std::string(rendererName(k)) + ": " +
                                 tileTimesLine(result.tiles, run.launch.schedule == Schedule::Persistent ? "tile" : "warp"));
@@ -218,17 +218,19 @@ AutoChoice calibrateAuto(const RenderOptions& o, std::shared_ptr<const HostVolum
     if (o.macroLevelsGiven) a.levels = {o.macroLevels};  // an explicit L restricts the candidates
     a.frames = o.autoFrames;
     a.device = device;
+    FrameSettings cs = s;  // the candidates' frames, under the GPU's launch there
     if (device == Device::Gpu) {
         a.placement = parsePlacementOption("--placement", o.gpu.placement);
-        a.launch = parseLaunchOption(o.gpu);
+        cs.launch = parseLaunchOption(o.gpu);
     }
     AutoChoice c;
     try {
-        c = calibrate(v, s, a);
+        c = calibrate(v, cs, a);
     } catch (const GpuError& e) {
         if (device != Device::Gpu || o.device != "auto") throw;
         std::fprintf(stderr, "octbench: %s: calibrating and rendering on the CPU instead\n", e.what());
         device = a.device = Device::Cpu;
+        a.placement = {};
         c = calibrate(v, s, a);
     }
     printAutoTable(c, stdout);

@@ -5,6 +5,7 @@
 #include "harness/options.h"
 #include "harness/record/results.h"
 #include "harness/check/stability.h"
+#include "harness/check/stability_session.h"
 
 #include <chrono>
 #include <cstdio>
@@ -30,69 +31,6 @@ struct StabilityCliOptions {
     std::string json;
     bool list = false;
     bool includeKnown = false;
-};
-
-// Jobs through GpuSession: orbit jobs as ordinary frames (the kernel frames
-// them by core/scene.h's recipe), ray jobs as 1x1 frames through their
-// explicit ray camera. One session per volume, kept for the case's jobs.
-class GpuStabilityRenderer final : public DeviceRenderer {
-public:
-    std::string label() const override { return "gpu"; }
-    const std::string& deviceName() const { return mName; }
-
-    // A job the GPU cannot run (an upload or launch error) gives an image
-    // with `error` set: that case fails, the others still run.
-    DeviceImage render(RendererKind kind, const Job& job, bool masks) override {
-        DeviceImage img;
-        try {
-            GpuSession& s = session(job.volume);
-            Frame f;
-            if (job.orbit) {
-                f = s.render(kind, job.orbitFrame(masks));
-            } else {
-                RenderParams p;
-                p.iso = job.iso;
-                p.cellMasks = masks;
-                f = s.render(kind, job.camera, p);
-            }
-            img.rgba = std::move(f.rgba);
-            img.capHits = f.counters.capHits();
-        } catch (const std::exception& e) {
-            img.error = e.what();
-        }
-        return img;
-    }
-
-    void endCase() { mOpen.reset(), mPrepared.reset(), mVolume.reset(), mOpenError.clear(); }
-
-private:
-    // The session of the volume the last job used (a case's jobs come
-    // grouped by volume); a volume that could not be opened is not retried.
-    // The volume is held, so a later one never reuses its address.
-    GpuSession& session(const std::shared_ptr<const AnyVolume>& vp) {
-        const AnyVolume& v = *vp;
-        if (mVolume != vp) {
-            mOpen.reset();
-            mPrepared.reset();
-            mVolume = vp;
-            mOpenError.clear();
-            try {
-                mPrepared = PreparedVolume::create(hostVolume(v), macroLevels(v));
-                mOpen = GpuSession::open(*mPrepared, Placement{}, LaunchConfig{});
-                if (mName.empty()) mName = mOpen->deviceLabel();
-            } catch (const std::exception& e) {
-                mOpenError = e.what();
-            }
-        }
-        if (!mOpenError.empty()) throw GpuError(mOpenError);
-        return *mOpen;
-    }
-
-    std::shared_ptr<const AnyVolume> mVolume;
-    std::string mOpenError;
-    std::unique_ptr<PreparedVolume> mPrepared;
-    std::unique_ptr<GpuSession> mOpen;
-    std::string mName;
 };
 
 void listCases() {
@@ -166,8 +104,8 @@ int runStability(const StabilityCliOptions& o) {
     RunOptions ro;
     ro.floatRays = o.precision != "double";
     ro.doubleRays = o.precision != "float";
-    std::unique_ptr<GpuStabilityRenderer> gpu;
-    if (device == Device::Gpu) ro.device = (gpu = std::make_unique<GpuStabilityRenderer>()).get();
+    std::unique_ptr<SessionRenderer> gpu;
+    if (device == Device::Gpu) ro.device = (gpu = std::make_unique<SessionRenderer>(Device::Gpu)).get();
 
     const bool explicitCase = o.caseName != "all";
     std::printf("stability: %zu case(s) on the %s, %s rays, exact renderers:", selected.size(),
@@ -216,13 +154,13 @@ int runStability(const StabilityCliOptions& o) {
         out["cases"].push_back(std::move(j));
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (gpu && !gpu->deviceName().empty()) out["gpu"] = gpu->deviceName();
+    if (gpu && !gpu->deviceLabel().empty()) out["gpu"] = gpu->deviceLabel();
     out["summary"] = {{"passed", passed}, {"failed", failed}, {"skipped", skipped}, {"known_failed", knownFailed},
                       {"known_not_run", knownSkipped}, {"rays", rays}, {"seconds", wall}};
     std::printf("stability: %d passed, %d failed, %d skipped (no rays in this precision), %d known failures (%d run, "
                 "not counted), %lld rays, %.1f s%s\n",
                 passed, failed, skipped, knownFailed + knownSkipped, knownFailed, rays, wall,
-                gpu && !gpu->deviceName().empty() ? (", GPU " + gpu->deviceName()).c_str() : "");
+                gpu && !gpu->deviceLabel().empty() ? (", GPU " + gpu->deviceLabel()).c_str() : "");
     if (!o.json.empty()) writeJson(o.json, out);
     return failed == 0 ? 0 : kExitFailed;
 }

@@ -95,10 +95,7 @@ public:
     }
 
     Frame renderCpu(RendererKind kind, const FrameSettings& s) const override {
-        LaunchConfig cpu;  // the CPU's launch: its budget and beam only (launchProblem, the one home of the rules)
-        cpu.coopBudget = s.coopBudget;
-        cpu.beam = s.beam;
-        if (const LaunchProblem p = launchProblem(cpu, isCooperative(kind), s.render.alpha))
+        if (const LaunchProblem p = launchProblem(s.launch, isCooperative(kind), s.render.alpha))
             throw std::invalid_argument(p.reason);
         if (s.coopGroupLanes < 0 || s.coopGroupLanes > 32)
             throw std::invalid_argument("cooperative lanes per ray must be 1..32");
@@ -113,7 +110,7 @@ private:
     // voxel types kSpecVoxel names.
     template <typename T>
     Frame render(RendererKind kind, const FrameSettings& s) const {
-        SpecScene facts{mVolume->type, mTree.layout().depth, s.render.alpha, s.render.isoTest, true, "", s.treeCache,
+        SpecScene facts{mVolume->type, mTree.layout().depth, s.render.alpha, s.render.isoTest, true, "", s.launch.treeCache,
                         s.render.shading.lit};
         if (!std::is_same_v<T, float>) facts.extraReason = "double precision runs the generic kernel";
         KernelChoice choice = chooseKernel(facts, s.kernel);
@@ -154,9 +151,9 @@ private:
         std::vector<uint64_t> hits(threads, 0);
         auto t0 = std::chrono::steady_clock::now();
         std::vector<float> starts;  // the beam's pre-pass, inside the frame's time (as on the GPU)
-        if (s.beam > 0) {
-            fillBeamStarts(scene.camera, s.render.iso, s.beam, s.threads, starts);
-            scene.params.beam = {starts.data(), s.beam, beamTiles(s.width, s.beam)};
+        if (const int tile = s.launch.beam; tile > 0) {
+            fillBeamStarts(scene.camera, s.render.iso, tile, s.threads, starts);
+            scene.params.beam = {starts.data(), tile, beamTiles(s.width, tile)};
         }
         auto store = [&](int t, int x, int y, const PixelResult<T>& r) {
             const std::size_t i = std::size_t(y) * s.width + x;
@@ -175,7 +172,7 @@ private:
         withTraversal(kind, [&](auto traversal) {
             using Tr = decltype(traversal);
             if constexpr (kCooperative<Tr>) {
-                if (s.coopBudget >= 0) {
+                if (s.launch.coopBudget >= 0) {
                     shared = true;
                     parallelRows(s, [&](int t, int y) {
                         for (int x0 = 0; x0 < s.width; x0 += 32)
@@ -209,7 +206,7 @@ private:
     // it. Calls out(x, result) per pixel; returns the deferred count.
     template <typename Tr, typename T, typename SceneX, typename Out>
     static int cooperativeWarp(const SceneX& scene, const FrameSettings& s, int x0, int y, Out&& out) {
-        const uint32_t budget = uint32_t(s.coopBudget);
+        const uint32_t budget = uint32_t(s.launch.coopBudget);
         const int x1 = std::min(x0 + 32, s.width);
         int late[32], k = 0;
         RayCounters alone[32];

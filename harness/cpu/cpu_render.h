@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/render.h"
+#include "gpu/launch_config.h"
 #include "io/volume_io.h"
 #include "variants/variants.h"
 
@@ -28,22 +29,19 @@ struct FrameSettings {
     // The specialised kernel for the scene when the curated set has one, or
     // always the generic one (`--kernel`, core/spec.h).
     KernelRequest kernel = KernelRequest::Auto;
-    // The top tree levels read from a pre-filled copy (on the GPU: shared
-    // memory, thesis 5.4.1; LaunchConfig::treeCache there): specialised
-    // opaque exact kernels only.
-    bool treeCache = false;
-    // Cooperative slow rays (core/coop.h; LaunchConfig::coopBudget on the
-    // GPU): the non-empty macro cells a ray walks alone before its warp
-    // shares the rest out; -1 = off. On the CPU a warp is 32 pixels of a row
-    // and its lanes are emulated (EmulatedLanes), or, with coopGroupLanes >
-    // 0, every deferred ray gets that many lanes (tests). Renderers without
-    // a cooperative mode (dda, march, oracle; isCooperative) ignore it.
-    int coopBudget = -1;
+    // The launch (gpu/launch_config.h, the one home of its knobs): the GPU
+    // runs the frame with all of it; the CPU loop reads three of them.
+    // treeCache: the top tree levels read from a pre-filled copy (on the
+    // GPU shared memory, thesis 5.4.1): specialised opaque exact kernels
+    // only. coopBudget: cooperative slow rays (core/coop.h): on the CPU a
+    // warp is 32 pixels of a row and its lanes are emulated (EmulatedLanes);
+    // renderers without the mode (dda, march, oracle; isCooperative) ignore
+    // it. beam: the beam over beam x beam pixel tiles (core/beam.h), each
+    // tile's start computed at the frame's start, inside its time. Same image.
+    LaunchConfig launch;
+    // With a cooperative launch, every deferred ray gets this many emulated
+    // lanes instead of the kernel's group size (tests); 0 = the kernel's.
     int coopGroupLanes = 0;
-    // The beam over beam x beam pixel tiles (core/beam.h; LaunchConfig::beam
-    // on the GPU): each tile's start computed at the frame's start, inside
-    // its time; 0 = off. Same image.
-    int beam = 0;
     // Set by a cooperative render: how many rays were deferred.
     uint64_t* coopDeferred = nullptr;
 };

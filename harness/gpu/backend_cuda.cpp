@@ -3,6 +3,8 @@
 
 #include "harness/gpu/gpu_render.h"
 
+#include <tuple>
+
 namespace oct {
 
 bool gpuUsable(std::string* why) { return gpuAvailable(why); }
@@ -33,8 +35,7 @@ namespace {
 
 class CudaSession final : public GpuSession {
 public:
-    CudaSession(const PreparedVolume& pv, Placement p, const LaunchConfig& l)
-        : mScene(pv, p), mLaunch(l), mName(deviceInfo().name), mBuildMs(pv.buildMs()) {}
+    CudaSession(const PreparedVolume& pv, Placement p) : mScene(pv, p), mName(deviceInfo().name), mBuildMs(pv.buildMs()) {}
 
     std::string deviceLabel() const override { return mName; }
 
@@ -52,30 +53,31 @@ public:
         return f;
     }
 
-    void setLaunch(const LaunchConfig& launch) override { mLaunch = launch; }
+    void prepare(RendererKind kind, const FrameSettings& s) override { plan(kind, s); }
 
     Frame render(RendererKind kind, const FrameSettings& s, KernelFacts* kernel) override {
-        GpuFrame g = renderGpu(kind, mScene, s, mLaunch, true);
-        if (kernel) *kernel = facts(g.kernel, g.Frame::kernel);
+        GpuFrame g = renderGpu(kind, mScene, s, true, &plan(kind, s));
+        if (kernel) *kernel = facts(g.kernel, g.Frame::kernel, s.launch);
         return std::move(g);
     }
 
-    Frame render(RendererKind kind, const Camera& camera, const RenderParams& p, KernelFacts* kernel) override {
-        GpuFrame g = renderGpu(kind, mScene, camera, p, mLaunch, true);
-        if (kernel) *kernel = facts(g.kernel, g.Frame::kernel);
+    Frame render(RendererKind kind, const Camera& camera, const RenderParams& p, const LaunchConfig& launch,
+                 KernelFacts* kernel) override {
+        GpuFrame g = renderGpu(kind, mScene, camera, p, launch, true);
+        if (kernel) *kernel = facts(g.kernel, g.Frame::kernel, launch);
         return std::move(g);
     }
 
     OrbitTiming orbit(RendererKind kind, const FrameSettings& s, const OrbitSettings& o) override {
-        OrbitTiming t = measureFps(kind, mScene, s, mLaunch, o);
-        t.kernel = facts(kernelInfo(kind, mScene, mLaunch, false, t.kernel.choice.key), t.kernel.choice);
+        OrbitTiming t = measureFps(kind, mScene, s, o, &plan(kind, s));
+        t.kernel = facts(t.kernel, t.kernel.choice, s.launch);
         return t;
     }
 
     TileTimeSummary tileTimes(RendererKind kind, const FrameSettings& s, const std::string& csvPath,
                               std::vector<TileTime>* records) override {
-        TileTimeline t = recordTileTimes(kind, mScene, s, mLaunch);
-        if (!csvPath.empty()) writeTileTimesCsv(csvPath, t.records, mLaunch, s.width, s.height);
+        TileTimeline t = recordTileTimes(kind, mScene, s, &plan(kind, s));
+        if (!csvPath.empty()) writeTileTimesCsv(csvPath, t.records, s.launch, s.width, s.height);
         const TileTimeSummary sum = summariseTileTimes(t.records, t.smCount, t.perBlock);
         if (records) *records = std::move(t.records);
         return sum;
@@ -87,26 +89,41 @@ public:
     }
 
 private:
-    KernelFacts facts(const KernelInfo& k, const KernelChoice& c) const {
+    // The kernel of kind's frames under s: the one prepared last when the
+    // settings it depends on are the same, else chosen now and kept.
+    const KernelPlan& plan(RendererKind kind, const FrameSettings& s) {
+        auto key = std::make_tuple(int(kind), launchLabel(s.launch), s.render.alpha, int(s.render.isoTest),
+                                   s.render.shading.lit, int(s.kernel), s.width, s.height);
+        if (!mPlanned || key != mPlanKey) {
+            mPlan = planKernel(kind, mScene, s);
+            mPlanKey = std::move(key);
+            mPlanned = true;
+        }
+        return mPlan;
+    }
+
+    KernelFacts facts(const KernelResources& k, const KernelChoice& c, const LaunchConfig& launch) const {
         KernelFacts f;
         static_cast<KernelResources&>(f) = k;
         f.choice = c;
         f.gpu = mName;
         f.placement = placementLabel(mScene.placement());
-        f.launch = launchLabel(mLaunch);
+        f.launch = launchLabel(launch);
         return f;
     }
 
     DeviceScene mScene;
-    LaunchConfig mLaunch;
     std::string mName;
     double mBuildMs;
+    KernelPlan mPlan;
+    std::tuple<int, std::string, float, int, bool, int, int, int> mPlanKey;
+    bool mPlanned = false;
 };
 
 }  // namespace
 
-std::unique_ptr<GpuSession> GpuSession::open(const PreparedVolume& pv, Placement placement, const LaunchConfig& launch) {
-    return std::make_unique<CudaSession>(pv, placement, launch);
+std::unique_ptr<GpuSession> GpuSession::open(const PreparedVolume& pv, Placement placement) {
+    return std::make_unique<CudaSession>(pv, placement);
 }
 
 }  // namespace oct

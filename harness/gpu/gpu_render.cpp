@@ -198,18 +198,27 @@ KernelInfo kernelInfo(RendererKind kind, const DeviceScene& scene, const LaunchC
     return k;
 }
 
+KernelPlan planKernel(RendererKind kind, const DeviceScene& scene, const RenderParams& p, const LaunchConfig& launch,
+                      KernelRequest request, int width, int height) {
+    OCT_CUDA_CHECK(cudaSetDevice(scene.impl().device));
+    KernelPlan plan;
+    plan.choice = kernelChoice(scene, p, launch, request);
+    plan.info = kernelInfo(kind, scene, launch, false, plan.choice.key);
+    checkLaunch(kind, launch, plan.info, width, height, p.alpha);
+    return plan;
+}
+
 namespace {
 
 GpuFrame renderFrame(RendererKind kind, const DeviceScene& scene, gpu::FrameSpec frame, const LaunchConfig& launch,
-                     bool counters, KernelRequest request) {
+                     bool counters, const KernelPlan& plan) {
     const DeviceScene::Impl& s = scene.impl();
     OCT_CUDA_CHECK(cudaSetDevice(s.device));
     GpuFrame f;
     frame.render = withMasks(kind, scene, frame.render);
-    f.Frame::kernel = kernelChoice(scene, frame.render, launch, request);
-    frame.spec = f.Frame::kernel.key;
-    f.kernel = kernelInfo(kind, scene, launch, false, frame.spec);
-    checkLaunch(kind, launch, f.kernel, frame.width, frame.height, frame.render.alpha);
+    f.Frame::kernel = plan.choice;
+    frame.spec = plan.choice.key;
+    f.kernel = plan.info;
     f.width = frame.width;
     f.height = frame.height;
     const std::size_t pixels = std::size_t(frame.width) * std::size_t(frame.height);
@@ -241,9 +250,10 @@ GpuFrame renderFrame(RendererKind kind, const DeviceScene& scene, gpu::FrameSpec
 
 }  // namespace
 
-GpuFrame renderGpu(RendererKind kind, const DeviceScene& scene, const FrameSettings& fs, const LaunchConfig& launch,
-                   bool counters) {
-    return renderFrame(kind, scene, frameAt(fs, fs.camera.angleDeg), launch, counters, fs.kernel);
+GpuFrame renderGpu(RendererKind kind, const DeviceScene& scene, const FrameSettings& fs, bool counters,
+                   const KernelPlan* plan) {
+    return renderFrame(kind, scene, frameAt(fs, fs.camera.angleDeg), fs.launch, counters,
+                       plan ? *plan : planKernel(kind, scene, fs));
 }
 
 GpuFrame renderGpu(RendererKind kind, const DeviceScene& scene, const Camera& camera, const RenderParams& p,
@@ -253,18 +263,18 @@ GpuFrame renderGpu(RendererKind kind, const DeviceScene& scene, const Camera& ca
     frame.height = camera.height;
     frame.render = p;
     frame.explicitCamera = camera;
-    return renderFrame(kind, scene, frame, launch, counters, request);
+    return renderFrame(kind, scene, frame, launch, counters,
+                       planKernel(kind, scene, p, launch, request, camera.width, camera.height));
 }
 
 TileTimeline recordTileTimes(RendererKind kind, const DeviceScene& scene, const FrameSettings& fs,
-                             const LaunchConfig& launch) {
+                             const KernelPlan* plan) {
     const DeviceScene::Impl& s = scene.impl();
     OCT_CUDA_CHECK(cudaSetDevice(s.device));
+    const LaunchConfig& launch = fs.launch;
     gpu::FrameSpec frame = frameAt(fs, fs.camera.angleDeg);
+    frame.spec = (plan ? *plan : planKernel(kind, scene, fs)).choice.key;
     frame.render = withMasks(kind, scene, frame.render);
-    frame.spec = kernelChoice(scene, frame.render, launch, fs.kernel).key;
-    checkLaunch(kind, launch, kernelInfo(kind, scene, launch, false, frame.spec), frame.width, frame.height,
-                frame.render.alpha);
     TileTimeline t;
     t.perBlock = launch.schedule != Schedule::Persistent;
     const std::size_t records = tileRecordCount(launch, frame.width, frame.height);
@@ -329,19 +339,22 @@ std::vector<ProbedRay> probeRays(RendererKind kind, const DeviceScene& scene, co
 }
 
 OrbitTiming measureFps(RendererKind kind, const DeviceScene& scene, const FrameSettings& settings,
-                       const LaunchConfig& launch, const OrbitSettings& fps) {
+                       const OrbitSettings& fps, const KernelPlan* plan) {
     const DeviceScene::Impl& s = scene.impl();
     OCT_CUDA_CHECK(cudaSetDevice(s.device));
+    if (fps.frames < 1) throw GpuError("measureFps: frames must be >= 1");
+    const KernelPlan own = plan ? KernelPlan{} : planKernel(kind, scene, settings);
+    const KernelPlan& p = plan ? *plan : own;
+    const LaunchConfig& launch = settings.launch;
     FrameSettings fs = settings;
     fs.render = withMasks(kind, scene, fs.render);
-    if (fps.frames < 1) throw GpuError("measureFps: frames must be >= 1");
-    const KernelChoice choice = kernelChoice(scene, fs.render, launch, fs.kernel);
-    checkLaunch(kind, launch, kernelInfo(kind, scene, launch, false, choice.key), fs.width, fs.height, fs.render.alpha);
+    const KernelChoice& choice = p.choice;
     const float angle0 = fs.camera.angleDeg;
     auto angle = [&](int i) { return angle0 + float(i) * fps.stepDeg; };
     DeviceBuffer<float4> out(std::size_t(fs.width) * std::size_t(fs.height));
 
     OrbitTiming r;
+    static_cast<KernelResources&>(r.kernel) = p.info;
     r.kernel.choice = choice;
     r.raysPerFrame = double(fs.width) * double(fs.height);
     OracleHints hints(kind, fs.width, fs.height);

@@ -83,14 +83,29 @@ KernelInfo kernelInfo(RendererKind kind, const DeviceScene& scene, const LaunchC
 KernelChoice kernelChoice(const DeviceScene& scene, const RenderParams& p, const LaunchConfig& launch,
                           KernelRequest request);
 
+// The timed kernel of a frame, chosen once (issue 33; GpuSession::prepare
+// keeps it for a run's frames): kernelChoice's pick, the compiler's facts of
+// it, and the launch checked against them and the image size; planKernel
+// throws GpuError when the launch cannot run.
+struct KernelPlan {
+    KernelChoice choice;
+    KernelInfo info;
+};
+KernelPlan planKernel(RendererKind kind, const DeviceScene& scene, const RenderParams& p, const LaunchConfig& launch,
+                      KernelRequest request, int width, int height);
+inline KernelPlan planKernel(RendererKind kind, const DeviceScene& scene, const FrameSettings& s) {
+    return planKernel(kind, scene, s.render, s.launch, s.kernel, s.width, s.height);
+}
+
 // One frame: the image (float RGBA, row 0 at the top, as Frame), the time of
 // one non-counting launch from CUDA events (after an untimed warm-up launch),
 // and, with counters, the totals of a separate counting launch.
 struct GpuFrame : Frame {
     KernelInfo kernel;
 };
-GpuFrame renderGpu(RendererKind kind, const DeviceScene& scene, const FrameSettings& s,
-                   const LaunchConfig& launch = {}, bool counters = true);
+// Under s.launch, through `plan` when given (planKernel(kind, scene, s)), else its own.
+GpuFrame renderGpu(RendererKind kind, const DeviceScene& scene, const FrameSettings& s, bool counters = true,
+                   const KernelPlan* plan = nullptr);
 // The same through `camera` itself (its width x height pixels) instead of
 // the orbit camera of s.camera: e.g. a 1x1 camera whose only pixel is one
 // world ray (the stability suite, harness/check/truth_scene.h rayCamera).
@@ -98,7 +113,7 @@ GpuFrame renderGpu(RendererKind kind, const DeviceScene& scene, const Camera& ca
                    const LaunchConfig& launch = {}, bool counters = true,
                    KernelRequest request = KernelRequest::Auto);
 
-// One timed launch of the frame at s.camera (after an untimed warm-up) that
+// One timed launch of the frame at s.camera, under s.launch (after an untimed warm-up) that
 // records when each warp (blocks, spread) or 8x4 tile (persistent) starts
 // and ends: the input of harness/record/tile_times.h. The same kernel as the FPS
 // test; the two stamps per warp are its only extra work.
@@ -108,7 +123,7 @@ struct TileTimeline {
     bool perBlock = false;  // blocks and spread: records group into blocks
 };
 TileTimeline recordTileTimes(RendererKind kind, const DeviceScene& scene, const FrameSettings& s,
-                             const LaunchConfig& launch);
+                             const KernelPlan* plan = nullptr);
 
 // The event probe (gpu/probe.h): each pixel's ray of s's frame traced alone
 // (one thread per block) with clock64 stamped at every event, through the
@@ -124,8 +139,8 @@ std::vector<ProbedRay> probeRays(RendererKind kind, const DeviceScene& scene, co
 // launch timed by its own pair of CUDA events, so launch gaps are not
 // counted. Counters come from a second pass over the same angles with the
 // counting kernel, so the timed kernel carries no counting code. The result's
-// kernel has its choice only (GpuSession adds the compiler's facts).
-OrbitTiming measureFps(RendererKind kind, const DeviceScene& scene, const FrameSettings& s, const LaunchConfig& launch,
-                       const OrbitSettings& fps = {});
+// kernel has the plan's choice and facts (GpuSession adds where it ran).
+OrbitTiming measureFps(RendererKind kind, const DeviceScene& scene, const FrameSettings& s,
+                       const OrbitSettings& fps = {}, const KernelPlan* plan = nullptr);
 
 }  // namespace oct
