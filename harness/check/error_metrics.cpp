@@ -149,4 +149,18 @@ TruthCheck checkTruth(const HostVolume& hv, const Frame& truth, const FrameSetti
 }
 
 
+nlohmann::json truthCheckJson(const TruthCheck& c) {
+    return {{"pixels_checked", c.pixels},
+            {"hitmiss_differ", c.hitMissDiffer},
+            {"hitmiss_ill_conditioned", c.hitMissIllConditioned},
+            {"both_hit", c.bothHit},
+            {"max_depth_difference_cells", c.maxDepthDiff},
+            {"depth_tolerance_cells", c.tolerance},
+            {"conditioning_eps_cells", c.eps},
+            {"depth_over_tolerance", c.depthOverTolerance},
+            {"depth_ill_conditioned", c.depthIllConditioned},
+            {"max_depth_difference_well_conditioned_cells", c.maxDepthDiffWellConditioned},
+            {"max_depth_difference_ill_conditioned_cells", c.maxDepthDiffIllConditioned}};
+}
+
 }  // namespace oct

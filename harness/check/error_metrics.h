@@ -17,6 +17,8 @@
 #include "harness/cpu/cpu_render.h"
 #include "io/volume_io.h"
 
+#include <nlohmann/json.hpp>
+
 #include <cstdint>
 #include <vector>
 
@@ -63,5 +65,7 @@ struct TruthCheck {
     double seconds = 0;
 };
 TruthCheck checkTruth(const HostVolume& hv, const Frame& truth, const FrameSettings& s, int wanted);
+// Its record in octbench error's JSON (`truth_checks`).
+nlohmann::json truthCheckJson(const TruthCheck& c);
 
 }  // namespace oct

@@ -285,20 +285,11 @@ int runError(const ErrorOptions& o) {
                          tc.hitMissDiffer, tc.hitMissIllConditioned, tc.maxDepthDiff, tc.maxDepthDiffWellConditioned,
                          tc.depthOverTolerance, tc.tolerance, tc.depthIllConditioned, tc.maxDepthDiffIllConditioned,
                          tc.seconds);
-            checks.push_back({{"angle", angle},
-                              {"truth", t ? "transparent" : "opaque"},
-                              {"pixels_checked", tc.pixels},
-                              {"hitmiss_differ", tc.hitMissDiffer},
-                              {"hitmiss_ill_conditioned", tc.hitMissIllConditioned},
-                              {"both_hit", tc.bothHit},
-                              {"max_depth_difference_cells", tc.maxDepthDiff},
-                              {"depth_tolerance_cells", tc.tolerance},
-                              {"conditioning_eps_cells", tc.eps},
-                              {"depth_over_tolerance", tc.depthOverTolerance},
-                              {"depth_ill_conditioned", tc.depthIllConditioned},
-                              {"max_depth_difference_well_conditioned_cells", tc.maxDepthDiffWellConditioned},
-                              {"max_depth_difference_ill_conditioned_cells", tc.maxDepthDiffIllConditioned},
-                              {"truth_ms", truth[t].milliseconds}});
+            nlohmann::json check = truthCheckJson(tc);
+            check["angle"] = angle;
+            check["truth"] = t ? "transparent" : "opaque";
+            check["truth_ms"] = truth[t].milliseconds;
+            checks.push_back(check);
         }
         for (std::size_t i = 0; i < rows.size(); ++i) {
             Row& r = rows[i];
