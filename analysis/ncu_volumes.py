@@ -108,7 +108,8 @@ LAUNCHES_PER_RENDERER = 4
 TRAVERSALS = {"DdaTraversal": "dda", "ReferenceTraversal": "reference", "FullStackTraversal": "fullstack",
               "ParentStoreTraversal": "parentstore", "SkipStoreTraversal": "skipstore",
               "StacklessTraversal": "stackless", "StacklessThesisTraversal": "stackless-thesis",
-              "WideTraversal": "wide", "MarchTraversal": "march", "OracleTraversal": "oracle"}
+              "WideTraversal": "wide", "EsvoTraversal": "esvo", "MarchTraversal": "march",
+              "OracleTraversal": "oracle"}
 FILE_RE = re.compile(r"^ncuvol-(?P<name>[A-Za-z0-9_]+)-(?P<iso>-?[0-9.]+)-(?P<k>auto|generic)"
                      r"(?P<suffix>-raw\.csv|-stats\.json|\.log|\.ncu-rep)$")
 FIGURES = ["duration", "thread_inst", "warp_inst", "registers", "sm_active", "sm_elapsed"]

@@ -62,7 +62,7 @@ import sys
 # The renderers in the registry's order (variants/variants.h Traversals; the bench's context names it too,
 # octbench_renderers): the analysis' one list (tests/octbench_results_test.py holds it to the registry).
 RENDERERS = ["dda", "reference", "fullstack", "parentstore", "skipstore", "stackless", "stackless-thesis", "wide",
-             "march", "oracle"]
+             "esvo", "march", "oracle"]
 
 # The axes added after the first results (or left out of a name or label at
 # their default), and the value every result without them ran: under

@@ -8,6 +8,7 @@
 
 #include "core/coop.h"
 #include "variants/dda/dda.h"
+#include "variants/esvo/esvo.h"
 #include "variants/fullstack/fullstack.h"
 #include "variants/march/march.h"
 #include "variants/parentstore/parentstore.h"
@@ -37,7 +38,7 @@ struct TypeList {
 // Every renderer, in the order tables and `--renderer all` list them.
 using Traversals = TypeList<DdaTraversal, ReferenceTraversal, FullStackTraversal, ParentStoreTraversal,
                             SkipStoreTraversal, StacklessTraversal, StacklessThesisTraversal, WideTraversal,
-                            MarchTraversal, OracleTraversal>;
+                            EsvoTraversal, MarchTraversal, OracleTraversal>;
 
 namespace detail {
 template <std::size_t I, typename L>
