@@ -9,7 +9,7 @@
 #   SHA=<commit> bash scripts/device_sweeps.sh build test ncu t61 ...
 # with the commit written out here (the host's copy has no usable .git: a
 # $(git rev-parse) evaluated there recorded a stale commit once).
-# Stages: build test tiles quick pair compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad coop knobs big masks masksbig wide beam beambig beamcheck session probe.
+# Stages: build test tiles quick pair compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad coop knobs big masks masksbig wide beam beambig beamcheck esvo session probe.
 # t62 needs a build with the caps: CAPS="0;32;40;48;64;96;128" B=/tmp/b3.
 # The build lives in $B (default /tmp/b2, outside the carried tree, so a warm
 # machine keeps it between calls); "build" is a no-op when it is up to date.
@@ -53,8 +53,8 @@ bench() { local tag=$1 lim=$2; shift 2; local s=$(date +%s)
 # The shared pairs of the GPU agreement check (scripts/device_run.sh).
 SETS="bucky:128 tooth:160 engine:80 bonsai:40 aneurism:80 headsq:500 headsq:1150 cranium:226 cranium:-142 stent:300 brain1:1000"
 K4=dda,reference,fullstack,stackless; K5=$K4,oracle
-ALL=dda,reference,fullstack,parentstore,skipstore,stackless,stackless-thesis,wide,oracle
-EXACT=dda,reference,fullstack,parentstore,skipstore,stackless,wide,oracle
+ALL=dda,reference,fullstack,parentstore,skipstore,stackless,stackless-thesis,wide,esvo,oracle
+EXACT=dda,reference,fullstack,parentstore,skipstore,stackless,wide,esvo,oracle
 # The thesis' datasets: engine as shipped and the two stand-ins (results/nvidia-h100-80gb-hbm3/README.md, table 6.1).
 THESIS=engine,cranium@512x512x174,engine@1004x525x439
 # octbench error's configurations (harness/commands/error.cpp), for their GPU
@@ -306,6 +306,29 @@ beam)
       > "$W/ncu-beam-engine-$sz-$bm.log" 2>&1
     echo "ncu beam $sz $bm rc=$? $(grep -m1 gpu__time_duration "$W/ncu-beam-engine-$sz-$bm.log")"
   done; done; pack ;;
+esvo)
+  # Issue 32 item 2: esvo (Laine and Karras' traversal) beside dda, the reference, fullstack, stackless and wide, one
+  # binary, one call: every shared pair at 512^2 (L3, blocks, the launch timeline's longest warp in each case),
+  # spread on the warp model's three volumes, engine and aneurism at 2048^2, the 2048^3-class volumes (resampled
+  # here) at 512^2 and 2048^2; then Nsight's thread instructions of the timed kernel on engine (ESVO_NCU=0: none).
+  bench esvo512 150 --levels 3 --renderers dda,reference,fullstack,stackless,wide,esvo --no-counters
+  bench esvospread 90 --datasets engine,aneurism,bonsai --levels 3 --renderers dda,reference,fullstack,stackless,wide,esvo \
+    --schedules spread --no-counters
+  bench esvo2048 120 --datasets engine,aneurism --levels 3 --renderers dda,reference,fullstack,stackless,wide,esvo \
+    --size 2048x2048 --frames 90 --no-counters
+  bench esvobig512 150 --datasets engine@2048x2048x1024,aneurism@2048 --levels 3 --renderers reference,fullstack,stackless,wide,esvo \
+    --no-counters
+  bench esvobig2048 200 --datasets engine@2048x2048x1024,aneurism@2048 --levels 3 \
+    --renderers reference,fullstack,stackless,wide,esvo --no-counters --size 2048x2048 --frames 90
+  for r in $([ "${ESVO_NCU:-1}" = 0 ] || echo reference fullstack stackless esvo); do
+    timeout 40 ncu --kernel-name-base demangled -k 'regex:(\(bool\)0>\(|renderKernelCapped<)' -c 1 --section LaunchStats \
+      --section WarpStateStats --metrics smsp__thread_inst_executed.sum,smsp__inst_executed.sum -o "$W/ncu-$r-auto" -f \
+      "$O" render "$D/engine.nrrd" --iso 80 --renderer "$r" --device gpu --size 512x512 --stats "$W/ncu-$r-auto-stats.json" \
+      > "$W/ncu-$r-auto.log" 2>&1
+    echo "ncu esvo-stage $r rc=$?"
+    ncu -i "$W/ncu-$r-auto.ncu-rep" --csv --page details > "$W/ncu-$r-auto-details.csv" 2>/dev/null
+    ncu -i "$W/ncu-$r-auto.ncu-rep" --csv --page raw > "$W/ncu-$r-auto-raw.csv" 2>/dev/null
+  done; pack ;;
 session)
   # Issue 33: the commands through Session on the GPU (the kernel chosen once in prepare, the launch in
   # FrameSettings): render of every renderer with --stats and --tile-times, auto, the probe's --slowest,
