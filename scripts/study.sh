@@ -120,7 +120,7 @@ if [ $QUICK = 1 ]; then
   stage sched 1 2 "${Q[@]}" $K --levels 3 --datasets engine,aneurism --renderers reference,fullstack,stackless \
     --kernels generic --schedules blocks,persistent,spread --coops -1,2
   stage size2048 1 1 --frames 20 --warmup 2 $K --levels 3 --datasets engine --renderers dda,reference,fullstack --size 2048x2048
-  stage scaled 1 4 "${Q[@]}" $K --levels 3 --datasets engine,engine@512,engine@1024 --renderers dda,reference,fullstack,wide,oracle
+  stage scaled 1 4 "${Q[@]}" $K --levels 3 --datasets engine,engine@512,engine@1024 --renderers dda,reference,fullstack,wide,esvo,oracle
 else
   THESIS=engine,cranium@512x512x174,engine@1004x525x439
   stage fps 4 10 --levels 3 --renderers all
@@ -128,16 +128,16 @@ else
   stage blocks 2 88 $K --levels 3 --datasets $THESIS --kernels generic \
     --blocks 32x1,8x4,8x8,16x8,16x16,32x16,32x2,16x4,4x16,2x32,64x4,32x8,8x32
   stage cache 1 12 $K --levels 3 --datasets $THESIS --renderers dda,reference,fullstack,stackless --tree-caches none,shared
-  stage sched 2 53 $K --levels 3 --renderers reference,fullstack,parentstore,skipstore,stackless,wide,oracle \
+  stage sched 2 53 $K --levels 3 --renderers reference,fullstack,parentstore,skipstore,stackless,wide,esvo,oracle \
     --kernels generic --schedules blocks,persistent,spread --coops -1,2
   stage size2048 1 6 --frames 90 $K --levels 3 --datasets engine,aneurism --size 2048x2048
   stage scaled 1 27 $K --levels 3 --datasets engine,engine@512,engine@1024,aneurism,aneurism@512,aneurism@1024 \
-    --renderers dda,reference,fullstack,stackless,wide,oracle --schedules blocks,spread
+    --renderers dda,reference,fullstack,stackless,wide,esvo,oracle --schedules blocks,spread
   # The beam (issue 32, core/beam.h) at 2048^2, in beam/ of its own (the tables read no beam runs);
   # measured at 2d82d34 (results/nvidia-h100-80gb-hbm3/beam/: its bench-beam2048).
   mkdir -p "$OUTDIR/beam/shards"
   OUTDIR=$OUTDIR/beam MEASURED="an H100 at 2d82d34" stage beam 1 7 --frames 90 $K --levels 3 --datasets engine,aneurism \
-    --renderers dda,reference,fullstack,stackless,wide --beams 0,8,16 --size 2048x2048
+    --renderers dda,reference,fullstack,stackless,wide,esvo --beams 0,8,16 --size 2048x2048
 fi
 [ $DRY = 1 ] && { echo "dry run: nothing measured"; exit 0; }
 
