@@ -9,6 +9,7 @@
 #include "harness/check/image_diff.h"
 #include "harness/record/results.h"
 #include "harness/scenes.h"
+#include "harness/session.h"
 #include "core/scene.h"
 #include "harness/record/tile_times.h"
 #include "tests/test_volumes.h"
@@ -445,4 +446,40 @@ TEST(GpuRender, ProbeStampsAreTheCpuEvents) {
             EXPECT_LE(differ, 2) << rendererName(k) << " masks " << masks;
         }
     }
+}
+
+// The GPU session (harness/session.h): prepare chooses the kernel and checks
+// the launch against the device once, refusing with the device's reason (not
+// a throw) what the kernel cannot launch; the frames and orbits after it run
+// that kernel, and the orbit's kernel facts are the plan's; a frame through
+// its own camera agrees with the orbit frame of that camera.
+TEST(GpuRender, SessionPreparesTheKernelOnce) {
+    OCT_REQUIRE_GPU();
+    auto pv = PreparedVolume::create(std::make_shared<HostVolume>(makeMarschnerLobb(33)), 3);
+    RunSpec run;
+    run.macroLevels = 3;
+    run.params.iso = kMarschnerLobbIso;
+    run.width = 203, run.height = 157;
+    run.camera.angleDeg = 20.0f;
+    run.launch = LaunchConfig{32, 32, 0};  // 1,024 threads: more than the uncapped kernel allows
+    auto s = Session::open(Device::Gpu, *pv, run);
+    const LaunchProblem refused = s->prepare(run);
+    EXPECT_TRUE(refused);
+    EXPECT_STREQ(refused.flag, "--device") << refused.reason;
+    EXPECT_THROW(s->frame(run), std::invalid_argument);
+    run.launch = LaunchConfig{16, 8, 0};
+    EXPECT_FALSE(s->prepare(run));
+    RunResult one;
+    const Frame f = s->frame(run, &one);
+    EXPECT_GT(f.hitPixels, 0u);
+    run.protocol.frames = 3, run.protocol.warmupFrames = 1;
+    const RunResult r = s->orbit(run);
+    EXPECT_EQ(r.frameMs.size(), 3u);
+    EXPECT_GT(r.counted.kernel.registers, 0);
+    EXPECT_EQ(r.counted.kernel.registers, one.counted.kernel.registers);
+    EXPECT_EQ(r.counted.kernel.choice.name, f.kernel.name);
+    EXPECT_EQ(r.counted.kernel.launch, launchLabel(run.launch));
+    const Camera cam = orbitCamera(test::halfExtentOf(pv->volume()), run.camera, run.width, run.height);
+    // The host's camera against the one the kernel builds by the same recipe: FMA may move a ray by an ulp.
+    EXPECT_TRUE(compareImages(s->frame(run, cam), f).passes());
 }
