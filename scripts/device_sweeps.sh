@@ -310,7 +310,8 @@ esvo)
   # Issue 32 item 2: esvo (Laine and Karras' traversal) beside dda, the reference, fullstack, stackless and wide, one
   # binary, one call: every shared pair at 512^2 (L3, blocks, the launch timeline's longest warp in each case),
   # spread on the warp model's three volumes, engine and aneurism at 2048^2, the 2048^3-class volumes (resampled
-  # here) at 512^2 and 2048^2; then Nsight's thread instructions of the timed kernel on engine (ESVO_NCU=0: none).
+  # here) at 512^2 and 2048^2; then Nsight's thread instructions of the timed kernel on engine (ESVO_NCU=0: none)
+  # and the event probe of every renderer on engine.
   bench esvo512 150 --levels 3 --renderers dda,reference,fullstack,stackless,wide,esvo --no-counters
   bench esvospread 90 --datasets engine,aneurism,bonsai --levels 3 --renderers dda,reference,fullstack,stackless,wide,esvo \
     --schedules spread --no-counters
@@ -328,7 +329,11 @@ esvo)
     echo "ncu esvo-stage $r rc=$?"
     ncu -i "$W/ncu-$r-auto.ncu-rep" --csv --page details > "$W/ncu-$r-auto-details.csv" 2>/dev/null
     ncu -i "$W/ncu-$r-auto.ncu-rep" --csv --page raw > "$W/ncu-$r-auto-raw.csv" 2>/dev/null
-  done; pack ;;
+  done
+  # What an event costs each of them (the probe stage's engine, blocks, masks off; the warp model's input).
+  timeout 60 "$O" probe "$D/engine.nrrd" --iso 80 --renderer all --slowest 4 --schedule blocks \
+    --json "$W/probe-engine-blocks-off.json" > "$W/probe-engine-blocks-off.log" 2>&1
+  echo "probe engine rc=$?"; pack ;;
 session)
   # Issue 33: the commands through Session on the GPU (the kernel chosen once in prepare, the launch in
   # FrameSettings): render of every renderer with --stats and --tile-times, auto, the probe's --slowest,
