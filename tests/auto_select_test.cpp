@@ -146,6 +146,36 @@ TEST(AutoSelect, CalibrationPicksTheMinimumOfInjectedTimes) {
     EXPECT_THROW(calibrate(smallVolume(), smallFrame(), a, shortTimer), std::runtime_error);
 }
 
+// The beam as a candidate axis (AutoSettings::chooseBeam, render's --beam N
+// with auto): every candidate without and with the frame's beam, and the
+// choice says which; without chooseBeam every candidate keeps the frame's.
+TEST(AutoSelect, TheBeamIsChosenLikeTheMasks) {
+    CandidateTimer timer = [](const PreparedVolume&, RendererKind k, const FrameSettings& s,
+                              const std::vector<float>& angles) {
+        const double beamGain = k == kDdaRenderer && s.launch.beam == 8 ? 0.5 : 0.0;  // only dda gains
+        return std::vector<double>(angles.size(), 1.0 + 0.1 * int(k) - beamGain);
+    };
+    AutoSettings a;
+    a.levels = {3};
+    a.frames = 2;
+    FrameSettings f = smallFrame();
+    f.launch.beam = 8;
+    const AutoChoice fixed = calibrate(smallVolume(), f, a, timer);  // the bench: the beam is the case's
+    ASSERT_EQ(fixed.candidates.size(), autoConfigCount());
+    for (const AutoCandidate& x : fixed.candidates) EXPECT_EQ(x.beam, 8);
+    a.chooseBeam = true;
+    const AutoChoice c = calibrate(smallVolume(), f, a, timer);
+    ASSERT_EQ(c.candidates.size(), 2 * autoConfigCount());
+    EXPECT_EQ(c.candidates[0].beam, 0);  // the beam off before on
+    EXPECT_EQ(c.candidates[1].beam, 8);
+    EXPECT_EQ(c.kind(), kDdaRenderer);
+    EXPECT_EQ(c.beam(), 8);
+    EXPECT_EQ(candidateName(c.best()), "dda+beam8");
+    EXPECT_EQ(autoJson(c)["chosen_beam"], 8);
+    f.launch.beam = 0;  // no beam asked: nothing to choose
+    EXPECT_EQ(calibrate(smallVolume(), f, a, timer).candidates.size(), autoConfigCount());
+}
+
 TEST(AutoSelect, ExplicitLevelsRestrictTheCandidates) {
     CandidateTimer timer = [](const PreparedVolume&, RendererKind k, const FrameSettings&,
                               const std::vector<float>& angles) {

@@ -24,7 +24,8 @@ std::vector<bool> autoCellMasks(RendererKind k) {
 }
 
 std::string candidateName(const AutoCandidate& c) {
-    return std::string(rendererName(c.kind)) + (c.cellMasks ? "+masks" : "");
+    return std::string(rendererName(c.kind)) + (c.cellMasks ? "+masks" : "") +
+           (c.beam > 0 ? "+beam" + std::to_string(c.beam) : "");
 }
 
 std::vector<float> autoAngles(float startDeg, int frames) {
@@ -118,10 +119,14 @@ AutoChoice calibrate(std::shared_ptr<const HostVolume> volume, const FrameSettin
     struct Config {
         RendererKind kind;
         bool masks;
+        int beam;
     };
-    std::vector<Config> configs;  // registry order, masks off before on
+    std::vector<int> beams{s.launch.beam};
+    if (a.chooseBeam && s.launch.beam > 0) beams = {0, s.launch.beam};
+    std::vector<Config> configs;  // registry order, masks off before on, the beam off before on
     for (RendererKind k : autoRenderers())
-        for (bool m : autoCellMasks(k)) configs.push_back({k, m});
+        for (bool m : autoCellMasks(k))
+            for (int b : beams) configs.push_back({k, m, b});
     const auto start = std::chrono::steady_clock::now();
 
     AutoChoice c;
@@ -144,7 +149,9 @@ AutoChoice calibrate(std::shared_ptr<const HostVolume> volume, const FrameSettin
             cand.kind = configs[ki].kind;
             cand.cellMasks = configs[ki].masks;
             cand.levels = levels[li];
+            cand.beam = configs[ki].beam;
             f.render.cellMasks = cand.cellMasks;
+            f.launch.beam = cand.beam;
             cand.frameMs = timer(*prepared[li], cand.kind, f, c.angles);
             if (cand.frameMs.size() != c.angles.size())
                 throw std::runtime_error("auto: " + candidateName(cand) + " L" +
@@ -189,6 +196,7 @@ nlohmann::json autoJson(const AutoChoice& c) {
         cands.push_back({{"renderer", rendererName(a.kind)},
                          {"cell_masks", readsCellMasks(a.kind, a.cellMasks) ? "on" : "off"},
                          {"macro_levels", a.levels},
+                         {"beam", a.beam},
                          {"frame_ms", a.frameMs},
                          {"mean_ms", a.meanMs}});
     return {{"device", deviceName(c.device)},
@@ -201,6 +209,7 @@ nlohmann::json autoJson(const AutoChoice& c) {
             {"chosen_renderer", rendererName(c.kind())},
             {"chosen_cell_masks", readsCellMasks(c.kind(), c.cellMasks()) ? "on" : "off"},
             {"chosen_macro_levels", c.levels()},
+            {"chosen_beam", c.beam()},
             {"reason", c.reason()},
             {"seconds", c.seconds}};
 }

@@ -8,7 +8,10 @@
 // out), each without occupancy masks and, where it reads them, with them
 // (core/cell_mask.h; dda never does, wide always does: one candidate each;
 // the masks' build is untimed, like the tree's) x every candidate macro-cell
-// size L (2..5 unless restricted). Each
+// size L (2..5 unless restricted); and where the frame's launch has a beam
+// (core/beam.h, --beam N) and AutoSettings::chooseBeam, each of those with
+// and without it (its pre-pass costs more than it saves at 512², and saves
+// more at 2048²: results/nvidia-h100-80gb-hbm3/beam/). Each
 // candidate renders `frames` frames spread evenly over the orbit, half a
 // step past the requested angle (8 frames: +22.5, 67.5, ..., 337.5 degrees;
 // 4 would be +45, 135, 225, 315), so that no frame is an axis-aligned view,
@@ -47,6 +50,7 @@ struct AutoCandidate {
     RendererKind kind{};
     bool cellMasks = false;  // RenderParams::cellMasks (wide: false, its masks are its own)
     int levels = 0;
+    int beam = 0;  // LaunchConfig::beam: 0, or the frame's beam tile
     std::vector<double> frameMs;  // one per calibration angle, in order
     double meanMs = 0;            // the score
 };
@@ -56,6 +60,10 @@ struct AutoSettings {
     int frames = kDefaultAutoFrames;
     Device device = Device::Cpu;  // resolved: Cpu or Gpu
     Placement placement{};        // GPU only
+    // With the frame's beam N > 0: every candidate also without it, the
+    // choice saying which (render); false keeps the frame's beam on every
+    // candidate (octbench-bench, where the beam is the case's axis).
+    bool chooseBeam = false;
 };
 
 struct AutoChoice {
@@ -72,6 +80,7 @@ struct AutoChoice {
     RendererKind kind() const { return best().kind; }
     bool cellMasks() const { return best().cellMasks; }
     int levels() const { return best().levels; }
+    int beam() const { return best().beam; }
     int frames() const { return int(angles.size()); }
     // "fastest of 24 candidates over 8 frames on gpu (mean frame time, ...)".
     std::string reason() const;
@@ -82,7 +91,7 @@ std::vector<RendererKind> autoRenderers();
 // The mask settings auto tries for renderer k: off, and on where k reads
 // masks and does not always read them.
 std::vector<bool> autoCellMasks(RendererKind k);
-// "reference", "reference+masks": a candidate's name in tables and tokens.
+// "reference", "reference+masks", "reference+beam8": a candidate's name in tables and tokens.
 std::string candidateName(const AutoCandidate& c);
 // `frames` angles spread evenly over 360 degrees, the first half a step
 // (180 / frames degrees) past `startDeg`.
@@ -112,9 +121,9 @@ AutoChoice calibrate(std::shared_ptr<const HostVolume> volume, const FrameSettin
 // The table (renderer, masks, L, mean ms, frame times) and the choice with its reason.
 void printAutoTable(const AutoChoice& c, std::FILE* out);
 // The stats JSON "auto" block: device, frames, angles, width, height,
-// score, candidates [{renderer, cell_masks, macro_levels, frame_ms,
+// score, candidates [{renderer, cell_masks, macro_levels, beam, frame_ms,
 // mean_ms}], chosen_renderer, chosen_cell_masks, chosen_macro_levels,
-// reason, seconds.
+// chosen_beam, reason, seconds.
 nlohmann::json autoJson(const AutoChoice& c);
 // "dda:2:1.234,reference:2:0.987,reference+masks:2:0.954,...": the
 // candidates' means in one whitespace-free token (octbench-bench's label).

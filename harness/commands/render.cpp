@@ -110,6 +110,7 @@ RenderOutcome renderTable(const PreparedVolume& pv, const std::vector<RendererKi
     if (device == Device::Gpu) {
         run.placement = parsePlacementOption("--placement", gpu.placement);
         run.launch = parseLaunchOption(gpu);
+        run.launch.beam = cpuLaunch.beam;  // --beam, or auto's choice of it
         try {
             session = Session::open(Device::Gpu, pv, run);
             std::printf("GPU: %s, %s placement, launch %s; scene uploaded in %.1f ms\n",
@@ -218,6 +219,7 @@ AutoChoice calibrateAuto(const RenderOptions& o, std::shared_ptr<const HostVolum
     if (o.macroLevelsGiven) a.levels = {o.macroLevels};  // an explicit L restricts the candidates
     a.frames = o.autoFrames;
     a.device = device;
+    a.chooseBeam = true;  // with --beam N: each candidate with and without it
     FrameSettings cs = s;  // the candidates' frames, under the GPU's launch there
     if (device == Device::Gpu) {
         a.placement = parsePlacementOption("--placement", o.gpu.placement);
@@ -271,7 +273,8 @@ int renderVolume(const RenderOptions& o) {
     if (autoPick) {
         AutoChoice c = calibrateAuto(o, v, s, device);
         kinds = {c.kind()};
-        run.params.cellMasks = s.render.cellMasks = c.cellMasks();  // auto's choice, as L
+        run.params.cellMasks = s.render.cellMasks = c.cellMasks();  // auto's choices, as L
+        run.launch.beam = s.launch.beam = c.beam();
         autoBlock = autoJson(c);
         pv = std::move(c.prepared);
     } else {
