@@ -344,6 +344,9 @@ session)
     --cell-masks on > "$W/session-render-spread.log" 2>&1; echo "session render spread beam masks rc=$?"
   timeout 90 "$O" render "$D/engine.nrrd" --iso 80 --renderer auto --device gpu > "$W/session-auto.log" 2>&1
   echo "session auto rc=$? $(grep -m1 'chosen' "$W/session-auto.log")"
+  # auto with the beam offered (each candidate without and with it) where the beam pays: 2048^2.
+  timeout 120 "$O" render "$D/engine.nrrd" --iso 80 --renderer auto --device gpu --beam 8 --size 2048x2048 \
+    > "$W/session-auto-beam.log" 2>&1; echo "session auto beam rc=$? $(grep -m1 'auto: chose' "$W/session-auto-beam.log")"
   timeout 60 "$O" probe "$D/engine.nrrd" --iso 80 --renderer reference --slowest 1 > "$W/session-probe.log" 2>&1
   echo "session probe rc=$?"
   timeout 60 "$O" render "$D/engine.nrrd" --iso 80 --renderer reference --device gpu --block 32x32 \
