@@ -75,6 +75,15 @@ struct NodeGeometry {
     }
 };
 
+// The event at which the walk leaves node (level, c): the earliest of its
+// box's exit planes, or the data's exit.
+template <typename Ctx>
+OCT_HOSTDEV Event<typename Ctx::Scalar> nodeExit(const Ctx& ctx, int level, Int3 c) {
+    Int3 lo, hi;
+    ctx.nodeCells(level, c, lo, hi);
+    return ctx.grid.boxExit(lo, hi);
+}
+
 // The child of node (level, c) that the walk is in right after event e
 // (GetNodeFromT of 5.4.2, made exact: the mid-plane test is the event order,
 // not a point half-way between two t values).
@@ -153,9 +162,7 @@ OCT_HOSTDEV bool descendToFirstNonEmptyChild(Ctx& ctx, const NodeGeometry<Ctx>& 
     const int childLevel = node.level + 1;
     for (;;) {
         if (tryChild(ctx, node, childLevel, child)) return true;
-        Int3 lo, hi;
-        ctx.nodeCells(childLevel, child, lo, hi);
-        e = ctx.grid.boxExit(lo, hi);
+        e = nodeExit(ctx, childLevel, child);
         if (!ctx.grid.before(e, n.exit)) return false;
         child = childAt(ctx, n, node.c, e);
     }

@@ -82,9 +82,7 @@ private:
     // another parent. False when the walk leaves the data (or the root).
     template <typename Ctx>
     OCT_HOSTDEV static bool advance(Ctx& ctx, NodeRef& node, Event<typename Ctx::Scalar>& e) {
-        Int3 lo, hi;
-        ctx.nodeCells(node.level, node.c, lo, hi);
-        e = ctx.grid.boxExit(lo, hi);
+        e = nodeExit(ctx, node.level, node.c);
         if (!ctx.grid.before(e, ctx.grid.exit)) return false;
         const int a = e.axis;  // 0..2: a plane event inside the data
         const int from = node.c[a], to = from + ctx.grid.step[a];

@@ -94,9 +94,7 @@ private:
         // then up to the nearest stored ancestor, skipping the levels between.
         template <typename Ctx>
         OCT_HOSTDEV bool moveUpwards(Ctx& ctx) {
-            Int3 lo, hi;
-            ctx.nodeCells(node.level, node.c, lo, hi);
-            e = ctx.grid.boxExit(lo, hi);
+            e = nodeExit(ctx, node.level, node.c);
             if (!ctx.grid.before(e, ctx.grid.exit) || top == 0) return false;
             int up = sinceTop;
             if (up == 0) {  // the finished node is the stored one: drop it

@@ -63,9 +63,7 @@ private:
     // level up; false when the ray has left the data or the root.
     template <typename Ctx>
     OCT_HOSTDEV static bool moveUpwards(Ctx& ctx, NodeRef& node, Event<typename Ctx::Scalar>& e) {
-        Int3 lo, hi;
-        ctx.nodeCells(node.level, node.c, lo, hi);
-        e = ctx.grid.boxExit(lo, hi);
+        e = nodeExit(ctx, node.level, node.c);
         if (!ctx.grid.before(e, ctx.grid.exit) || node.level == 0) return false;
         ++ctx.counters.upMoves;
         node = {node.level - 1, parentOf(node.c)};
