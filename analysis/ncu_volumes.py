@@ -105,11 +105,10 @@ RENDERERS = ncu_summary.RENDERERS  # octbench_results' one list, the registry's 
 KERNELS = ["auto", "generic"]
 # Timed-kernel launches per renderer in one `render` (warm-up and timed frame, twice: the frame and its tile times).
 LAUNCHES_PER_RENDERER = 4
-TRAVERSALS = {"DdaTraversal": "dda", "ReferenceTraversal": "reference", "FullStackTraversal": "fullstack",
-              "ParentStoreTraversal": "parentstore", "SkipStoreTraversal": "skipstore",
-              "StacklessTraversal": "stackless", "StacklessThesisTraversal": "stackless-thesis",
-              "WideTraversal": "wide", "EsvoTraversal": "esvo", "MarchTraversal": "march",
-              "OracleTraversal": "oracle"}
+# A kernel's traversal struct to its renderer, from the one list: the struct's name without "Traversal",
+# lower-cased, is the renderer's name without hyphens (FullStackTraversal: fullstack; StacklessThesisTraversal:
+# stackless-thesis; variants/variants.h).
+TRAVERSALS = {t: r for r in RENDERERS for t in [r.replace("-", "") + "traversal"]}
 FILE_RE = re.compile(r"^ncuvol-(?P<name>[A-Za-z0-9_]+)-(?P<iso>-?[0-9.]+)-(?P<k>auto|generic)"
                      r"(?P<suffix>-raw\.csv|-stats\.json|\.log|\.ncu-rep)$")
 FIGURES = ["duration", "thread_inst", "warp_inst", "registers", "sm_active", "sm_elapsed"]
@@ -159,8 +158,8 @@ def renderer_of(kernel):
     t = traversal_of(kernel)
     if not t:
         return None, t
-    if t in TRAVERSALS:
-        return TRAVERSALS[t], t
+    if t.lower() in TRAVERSALS:
+        return TRAVERSALS[t.lower()], t
     if t.endswith("Traversal") and len(t) > len("Traversal"):
         base = t[:-len("Traversal")]
         return re.sub(r"(?<=[a-z0-9])(?=[A-Z])", "-", base).lower(), t
