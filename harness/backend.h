@@ -105,8 +105,9 @@ public:
     virtual SceneFacts scene() const = 0;
     // Chooses the timed kernel of kind's frames under s (its launch,
     // compositing, shading, kernel request and size) and checks the launch
-    // against it and the device, once: the frames, orbits and timelines
-    // after it with the same settings run that kernel unchosen (issue 33).
+    // against it and the device, once: the frames (those through their own
+    // camera included), orbits and timelines after it with the same settings
+    // run that kernel unchosen (issue 33).
     // Throws GpuError when the launch cannot run here.
     virtual void prepare(RendererKind kind, const FrameSettings& s) = 0;
     // One frame with counters; `kernel`, when given, gets what ran.

@@ -63,7 +63,12 @@ public:
 
     Frame render(RendererKind kind, const Camera& camera, const RenderParams& p, const LaunchConfig& launch,
                  KernelFacts* kernel) override {
-        GpuFrame g = renderGpu(kind, mScene, camera, p, launch, true);
+        FrameSettings s;  // what plan() keys the kernel by: this frame's size, parameters and launch
+        s.width = camera.width;
+        s.height = camera.height;
+        s.render = p;
+        s.launch = launch;
+        GpuFrame g = renderGpu(kind, mScene, camera, p, launch, true, s.kernel, &plan(kind, s));
         if (kernel) *kernel = facts(g.kernel, g.Frame::kernel, launch);
         return std::move(g);
     }

@@ -257,14 +257,14 @@ GpuFrame renderGpu(RendererKind kind, const DeviceScene& scene, const FrameSetti
 }
 
 GpuFrame renderGpu(RendererKind kind, const DeviceScene& scene, const Camera& camera, const RenderParams& p,
-                   const LaunchConfig& launch, bool counters, KernelRequest request) {
+                   const LaunchConfig& launch, bool counters, KernelRequest request, const KernelPlan* plan) {
     gpu::FrameSpec frame;
     frame.width = camera.width;
     frame.height = camera.height;
     frame.render = p;
     frame.explicitCamera = camera;
     return renderFrame(kind, scene, frame, launch, counters,
-                       planKernel(kind, scene, p, launch, request, camera.width, camera.height));
+                       plan ? *plan : planKernel(kind, scene, p, launch, request, camera.width, camera.height));
 }
 
 TileTimeline recordTileTimes(RendererKind kind, const DeviceScene& scene, const FrameSettings& fs,
@@ -343,8 +343,7 @@ OrbitTiming measureFps(RendererKind kind, const DeviceScene& scene, const FrameS
     const DeviceScene::Impl& s = scene.impl();
     OCT_CUDA_CHECK(cudaSetDevice(s.device));
     if (fps.frames < 1) throw GpuError("measureFps: frames must be >= 1");
-    const KernelPlan own = plan ? KernelPlan{} : planKernel(kind, scene, settings);
-    const KernelPlan& p = plan ? *plan : own;
+    const KernelPlan p = plan ? *plan : planKernel(kind, scene, settings);
     const LaunchConfig& launch = settings.launch;
     FrameSettings fs = settings;
     fs.render = withMasks(kind, scene, fs.render);

@@ -108,10 +108,11 @@ GpuFrame renderGpu(RendererKind kind, const DeviceScene& scene, const FrameSetti
                    const KernelPlan* plan = nullptr);
 // The same through `camera` itself (its width x height pixels) instead of
 // the orbit camera of s.camera: e.g. a 1x1 camera whose only pixel is one
-// world ray (the stability suite, harness/check/truth_scene.h rayCamera).
+// world ray (the stability suite, harness/check/truth_scene.h rayCamera);
+// through `plan` when given, as above.
 GpuFrame renderGpu(RendererKind kind, const DeviceScene& scene, const Camera& camera, const RenderParams& p,
                    const LaunchConfig& launch = {}, bool counters = true,
-                   KernelRequest request = KernelRequest::Auto);
+                   KernelRequest request = KernelRequest::Auto, const KernelPlan* plan = nullptr);
 
 // One timed launch of the frame at s.camera, under s.launch (after an untimed warm-up) that
 // records when each warp (blocks, spread) or 8x4 tile (persistent) starts
