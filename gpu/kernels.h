@@ -71,10 +71,11 @@ struct RendererKernels {
                        TileTime* times = nullptr);
     // The event probe (gpu/probe.h): pixel i = (xy[2i], xy[2i+1]) of `frame` traced alone by block i's one
     // thread, its stamps at stamps[i * kMaxProbeStamps ...] and their count (all it made) at counts[i];
-    // device pointers. The default placement only; frame.spec's kernel where it is an opaque exact lit
-    // one, else the generic kernel (`spec` is set to the one that ran).
+    // device pointers. `together`: pixels 32j .. 32j + 31 traced by block j's one warp, each stamping its
+    // entry and its end only. The default placement only; frame.spec's kernel where it is an opaque exact
+    // lit one, else the generic kernel (`spec` is set to the one that ran).
     static void probe(const DeviceSceneView& s, cudaStream_t stream, const FrameSpec& frame, const int* xy, int n,
-                      ProbeStamp* stamps, int* counts, SpecKey& spec);
+                      bool together, ProbeStamp* stamps, int* counts, SpecKey& spec);
 };
 
 // The oracle's pre-pass (variants/oracle/oracle.cu): per pixel, the macro

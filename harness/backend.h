@@ -126,9 +126,11 @@ public:
     virtual TileTimeSummary tileTimes(RendererKind kind, const FrameSettings& s, const std::string& csvPath,
                                       std::vector<TileTime>* records = nullptr) = 0;
     // The event probe (gpu/probe.h): each pixel's ray of s's frame alone, clock64 at every event; `kernel`
-    // gets the kernel that ran. The default placement only; not the oracle.
+    // gets the kernel that ran. `together`: each 32 pixels in one warp, stamping only their entry and end
+    // (probeRays). The default placement only; not the oracle.
     virtual std::vector<ProbedRay> probe(RendererKind kind, const FrameSettings& s,
-                                         const std::vector<std::array<int, 2>>& pixels, std::string* kernel) = 0;
+                                         const std::vector<std::array<int, 2>>& pixels, std::string* kernel,
+                                         bool together = false) = 0;
 };
 
 }  // namespace oct

@@ -9,7 +9,7 @@
 #   SHA=<commit> bash scripts/device_sweeps.sh build test ncu t61 ...
 # with the commit written out here (the host's copy has no usable .git: a
 # $(git rev-parse) evaluated there recorded a stale commit once).
-# Stages: build test tiles quick pair compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad coop knobs big masks masksbig wide beam beambig beamcheck esvo session probe.
+# Stages: build test tiles quick pair compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad coop knobs big masks masksbig wide beam beambig beamcheck esvo session probe beyond beyondbig.
 # t62 needs a build with the caps: CAPS="0;32;40;48;64;96;128" B=/tmp/b3.
 # The build lives in $B (default /tmp/b2, outside the carried tree, so a warm
 # machine keeps it between calls); "build" is a no-op when it is up to date.
@@ -98,8 +98,9 @@ ncu)
   done; done; done ;;
 probe)
   # Issue 31 item 1: every pixel of the 4 slowest warps of one timed launch traced alone with clock64 at
-  # every event (octbench probe), every renderer that walks cells, masks off and on, blocks and spread, on the
-  # warp model's three volumes.
+  # every event (octbench probe), then each of those warps traced again as one warp alone (its 32 rays side by
+  # side: the frame's warp against the warp alone against its slowest ray alone), every renderer that walks
+  # cells, masks off and on, blocks and spread, on the warp model's three volumes.
   for v in engine:80 aneurism:80 bonsai:40; do for mk in off on; do for sc in blocks spread; do
     t=${v%%:*}-$sc-$mk
     timeout 60 "$O" probe "$D/${v%%:*}.nrrd" --iso ${v##*:} --renderer all --slowest 4 --schedule $sc --cell-masks $mk \
@@ -365,5 +366,32 @@ beambig)
     --beams 0,8,16 --no-counters
   bench beambig2048 240 --datasets engine@2048x2048x1024,aneurism@2048 --levels 3 --renderers reference,fullstack,stackless,wide \
     --beams 0,8,16 --no-counters --size 2048x2048 --frames 90 ;;
+beyond)
+  # Issue 32 item 4: the thesis' variants and the traversals beyond the thesis in one table, one binary, one
+  # call: every shared pair at 512^2 and engine and aneurism at 2048^2, without and with the beam (--beam 8),
+  # blocks; then Nsight's thread instructions of the timed kernel on engine for the renderers the esvo stage
+  # did not profile (BEYOND_NCU=0: none).
+  bench beyond512 240 --levels 3 --renderers dda,reference,fullstack,parentstore,skipstore,stackless,wide,esvo \
+    --beams 0,8 --no-counters
+  bench beyond2048 150 --datasets engine,aneurism --levels 3 \
+    --renderers dda,reference,fullstack,parentstore,skipstore,stackless,wide,esvo --beams 0,8 --no-counters \
+    --size 2048x2048 --frames 90
+  for r in $([ "${BEYOND_NCU:-1}" = 0 ] || echo dda parentstore skipstore wide); do
+    timeout 40 ncu --kernel-name-base demangled -k 'regex:(\(bool\)0>\(|renderKernelCapped<)' -c 1 --section LaunchStats \
+      --section WarpStateStats --metrics smsp__thread_inst_executed.sum,smsp__inst_executed.sum -o "$W/ncu-$r-auto" -f \
+      "$O" render "$D/engine.nrrd" --iso 80 --renderer "$r" --device gpu --size 512x512 --stats "$W/ncu-$r-auto-stats.json" \
+      > "$W/ncu-$r-auto.log" 2>&1
+    echo "ncu beyond-stage $r rc=$?"
+    ncu -i "$W/ncu-$r-auto.ncu-rep" --csv --page details > "$W/ncu-$r-auto-details.csv" 2>/dev/null
+    ncu -i "$W/ncu-$r-auto.ncu-rep" --csv --page raw > "$W/ncu-$r-auto-raw.csv" 2>/dev/null
+  done; pack ;;
+beyondbig)
+  # The same on the 2048^3-class volumes (resampled here) at 512^2 and 2048^2 (wide's 1.5x and the beam's 1.3x
+  # targets of issue 32).
+  bench beyondbig512 200 --datasets engine@2048x2048x1024,aneurism@2048 --levels 3 \
+    --renderers reference,fullstack,parentstore,skipstore,stackless,wide,esvo --beams 0,8 --no-counters
+  bench beyondbig2048 240 --datasets engine@2048x2048x1024,aneurism@2048 --levels 3 \
+    --renderers reference,fullstack,parentstore,skipstore,stackless,wide,esvo --beams 0,8 --no-counters \
+    --size 2048x2048 --frames 90 ;;
 *) echo "unknown stage $stage"; exit 2 ;;
 esac; done

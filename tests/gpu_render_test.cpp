@@ -7,6 +7,7 @@
 #include "harness/gpu/device_scene.h"
 #include "harness/gpu/gpu_render.h"
 #include "harness/check/image_diff.h"
+#include "harness/record/probe_report.h"
 #include "harness/record/results.h"
 #include "harness/scenes.h"
 #include "harness/session.h"
@@ -444,6 +445,20 @@ TEST(GpuRender, ProbeStampsAreTheCpuEvents) {
                 }
             });
             EXPECT_LE(differ, 2) << rendererName(k) << " masks " << masks;
+            if (masks) continue;
+            // Traced together (32 rays to a warp): each lane stamps its entry and its end only, the end its
+            // lone ray's; a warp lasts at least as long as its slowest lane's trip from entry to end.
+            const std::vector<std::array<int, 2>> warp(pixels.begin(), pixels.begin() + 32);
+            const std::vector<ProbedRay> together = probeRays(k, scene, s, warp, &ran, true);
+            ASSERT_EQ(together.size(), 32u);
+            double slowest = 0;
+            for (std::size_t i = 0; i < 32; ++i) {
+                ASSERT_EQ(together[i].stamps.size(), 3u) << rendererName(k);
+                EXPECT_EQ(together[i].stamps[2].kind, rays[i].stamps.back().kind) << rendererName(k);
+                slowest = std::max(slowest, double(together[i].stamps[2].clock - together[i].stamps[1].clock));
+            }
+            EXPECT_GE(warpsTogetherCycles(together).at(0), slowest) << rendererName(k);
+            EXPECT_THROW(probeRays(k, scene, s, pixels, &ran, true), GpuError);  // 40 rays: no whole warps
         }
     }
 }

@@ -86,3 +86,23 @@ TEST(ProbeReport, MalformedRaysAreRefused) {
     over.stampCount = kMaxProbeStamps + 1;
     EXPECT_THROW(probeEvents(over), std::runtime_error);
 }
+
+// A warp traced together: from its first lane's entry to its last lane's end,
+// whatever the lanes' order; rays that are not whole warps, or a lane with
+// its events stamped (a lone ray's stamps), are refused.
+TEST(ProbeReport, WarpsTogetherRunFromTheFirstEntryToTheLastEnd) {
+    std::vector<ProbedRay> lanes;
+    for (int i = 0; i < 64; ++i) {
+        const uint64_t start = 1000 + uint64_t(i % 32) * 2, end = 5000 + uint64_t((i * 7) % 32) * 100;
+        lanes.push_back(ray(i, 0, {{'A', start}, {'A', start + 118}, {i % 3 ? 'H' : 'X', end + uint64_t(i / 32) * 50}}));
+    }
+    const std::vector<double> w = warpsTogetherCycles(lanes);
+    ASSERT_EQ(w.size(), 2u);
+    EXPECT_EQ(w[0], 5000 + 31 * 100 - 1000);
+    EXPECT_EQ(w[1], 5000 + 31 * 100 + 50 - 1000);
+    lanes.pop_back();
+    EXPECT_THROW(warpsTogetherCycles(lanes), std::runtime_error);
+    lanes.resize(32);
+    lanes[5] = hitRay();
+    EXPECT_THROW(warpsTogetherCycles(lanes), std::runtime_error);
+}

@@ -3,7 +3,11 @@
 // slowest warps of a timed launch, --slowest) are traced alone with clock64
 // stamped at every event (gpu/probe.h), per renderer; the report gives the
 // cycles per event kind (count, median, p90, mean), the slowest ray's
-// breakdown, and the mean costs as analysis/warp_model.py's --costs.
+// breakdown, and the mean costs as analysis/warp_model.py's --costs. With
+// --slowest each warp is then traced again as one warp alone on the GPU
+// (its 32 rays side by side, entry and end stamped): what the warp costs
+// in the frame, alone, and its slowest ray alone split the frame's longest
+// warp into the other warps' share of the SM and the lanes' divergence.
 #include "harness/commands/commands.h"
 #include "harness/options.h"
 #include "harness/record/probe_report.h"
@@ -141,6 +145,21 @@ int probe(const ProbeOptions& o) {
         std::string kernel;
         const std::vector<ProbedRay> rays = session->probe(k, s, pixels, &kernel);
         nlohmann::json j = reportRenderer(k, rays, kernel);
+        if (!warps.empty() && pixels.size() == 32 * warps.size()) {
+            const std::vector<double> together = warpsTogetherCycles(session->probe(k, s, pixels, &kernel, true));
+            std::printf("  %-6s %14s %16s %18s %15s %15s\n", "warp", "frame cycles", "together cycles",
+                        "slowest ray alone", "frame/together", "together/ray");
+            for (std::size_t w = 0; w < warps.size(); ++w) {
+                double alone = 0;
+                for (std::size_t i = 32 * w; i < 32 * w + 32; ++i)
+                    alone = std::max(alone, j["rays"][i]["cycles"].get<double>());
+                const double frame = warps[w]["cycles"].get<double>();
+                warps[w]["together_cycles"] = together[w];
+                warps[w]["slowest_ray_alone_cycles"] = alone;
+                std::printf("  %-6zu %14.0f %16.0f %18.0f %15.2f %15.2f\n", w, frame, together[w], alone,
+                            frame / together[w], together[w] / alone);
+            }
+        }
         if (!warps.empty()) j["slowest_warps"] = warps;
         out["renderers"].push_back(j);
     }
@@ -158,7 +177,8 @@ Command addProbeCommand(CLI::App& app) {
     c->add_option("--renderer", o->renderer, "renderer name or all (not oracle or march)")->capture_default_str();
     c->add_option("--pixels", o->pixels, "pixels to probe: X,Y[;X,Y...]");
     c->add_option("--slowest", o->slowest,
-                  "probe every pixel of the N slowest warps of one timed launch (16x16 blocks, --schedule)")
+                  "probe every pixel of the N slowest warps of one timed launch (16x16 blocks, --schedule), then "
+                  "each of those warps again as one warp alone")
         ->check(CLI::Range(1, 4096));
     c->add_option("--schedule", o->schedule, "the launch --slowest times: blocks | spread")->capture_default_str();
     addViewOptions(c, o->size, o->angle, o->elevation);

@@ -89,8 +89,9 @@ public:
     }
 
     std::vector<ProbedRay> probe(RendererKind kind, const FrameSettings& s,
-                                 const std::vector<std::array<int, 2>>& pixels, std::string* kernel) override {
-        return probeRays(kind, mScene, s, pixels, kernel);
+                                 const std::vector<std::array<int, 2>>& pixels, std::string* kernel,
+                                 bool together) override {
+        return probeRays(kind, mScene, s, pixels, kernel, together);
     }
 
 private:

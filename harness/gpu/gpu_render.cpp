@@ -294,11 +294,13 @@ TileTimeline recordTileTimes(RendererKind kind, const DeviceScene& scene, const 
 }
 
 std::vector<ProbedRay> probeRays(RendererKind kind, const DeviceScene& scene, const FrameSettings& fs,
-                                 const std::vector<std::array<int, 2>>& pixels, std::string* ran) {
+                                 const std::vector<std::array<int, 2>>& pixels, std::string* ran, bool together) {
     const DeviceScene::Impl& s = scene.impl();
     OCT_CUDA_CHECK(cudaSetDevice(s.device));
     if (needsOracleHints(kind)) throw GpuError("the event probe traces lone rays; the oracle needs a frame's hints");
     if (pixels.empty()) return {};
+    if (together && pixels.size() % 32 != 0)
+        throw GpuError("the probe's warps together need 32 pixels per warp, got " + std::to_string(pixels.size()));
     for (const auto& p : pixels)
         if (p[0] < 0 || p[1] < 0 || p[0] >= fs.width || p[1] >= fs.height)
             throw GpuError("probe pixel " + std::to_string(p[0]) + "," + std::to_string(p[1]) + " outside the " +
@@ -313,13 +315,12 @@ std::vector<ProbedRay> probeRays(RendererKind kind, const DeviceScene& scene, co
     DeviceBuffer<ProbeStamp> stamps(pixels.size() * std::size_t(kMaxProbeStamps));
     OCT_CUDA_CHECK(cudaMemcpyAsync(dxy.p, xy.data(), xy.size() * sizeof(int), cudaMemcpyHostToDevice, s.stream));
     SpecKey spec = frame.spec;
-    withTraversal(kind, [&](auto t) {
-        gpu::RendererKernels<decltype(t)>::probe(s.view, s.stream, frame, dxy.p, n, stamps.p, counts.p, spec);
-    });
     // Twice: the first run warms the caches as a frame's rays find them warm; the second is kept.
-    withTraversal(kind, [&](auto t) {
-        gpu::RendererKernels<decltype(t)>::probe(s.view, s.stream, frame, dxy.p, n, stamps.p, counts.p, spec);
-    });
+    for (int run = 0; run < 2; ++run)
+        withTraversal(kind, [&](auto t) {
+            gpu::RendererKernels<decltype(t)>::probe(s.view, s.stream, frame, dxy.p, n, together, stamps.p,
+                                                     counts.p, spec);
+        });
     std::vector<int> c(pixels.size());
     std::vector<ProbeStamp> all(pixels.size() * std::size_t(kMaxProbeStamps));
     OCT_CUDA_CHECK(cudaMemcpyAsync(c.data(), counts.p, c.size() * sizeof(int), cudaMemcpyDeviceToHost, s.stream));

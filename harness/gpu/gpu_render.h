@@ -129,10 +129,14 @@ TileTimeline recordTileTimes(RendererKind kind, const DeviceScene& scene, const 
 // The event probe (gpu/probe.h): each pixel's ray of s's frame traced alone
 // (one thread per block) with clock64 stamped at every event, through the
 // timed kernel's spec where the probe has it (an opaque exact lit one),
-// else the generic kernel; `ran` gets the one that ran. The default
-// placement only; not the oracle (it needs a frame's hints).
+// else the generic kernel; `ran` gets the one that ran. `together`: pixels
+// 32j .. 32j + 31 as one warp (block j of 32 threads, nothing else on the
+// GPU), each ray stamping only its entry (A, A) and its end (H or X): what
+// the warp costs alone, against its rays alone and the frame's warp. The
+// default placement only; not the oracle (it needs a frame's hints).
 std::vector<ProbedRay> probeRays(RendererKind kind, const DeviceScene& scene, const FrameSettings& s,
-                                 const std::vector<std::array<int, 2>>& pixels, std::string* ran = nullptr);
+                                 const std::vector<std::array<int, 2>>& pixels, std::string* ran = nullptr,
+                                 bool together = false);
 
 // The thesis' FPS test (6.1, OrbitSettings in harness/backend.h): the
 // dataset turns about y in `frames` steps of stepDeg degrees, starting at

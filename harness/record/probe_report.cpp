@@ -86,6 +86,26 @@ ProbeReport summariseProbe(const std::vector<ProbedRay>& rays) {
     return r;
 }
 
+std::vector<double> warpsTogetherCycles(const std::vector<ProbedRay>& lanes) {
+    if (lanes.size() % 32 != 0)
+        throw std::runtime_error("warps together: " + std::to_string(lanes.size()) + " rays are no whole warps");
+    std::vector<double> out;
+    for (std::size_t w = 0; w < lanes.size(); w += 32) {
+        uint64_t first = ~uint64_t(0), last = 0;
+        for (std::size_t i = w; i < w + 32; ++i) {
+            const ProbedRay& r = lanes[i];
+            if (r.stamps.size() != 3 || r.stamps[0].kind != 'A' || r.stamps[1].kind != 'A' ||
+                (r.stamps[2].kind != 'H' && r.stamps[2].kind != 'X'))
+                throw std::runtime_error("warps together: pixel " + std::to_string(r.x) + "," + std::to_string(r.y) +
+                                         ": expected its entry stamps and its end (A A H or X)");
+            first = std::min(first, r.stamps[0].clock);
+            last = std::max(last, r.stamps[2].clock);
+        }
+        out.push_back(double(last - first));
+    }
+    return out;
+}
+
 nlohmann::json probeReportJson(const ProbeReport& r) {
     nlohmann::json kinds = nlohmann::json::object(), by = nlohmann::json::object(), rays = nlohmann::json::array();
     for (const auto& [k, s] : r.kinds)

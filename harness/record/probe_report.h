@@ -47,6 +47,13 @@ struct ProbeReport {
 // Throws std::runtime_error for no rays, or as probeEvents.
 ProbeReport summariseProbe(const std::vector<ProbedRay>& rays);
 
+// The probe's warps traced together (probeRays' `together`): rays 32j ..
+// 32j + 31 are warp j's lanes, each with its entry stamps and its end only.
+// A warp's cycles run from its first lane's entry to its last lane's end.
+// Throws std::runtime_error when the rays are not whole warps or a lane's
+// stamps are not A A and an end.
+std::vector<double> warpsTogetherCycles(const std::vector<ProbedRay>& lanes);
+
 // The kinds in a ray's order and their names ("setup", "node", ...).
 constexpr const char* kProbeKinds = "BnmMEeNtTHX";
 const char* probeKindName(char kind);
