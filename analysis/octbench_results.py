@@ -510,9 +510,11 @@ def find_bench_files(results_dir, skip_dir=None):
         # masks/ the occupancy masks' (issue 31, compare_runs.py --axis cell_masks); wide/ the occupancy tree's
         # runs (issue 32, renderer_table.py; masks off and on side by side); beam/ the beam's (issue 32,
         # compare_runs.py --axis beam, renderer_table.py); esvo/ the sparse-voxel-octree traversal's
-        # (issue 32, renderer_table.py); run-<commit>/ an earlier
+        # (issue 32, renderer_table.py); beyond/ the thesis' variants beside the new traversals (issue 32,
+        # claims.md's last section: analysis/thesis/beyond.py); run-<commit>/ an earlier
         # run on the same card kept whole (results/README.md), read by pointing at it.
-        dirs[:] = sorted(d for d in dirs if d not in ("baseline", "spec", "error", "coop", "masks", "wide", "beam", "esvo") and
+        dirs[:] = sorted(d for d in dirs if d not in ("baseline", "spec", "error", "coop", "masks", "wide", "beam", "esvo",
+                                                   "beyond") and
                          not d.startswith("run-") and
                          not (skip_dir and os.path.abspath(os.path.join(root, d)) == skip_dir))
         for f in sorted(files):

@@ -69,6 +69,9 @@ add_test(NAME stability_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability_c
 add_test(NAME occupancy_model COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/occupancy_test.py)
 add_test(NAME thesis_tables COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/thesis_tables_test.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# claims.md's section beyond the thesis (analysis/thesis/beyond.py, issue 32 item 4).
+add_test(NAME thesis_beyond COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/thesis_beyond_test.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME spec_tables COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/spec_tables_test.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # The one reader of bench JSON (analysis/octbench_results.py): axes and records of representative files.

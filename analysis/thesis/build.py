@@ -9,6 +9,7 @@ import tempfile
 import occupancy as occ  # analysis/occupancy.py: __init__.py puts analysis/ on sys.path
 import octbench_results as obr
 
+from .beyond import section as beyond_section
 from .claims import table_claims
 from .data import Data
 from .image_size import table_image_size
@@ -27,8 +28,9 @@ from .table_6_6 import table_6_6
 from .voxels import table_voxels
 
 
-def build_tables(data, values):
-    """Every table, in the index's order; the claims last, on the rows (kernel) of the tables they cite."""
+def build_tables(data, values, results_dir=None):
+    """Every table, in the index's order; the claims last, on the rows (kernel) of the tables they cite, ending
+    with the section beyond the thesis from results_dir's beyond/ folder (thesis/beyond.py)."""
     t61 = on_kernel(data, "table_6_1_macro_levels", lambda d: table_6_1(d, values))
     t65 = on_kernel(data, "table_6_5_precache", lambda d: table_6_5(d, values))
     tv, reds = on_kernel(data, "internal_voxels_macro_levels", table_voxels)
@@ -41,7 +43,8 @@ def build_tables(data, values):
               on_kernel(data, "internal_stack_bytes", lambda d: table_stack_bytes(d, values)),
               table_occupancy_cc13(values), on_kernel(data, "occupancy_sm90", table_occupancy_sm90)]
     views = {t.stem: t.view for t in tables if getattr(t, "view", None) is not None}
-    tables.append(table_claims(data, values, {"voxel_reds": reds, "t65": t65, "views": views}))
+    tables.append(table_claims(data, values, {"voxel_reds": reds, "t65": t65, "views": views,
+                                              "beyond": beyond_section(results_dir) if results_dir else ""}))
     searched = "Searched: " + (", ".join("`{}` (commit {})".format(f, str(c.get("octbench_git_sha", "?"))[:7])
                                          for f, c in sorted(data.files.items())) or "no bench JSON") + \
         ": no benchmarks vary this axis."
@@ -70,7 +73,7 @@ def generate(results_dir, out, values_path=occ.THESIS_VALUES, plots=True):
     records, files = obr.load_records(results_dir, skip_dir=os.path.abspath(out))
     data = Data(records, files)
     values = occ.load_thesis_values(values_path)
-    tables = build_tables(data, values)
+    tables = build_tables(data, values, results_dir)
     views = {t.stem: t.view for t in tables if getattr(t, "view", None) is not None}
     os.makedirs(out, exist_ok=True)
     written = []

@@ -76,4 +76,5 @@ def table_claims(data, values, ctx):
              "not measured yet; not measurable here.".format(json_srcs)]
     return Table("claims", "Claims of the thesis: confirmed, refuted or changed", notes,
                  ["claim", "where", "thesis", "ours", "verdict", "rule", "evidence"], rows,
-                 ["claim", "section", "page", "thesis_value", "unit", "ours", "verdict", "rule", "evidence"], crows)
+                 ["claim", "section", "page", "thesis_value", "unit", "ours", "verdict", "rule", "evidence"], crows,
+                 extra_md=ctx.get("beyond", ""))
