@@ -3,6 +3,7 @@
 
     analysis/warp_model.py STEPS.txt [--tile 8x4] [--costs leaf=60,node=200,...] [--timeline TILES.csv]
                            [--coop B,B,...]
+    analysis/warp_model.py STEPS.txt... --together PROBE.json   (the probe's slowest warps: frame, alone, model)
 
 STEPS.txt is what `octbench steps` writes: per pixel its sequence of steps,
 m / M a leaf test that excludes / admits the isovalue, n an inner node's
@@ -615,6 +616,42 @@ def frame_main(a, costs):
     return 0
 
 
+def together_main(a):
+    """--together PROBE.json: per renderer of the probe with a steps file among a.steps, per slowest warp the
+    frame's cycles (the launch timeline), the warp traced alone (`together`), its slowest ray alone, and the
+    model's flat union of its lanes' kinds with that renderer's probe costs: together / union is how far the
+    union model is from the warp's divergence, frame / together what the other warps on the SM cost it."""
+    import json
+    with open(a.together) as f:
+        probe = json.load(f)
+    by = {steps_header(p)[2]: p for p in a.steps}
+    print("%-10s %4s %10s %10s %10s %10s %9s %9s %9s" % ("renderer", "warp", "frame", "together", "union",
+                                                          "ray alone", "tog/union", "frame/tog", "tog/ray"))
+    found = False
+    for r in probe.get("renderers", []):
+        ren, warps_ = r.get("renderer"), r.get("slowest_warps", [])
+        if ren not in by or not warps_ or "together_cycles" not in warps_[0]:
+            continue
+        found = True
+        rays, _, _ = load(by[ren])
+        costs = probe_costs(a.together, by[ren], a.costs)
+        tu, ft = [], []
+        for i, wp in enumerate(warps_):
+            lanes = r["rays"][32 * i:32 * i + 32]
+            union = flat([rays.get((x["x"], x["y"]), "") for x in lanes], costs)[0]
+            tog, frame = wp["together_cycles"], wp["cycles"]
+            alone = wp.get("slowest_ray_alone_cycles") or max(x["cycles"] for x in lanes)
+            tu.append(tog / union)
+            ft.append(frame / tog)
+            print("%-10s %4d %10.0f %10.0f %10.0f %10.0f %9.2f %9.2f %9.2f" % (ren, i, frame, tog, union, alone,
+                                                                               tog / union, frame / tog, tog / alone))
+        print("%-10s median together / union %.2f, frame / together %.2f" % (ren, statistics.median(tu),
+                                                                             statistics.median(ft)))
+    if not found:
+        raise ValueError("%s: no renderer with warps traced together and a steps file" % a.together)
+    return 0
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("steps", nargs="+", help="steps file from `octbench steps` (several with --frame)")
@@ -639,6 +676,9 @@ def main(argv=None):
     ap.add_argument("--probe", help="`octbench probe --json` of the same view: the costs, in cycles, measured per "
                     "event on the GPU for the steps file's renderer (its warp_model_costs); the slowest warp is then "
                     "also given in microseconds at --clock")
+    ap.add_argument("--together", help="`octbench probe --slowest N --json` of the same view: per slowest warp the "
+                    "frame's cycles, the warp alone, its slowest ray alone and the model's union (one steps file per "
+                    "renderer)")
     ap.add_argument("--coop", default="", help="comma-separated budgets B >= 0: the cooperative kernel's model "
                     "(core/coop.h) at each, against the nested model")
     a = ap.parse_args(argv)
@@ -651,6 +691,8 @@ def main(argv=None):
             if tw < 1 or th < 1 or tw * th != 32:
                 raise ValueError("--tile: W*H must be 32, got %s" % a.tile)
         costs = parse_costs(a.costs)
+        if a.together:
+            return together_main(a)
         if a.probe:
             costs = probe_costs(a.probe, a.steps[0], a.costs)
         if a.frame:

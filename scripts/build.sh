@@ -7,9 +7,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh
 args=(-DCMAKE_BUILD_TYPE=Release)
-# Ninja where a new build directory is made: it compiles one target's files
-# while another's still compile (make waits for each library first).
-[ ! -f build/CMakeCache.txt ] && command -v ninja >/dev/null && args+=(-G Ninja)
+# A new build directory: Ninja and ccache where installed (scripts/build_args.sh).
+. scripts/build_args.sh
+new_build_args build
+args+=("${build_args[@]}")
 if [ -z "${CUDACXX:-}" ] && ! command -v nvcc >/dev/null && [ -x /usr/local/cuda/bin/nvcc ]; then
   args+=(-DCMAKE_CUDA_COMPILER=/usr/local/cuda/bin/nvcc)
 fi

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages octbench needs, only those missing.
 set -euo pipefail
-pkgs=(build-essential cmake ninja-build pkg-config zlib1g-dev nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev
+pkgs=(build-essential cmake ninja-build ccache pkg-config zlib1g-dev nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev
       libbenchmark-dev libopenimageio-dev python3 python3-matplotlib)
 missing=()
 for p in "${pkgs[@]}"; do

@@ -8,10 +8,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh
 start=$(date +%s)
-gen=(); [ ! -f build-asan/CMakeCache.txt ] && command -v ninja >/dev/null && gen=(-G Ninja)  # as build.sh
+. scripts/build_args.sh  # Ninja and ccache for a new build directory, as build.sh
+new_build_args build-asan
 mkdir -p build-asan
 san="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all"
-cmake -S . -B build-asan "${gen[@]}" -DOCTBENCH_WITH_CUDA=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+cmake -S . -B build-asan "${build_args[@]}" -DOCTBENCH_WITH_CUDA=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS="$san -Wno-maybe-uninitialized" -DCMAKE_EXE_LINKER_FLAGS="$san" -DCMAKE_SHARED_LINKER_FLAGS="$san" "$@" \
   >build-asan/configure.log || { cat build-asan/configure.log; exit 1; }
 cmake --build build-asan -j"$(nproc)"

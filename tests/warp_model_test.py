@@ -109,6 +109,40 @@ class WarpModel(unittest.TestCase):
         finally:
             os.unlink(probe.name)
 
+    def test_together(self):
+        # --together: per slowest warp of the probe, the frame's cycles, the warp alone, its slowest ray alone and
+        # the model's flat union of the warp's lanes with the renderer's probe costs, and the ratios.
+        import json
+        lines = open(self.path).read().splitlines()
+        lines[0] = "# octbench steps: /d/engine.nrrd iso 80 renderer reference L 3 size 32x3 angle 0"
+        with open(self.path, "w") as f:
+            f.write("\n".join(lines) + "\n")
+        costs = "leaf=700,enter=20,node=0,cell=650,exact=200,search=1500,skip=0,ray=3700"
+        c = wm.parse_costs(costs)
+        c["idle"] = c["ray"]
+        union = wm.flat(["mME", "MNE"] + [""] * 30, c)[0]  # row 0's warp
+        rays = [{"x": x, "y": 0, "cycles": 1000 + x} for x in range(32)]
+        probe = tempfile.NamedTemporaryFile("w", suffix=".json", delete=False)
+        json.dump({"renderers": [{"renderer": "reference", "warp_model_costs": costs, "rays": rays,
+                                  "slowest_warps": [{"cycles": 3 * union, "together_cycles": 1.5 * union,
+                                                     "slowest_ray_alone_cycles": union / 2}]}]}, probe)
+        probe.close()
+        try:
+            out = io.StringIO()
+            with redirect_stdout(out):
+                self.assertEqual(wm.main([self.path, "--together", probe.name]), 0)
+            self.assertIn("reference     0 %10.0f %10.0f %10.0f %10.0f      1.50      2.00      3.00" %
+                          (3 * union, 1.5 * union, union, union / 2), out.getvalue())
+            self.assertIn("reference  median together / union 1.50, frame / together 2.00", out.getvalue())
+            other = steps_file([{0: "ME"}])  # no renderer in its header: nothing to compare
+            try:
+                with redirect_stderr(io.StringIO()):
+                    self.assertEqual(wm.main([other, "--together", probe.name]), 2)
+            finally:
+                os.unlink(other)
+        finally:
+            os.unlink(probe.name)
+
     def test_main_prints_both_models(self):
         out = io.StringIO()
         with redirect_stdout(out):
