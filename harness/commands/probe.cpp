@@ -8,6 +8,9 @@
 // (its 32 rays side by side, entry and end stamped): what the warp costs
 // in the frame, alone, and its slowest ray alone split the frame's longest
 // warp into the other warps' share of the SM and the lanes' divergence.
+// That slowest ray also runs as a warp of 32 copies of itself, unstamped:
+// its cost without the probe, so the stamps' excess per event (what the
+// subtraction of the entry stamps' difference leaves) is measured too.
 #include "harness/commands/commands.h"
 #include "harness/options.h"
 #include "harness/record/probe_report.h"
@@ -146,18 +149,31 @@ int probe(const ProbeOptions& o) {
         const std::vector<ProbedRay> rays = session->probe(k, s, pixels, &kernel);
         nlohmann::json j = reportRenderer(k, rays, kernel);
         if (!warps.empty() && pixels.size() == 32 * warps.size()) {
-            const std::vector<double> together = warpsTogetherCycles(session->probe(k, s, pixels, &kernel, true));
-            std::printf("  %-6s %14s %16s %18s %15s %15s\n", "warp", "frame cycles", "together cycles",
-                        "slowest ray alone", "frame/together", "together/ray");
+            // Each warp together; then its slowest ray as a warp of 32 copies of itself, unstamped: that ray's
+            // cost without the probe, so what the stamps still add per event after the subtraction shows.
+            std::vector<std::size_t> slowest(warps.size());
+            std::vector<std::array<int, 2>> copies;
             for (std::size_t w = 0; w < warps.size(); ++w) {
-                double alone = 0;
+                slowest[w] = 32 * w;
                 for (std::size_t i = 32 * w; i < 32 * w + 32; ++i)
-                    alone = std::max(alone, j["rays"][i]["cycles"].get<double>());
-                const double frame = warps[w]["cycles"].get<double>();
+                    if (j["rays"][i]["cycles"].get<double>() > j["rays"][slowest[w]]["cycles"].get<double>())
+                        slowest[w] = i;
+                copies.insert(copies.end(), 32, pixels[slowest[w]]);
+            }
+            const std::vector<double> together = warpsTogetherCycles(session->probe(k, s, pixels, &kernel, true));
+            const std::vector<double> bare = warpsTogetherCycles(session->probe(k, s, copies, &kernel, true));
+            std::printf("  %-5s %13s %16s %18s %18s %15s %13s %13s\n", "warp", "frame cycles", "together cycles",
+                        "slowest ray alone", "same, unstamped", "stamps' excess", "frame/tog.", "tog./ray");
+            for (std::size_t w = 0; w < warps.size(); ++w) {
+                const nlohmann::json& ray = j["rays"][slowest[w]];
+                const double alone = ray["cycles"].get<double>(), frame = warps[w]["cycles"].get<double>();
+                const double events = double(ray["events"].get<std::string>().size());
                 warps[w]["together_cycles"] = together[w];
                 warps[w]["slowest_ray_alone_cycles"] = alone;
-                std::printf("  %-6zu %14.0f %16.0f %18.0f %15.2f %15.2f\n", w, frame, together[w], alone,
-                            frame / together[w], together[w] / alone);
+                warps[w]["slowest_ray_unstamped_cycles"] = bare[w];
+                warps[w]["slowest_ray_events"] = events;
+                std::printf("  %-5zu %13.0f %16.0f %18.0f %18.0f %11.0f/ev. %13.2f %13.2f\n", w, frame, together[w],
+                            alone, bare[w], (alone - bare[w]) / events, frame / together[w], together[w] / bare[w]);
             }
         }
         if (!warps.empty()) j["slowest_warps"] = warps;
