@@ -112,9 +112,25 @@ def parse_costs(s):
     return costs
 
 
+# How many probe stamps each cost of warp_model_costs nets (harness/record/probe_report.h): leaf m, node n, cell
+# E, skip e one each; enter M - m and search T - t none; exact N + t - E one; ray B + H two.
+STAMPS_PER_COST = dict(leaf=1, node=1, cell=1, skip=1, enter=0, search=0, exact=1, ray=2)
+
+
+def stamp_excess(renderer_probe):
+    """Cycles per event the probe's stamps still add after its subtraction (negative: it subtracted too much):
+    the median over its slowest warps of (the slowest ray stamped - the same ray unstamped, as a warp of 32 copies
+    of itself) / its events; None for a probe without the unstamped rays."""
+    xs = [(w["slowest_ray_alone_cycles"] - w["slowest_ray_unstamped_cycles"]) / w["slowest_ray_events"]
+          for w in renderer_probe.get("slowest_warps", [])
+          if w.get("slowest_ray_unstamped_cycles") and w.get("slowest_ray_events")]
+    return statistics.median(xs) if xs else None
+
+
 def probe_costs(probe_path, steps_path, overrides=""):
-    """The costs of the steps file's renderer as `octbench probe` measured them (cycles per event kind), with
-    --costs' KEY=NUMBER items on top; idle = a ray's setup."""
+    """The costs of the steps file's renderer as `octbench probe` measured them (cycles per event kind), less the
+    stamps' excess per event where the probe measured it (stamp_excess), with --costs' KEY=NUMBER items on top;
+    idle = a ray's setup."""
     import json
     with open(probe_path) as f:
         probe = json.load(f)
@@ -122,6 +138,10 @@ def probe_costs(probe_path, steps_path, overrides=""):
     for r in probe.get("renderers", []):
         if r.get("renderer") == renderer:
             costs = parse_costs(r["warp_model_costs"])
+            excess = stamp_excess(r)
+            if excess is not None:
+                for k, n in STAMPS_PER_COST.items():
+                    costs[k] = max(0.0, costs[k] - n * excess) if costs[k] > 0 or n == 0 else costs[k]
             costs["idle"] = costs["ray"]
             for item in filter(None, overrides.split(",")):
                 key, _, value = item.partition("=")
@@ -616,6 +636,19 @@ def frame_main(a, costs):
     return 0
 
 
+def measured_longest(probe_path, steps_path):
+    """The frame's longest warp in cycles (the launch timeline's slowest warp) that `octbench probe --slowest`
+    recorded for the steps file's renderer."""
+    import json
+    with open(probe_path) as f:
+        probe = json.load(f)
+    renderer = steps_header(steps_path)[2]
+    for r in probe.get("renderers", []):
+        if r.get("renderer") == renderer and r.get("slowest_warps"):
+            return max(w["cycles"] for w in r["slowest_warps"])
+    raise ValueError("%s: no slowest warps of renderer %s" % (probe_path, renderer))
+
+
 def together_main(a):
     """--together PROBE.json: per renderer of the probe with a steps file among a.steps, per slowest warp the
     frame's cycles (the launch timeline), the warp traced alone (`together`), its slowest ray alone, and the
@@ -640,7 +673,8 @@ def together_main(a):
             lanes = r["rays"][32 * i:32 * i + 32]
             union = flat([rays.get((x["x"], x["y"]), "") for x in lanes], costs)[0]
             tog, frame = wp["together_cycles"], wp["cycles"]
-            alone = wp.get("slowest_ray_alone_cycles") or max(x["cycles"] for x in lanes)
+            alone = (wp.get("slowest_ray_unstamped_cycles") or wp.get("slowest_ray_alone_cycles") or
+                     max(x["cycles"] for x in lanes))
             tu.append(tog / union)
             ft.append(frame / tog)
             print("%-10s %4d %10.0f %10.0f %10.0f %10.0f %9.2f %9.2f %9.2f" % (ren, i, frame, tog, union, alone,
@@ -676,6 +710,8 @@ def main(argv=None):
     ap.add_argument("--probe", help="`octbench probe --json` of the same view: the costs, in cycles, measured per "
                     "event on the GPU for the steps file's renderer (its warp_model_costs); the slowest warp is then "
                     "also given in microseconds at --clock")
+    ap.add_argument("--measured", help="with --probe: `octbench probe --slowest N --json` of the schedule --tile "
+                    "models (16x2: blocks, spread): the frame's longest warp, against the model's slowest")
     ap.add_argument("--together", help="`octbench probe --slowest N --json` of the same view: per slowest warp the "
                     "frame's cycles, the warp alone, its slowest ray alone and the model's union (one steps file per "
                     "renderer)")
@@ -721,9 +757,12 @@ def main(argv=None):
               (name, r["max"], r["tile"][0], r["tile"][1], r["lanes_max"],
                ", ".join("%s %d" % kv for kv in r["tally"].items()), r["p99"], r["mean"], r["sum"], r["lone"]))
     if a.probe:
+        measured_max = measured_longest(a.measured, a.steps) if a.measured else None
         for name in ("nested", "flat"):
-            print("%-6s slowest warp %.0f cycles = %.1f us at %.2f GHz (probe costs)" %
-                  (name, res[name]["max"], res[name]["max"] / (a.clock * 1e3), a.clock))
+            print("%-6s slowest warp %.0f cycles = %.1f us at %.2f GHz (probe costs)%s" %
+                  (name, res[name]["max"], res[name]["max"] / (a.clock * 1e3), a.clock,
+                   "; the frame's longest warp %.0f cycles (%s): model / measured - 1 = %+.3f" %
+                   (measured_max, a.measured, res[name]["max"] / measured_max - 1) if measured_max else ""))
     print("flat / nested: slowest warp %.3f, p99 %.3f, sum %.3f" %
           (res["flat"]["max"] / res["nested"]["max"], res["flat"]["p99"] / res["nested"]["p99"],
            res["flat"]["sum"] / res["nested"]["sum"]))

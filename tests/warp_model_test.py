@@ -100,12 +100,49 @@ class WarpModel(unittest.TestCase):
                 self.assertEqual(wm.main([self.path, "--tile", "32x1", "--probe", probe.name, "--clock", "2"]), 0)
             self.assertIn("cycles = ", out.getvalue())
             self.assertIn("us at 2.00 GHz (probe costs)", out.getvalue())
+            # --measured: the probe's recorded longest warp of the frame against the model's slowest.
+            with open(probe.name) as f:
+                j = json.load(f)
+            j["renderers"][1]["slowest_warps"] = [{"cycles": 5000.0}, {"cycles": 8000.0}]
+            with open(probe.name, "w") as f:
+                json.dump(j, f)
+            c = wm.probe_costs(probe.name, self.path)
+            slowest = max(wm.flat(lanes, c)[0] for _, lanes in wm.warps(wm.load(self.path)[0], 32, 3, 32, 1))
+            out = io.StringIO()
+            with redirect_stdout(out):
+                self.assertEqual(wm.main([self.path, "--tile", "32x1", "--probe", probe.name, "--measured",
+                                          probe.name]), 0)
+            self.assertIn("the frame's longest warp 8000 cycles (%s): model / measured - 1 = %+.3f" %
+                          (probe.name, slowest / 8000 - 1), out.getvalue())
             other = steps_file([{0: "ME"}])
             try:
                 with self.assertRaises(ValueError):  # no renderer in its header: no probe of it
                     wm.probe_costs(probe.name, other)
             finally:
                 os.unlink(other)
+        finally:
+            os.unlink(probe.name)
+
+    def test_stamp_excess(self):
+        # A probe with each slowest ray also unstamped: the stamps' excess per event (median over the warps of
+        # (stamped - unstamped) / events) comes off every cost by the events it nets (STAMPS_PER_COST).
+        import json
+        lines = open(self.path).read().splitlines()
+        lines[0] = "# octbench steps: /d/engine.nrrd iso 80 renderer reference L 3 size 32x3 angle 0"
+        with open(self.path, "w") as f:
+            f.write("\n".join(lines) + "\n")
+        warps = [{"slowest_ray_alone_cycles": 1000 + 10 * n, "slowest_ray_unstamped_cycles": 1000,
+                  "slowest_ray_events": n} for n in (10, 20, 40)]  # 10 cycles per event each
+        warps[2]["slowest_ray_unstamped_cycles"] = 1400 - 400  # the same
+        probe = tempfile.NamedTemporaryFile("w", suffix=".json", delete=False)
+        json.dump({"renderers": [{"renderer": "reference", "slowest_warps": warps, "warp_model_costs":
+                                  "leaf=700,enter=20,node=0,cell=650,exact=200,search=1500,skip=0,ray=3700"}]}, probe)
+        probe.close()
+        try:
+            self.assertEqual(wm.stamp_excess(json.load(open(probe.name))["renderers"][0]), 10)
+            c = wm.probe_costs(probe.name, self.path)
+            self.assertEqual((c["leaf"], c["enter"], c["node"], c["cell"], c["exact"], c["search"], c["skip"],
+                              c["ray"], c["idle"]), (690, 20, 0, 640, 190, 1500, 0, 3680, 3680))
         finally:
             os.unlink(probe.name)
 
