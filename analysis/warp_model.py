@@ -30,8 +30,11 @@ enter=120 entering a leaf's cell walk, cell=90 a cell step, exact=100 the
 exact test's cubic and no-root proof on top of a cell step (N), search=200
 the root search on top of that (extrema, four evaluations, refinement) at a
 hit ray's last N, ray=900 ray setup and shading for a warp with any step,
-idle=100 a warp whose rays take none, skip=30 a masked cell step (e: the DDA step and a bit test; no
-fetch, so an iteration of e steps only waits on nothing). The search is charged at hits only
+idle=100 a warp whose rays take none, lane=0 per lane of an iteration that
+reads its cell's corners (E, N: a warp's texel reads grow with its reading
+lanes; about 10 cycles on an H200, results/nvidia-h200/warps/), skip=30 a
+masked cell step (e: the DDA step and a bit test; no fetch, so an iteration
+of e steps only waits on nothing). The search is charged at hits only
 because the proof (core/isosurface.h provablyNoRoot) rules out nearly every
 other cell: counted on the CPU at 13a22b8 (reference, 512x512, angle 0, the
 11 shared pairs), 28,567-161,648 exact tests per pair, of which every search
@@ -94,7 +97,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from octbench_results import load_bench  # noqa: E402
 
 DEFAULT_COSTS = dict(leaf=60, node=200, enter=120, cell=90, exact=100, search=200, ray=900, idle=100, share=40,
-                     skip=30)
+                     skip=30, lane=0)
+FETCHING = set("EN") | {"H"}  # lane steps that read a cell's corners (`lane`: their cost per lane and iteration)
 TRAVERSAL = set("mMn")
 SEARCH = "H"  # internal: the hit cell of a hit ray (an N whose root search runs)
 MASKED = "e"  # a cell an occupancy mask steps over: no corner fetch (core/cell_mask.h)
@@ -205,9 +209,11 @@ def flat(lanes, costs):
         return costs["idle"], tally
     cost = costs["ray"]
     for j in range(max(len(s) for s in lanes)):
-        for k in kinds(s[j] for s in lanes if j < len(s)):
+        active = [s[j] for s in lanes if j < len(s)]
+        for k in kinds(active):
             cost += costs[k]
             tally[k] += 1
+        cost += costs.get("lane", 0) * sum(1 for a in active if a in FETCHING)
     return cost, tally
 
 
@@ -239,9 +245,11 @@ def nested(lanes, costs):
             tally[k] += 1
         walks = [cells for s, cells in steps if cells]
         for j in range(max((len(c) for c in walks), default=0)):
-            for k in kinds(c[j] for c in walks if j < len(c)):
+            active = [c[j] for c in walks if j < len(c)]
+            for k in kinds(active):
                 cost += costs[k]
                 tally[k] += 1
+            cost += costs.get("lane", 0) * sum(1 for a in active if a in FETCHING)
     return cost, tally
 
 

@@ -65,6 +65,14 @@ class WarpModel(unittest.TestCase):
         self.assertEqual(s["lanes_max"], C["ray"] + leaf_enter + nonempty + C["cell"])  # "MNE" alone
         self.assertEqual(s["lone"], s["lanes_max"])
 
+    def test_lane_cost(self):
+        # lane: per lane of an iteration that reads corners (E, N, the hit's cell), in both loop models.
+        c = dict(C, lane=7)
+        row0 = ["mME", "MNE"] + [""] * 30
+        self.assertEqual(wm.flat(row0, c)[0], wm.flat(row0, C)[0] + 7 * 3)  # {m, M} | {M, N} | {E, E}
+        self.assertEqual(wm.nested(row0, c)[0], wm.nested(row0, C)[0] + 7 * 3)
+        self.assertEqual(wm.flat(["Mee"] + [""] * 31, c)[0], wm.flat(["Mee"] + [""] * 31, C)[0])  # masked: none
+
     def test_masked_cells(self):
         # e (a cell a mask steps over, --cell-masks on) costs `skip`, not a cell step, and waits on no fetch.
         masked = ["MeeN", "MNee"] + [""] * 30
