@@ -145,7 +145,8 @@ def probe_costs(probe_path, steps_path, overrides=""):
             excess = stamp_excess(r)
             if excess is not None:
                 for k, n in STAMPS_PER_COST.items():
-                    costs[k] = max(0.0, costs[k] - n * excess) if costs[k] > 0 or n == 0 else costs[k]
+                    if n and costs[k] > 0:  # a kind the renderer has: its cost less its stamps' excess
+                        costs[k] = max(0.0, costs[k] - n * excess)
             costs["idle"] = costs["ray"]
             for item in filter(None, overrides.split(",")):
                 key, _, value = item.partition("=")

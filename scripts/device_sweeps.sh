@@ -50,6 +50,18 @@ pack() { tar -czf "$OUT/sweeps.tar.gz" -C "$W" --exclude='*.ncu-rep' .; }
 bench() { local tag=$1 lim=$2; shift 2; local s=$(date +%s)
   timeout "$lim" "$BENCH" "$@" --benchmark_out="$W/bench-$tag.json" --benchmark_out_format=json > "$W/bench-$tag.log" 2>&1
   echo "$tag rc=$? $(( $(date +%s)-s )) s $(grep -ci 'error' "$W/bench-$tag.log") error lines"; pack; }
+# ncu_engine STAGE RENDERER...: Nsight's thread and warp instructions of each renderer's timed kernel on engine
+# 512^2 (one frame, --stats beside it), its details and raw CSV (analysis/ncu_summary.py, renderer_table.py --ncu).
+ncu_engine() { local stage=$1 r; shift
+  for r in "$@"; do
+    timeout 40 ncu --kernel-name-base demangled -k 'regex:(\(bool\)0>\(|renderKernelCapped<)' -c 1 --section LaunchStats \
+      --section WarpStateStats --metrics smsp__thread_inst_executed.sum,smsp__inst_executed.sum -o "$W/ncu-$r-auto" -f \
+      "$O" render "$D/engine.nrrd" --iso 80 --renderer "$r" --device gpu --size 512x512 --stats "$W/ncu-$r-auto-stats.json" \
+      > "$W/ncu-$r-auto.log" 2>&1
+    echo "ncu $stage-stage $r rc=$?"
+    ncu -i "$W/ncu-$r-auto.ncu-rep" --csv --page details > "$W/ncu-$r-auto-details.csv" 2>/dev/null
+    ncu -i "$W/ncu-$r-auto.ncu-rep" --csv --page raw > "$W/ncu-$r-auto-raw.csv" 2>/dev/null
+  done; }
 # The shared pairs of the GPU agreement check (scripts/device_run.sh).
 SETS="bucky:128 tooth:160 engine:80 bonsai:40 aneurism:80 headsq:500 headsq:1150 cranium:226 cranium:-142 stent:300 brain1:1000"
 K4=dda,reference,fullstack,stackless; K5=$K4,oracle
@@ -322,15 +334,7 @@ esvo)
     --no-counters
   bench esvobig2048 200 --datasets engine@2048x2048x1024,aneurism@2048 --levels 3 \
     --renderers reference,fullstack,stackless,wide,esvo --no-counters --size 2048x2048 --frames 90
-  for r in $([ "${ESVO_NCU:-1}" = 0 ] || echo reference fullstack stackless esvo); do
-    timeout 40 ncu --kernel-name-base demangled -k 'regex:(\(bool\)0>\(|renderKernelCapped<)' -c 1 --section LaunchStats \
-      --section WarpStateStats --metrics smsp__thread_inst_executed.sum,smsp__inst_executed.sum -o "$W/ncu-$r-auto" -f \
-      "$O" render "$D/engine.nrrd" --iso 80 --renderer "$r" --device gpu --size 512x512 --stats "$W/ncu-$r-auto-stats.json" \
-      > "$W/ncu-$r-auto.log" 2>&1
-    echo "ncu esvo-stage $r rc=$?"
-    ncu -i "$W/ncu-$r-auto.ncu-rep" --csv --page details > "$W/ncu-$r-auto-details.csv" 2>/dev/null
-    ncu -i "$W/ncu-$r-auto.ncu-rep" --csv --page raw > "$W/ncu-$r-auto-raw.csv" 2>/dev/null
-  done
+  [ "${ESVO_NCU:-1}" = 0 ] || ncu_engine esvo reference fullstack stackless esvo
   # What an event costs each of them (the probe stage's engine, blocks, masks off; the warp model's input).
   timeout 60 "$O" probe "$D/engine.nrrd" --iso 80 --renderer all --slowest 4 --schedule blocks \
     --json "$W/probe-engine-blocks-off.json" > "$W/probe-engine-blocks-off.log" 2>&1
@@ -376,15 +380,8 @@ beyond)
   bench beyond2048 150 --datasets engine,aneurism --levels 3 \
     --renderers dda,reference,fullstack,parentstore,skipstore,stackless,wide,esvo --beams 0,8 --no-counters \
     --size 2048x2048 --frames 90
-  for r in $([ "${BEYOND_NCU:-1}" = 0 ] || echo dda parentstore skipstore wide); do
-    timeout 40 ncu --kernel-name-base demangled -k 'regex:(\(bool\)0>\(|renderKernelCapped<)' -c 1 --section LaunchStats \
-      --section WarpStateStats --metrics smsp__thread_inst_executed.sum,smsp__inst_executed.sum -o "$W/ncu-$r-auto" -f \
-      "$O" render "$D/engine.nrrd" --iso 80 --renderer "$r" --device gpu --size 512x512 --stats "$W/ncu-$r-auto-stats.json" \
-      > "$W/ncu-$r-auto.log" 2>&1
-    echo "ncu beyond-stage $r rc=$?"
-    ncu -i "$W/ncu-$r-auto.ncu-rep" --csv --page details > "$W/ncu-$r-auto-details.csv" 2>/dev/null
-    ncu -i "$W/ncu-$r-auto.ncu-rep" --csv --page raw > "$W/ncu-$r-auto-raw.csv" 2>/dev/null
-  done; pack ;;
+  [ "${BEYOND_NCU:-1}" = 0 ] || ncu_engine beyond dda parentstore skipstore wide
+  pack ;;
 beyondbig)
   # The same on the 2048^3-class volumes (resampled here) at 512^2 and 2048^2 (wide's 1.5x and the beam's 1.3x
   # targets of issue 32).

@@ -42,6 +42,14 @@ class WarpModel(unittest.TestCase):
     def tearDown(self):
         os.unlink(self.path)
 
+    def as_reference(self):
+        # The steps file's header as `octbench steps` writes it, naming its renderer (the probe's costs are per
+        # renderer).
+        lines = open(self.path).read().splitlines()
+        lines[0] = "# octbench steps: /d/engine.nrrd iso 80 renderer reference L 3 size 32x3 angle 0"
+        with open(self.path, "w") as f:
+            f.write("\n".join(lines) + "\n")
+
     def test_costs_by_hand(self):
         rays, w, h = wm.load(self.path)
         self.assertEqual((w, h), (32, 3))
@@ -90,10 +98,7 @@ class WarpModel(unittest.TestCase):
         # --probe: the costs, in cycles, of the steps file's renderer from `octbench probe --json`, --costs on
         # top, idle = the ray's cost; the slowest warp is then also printed in microseconds.
         import json
-        lines = open(self.path).read().splitlines()
-        lines[0] = "# octbench steps: /d/engine.nrrd iso 80 renderer reference L 3 size 32x3 angle 0"
-        with open(self.path, "w") as f:
-            f.write("\n".join(lines) + "\n")
+        self.as_reference()
         probe = tempfile.NamedTemporaryFile("w", suffix=".json", delete=False)
         json.dump({"renderers": [{"renderer": "fullstack", "warp_model_costs": "leaf=1,cell=1"},
                                  {"renderer": "reference", "warp_model_costs":
@@ -135,10 +140,7 @@ class WarpModel(unittest.TestCase):
         # A probe with each slowest ray also unstamped: the stamps' excess per event (median over the warps of
         # (stamped - unstamped) / events) comes off every cost by the events it nets (STAMPS_PER_COST).
         import json
-        lines = open(self.path).read().splitlines()
-        lines[0] = "# octbench steps: /d/engine.nrrd iso 80 renderer reference L 3 size 32x3 angle 0"
-        with open(self.path, "w") as f:
-            f.write("\n".join(lines) + "\n")
+        self.as_reference()
         warps = [{"slowest_ray_alone_cycles": 1000 + 10 * n, "slowest_ray_unstamped_cycles": 1000,
                   "slowest_ray_events": n} for n in (10, 20, 40)]  # 10 cycles per event each
         warps[2]["slowest_ray_unstamped_cycles"] = 1400 - 400  # the same
@@ -158,10 +160,7 @@ class WarpModel(unittest.TestCase):
         # --together: per slowest warp of the probe, the frame's cycles, the warp alone, its slowest ray alone and
         # the model's flat union of the warp's lanes with the renderer's probe costs, and the ratios.
         import json
-        lines = open(self.path).read().splitlines()
-        lines[0] = "# octbench steps: /d/engine.nrrd iso 80 renderer reference L 3 size 32x3 angle 0"
-        with open(self.path, "w") as f:
-            f.write("\n".join(lines) + "\n")
+        self.as_reference()
         costs = "leaf=700,enter=20,node=0,cell=650,exact=200,search=1500,skip=0,ray=3700"
         c = wm.parse_costs(costs)
         c["idle"] = c["ray"]
