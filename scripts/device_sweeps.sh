@@ -9,7 +9,7 @@
 #   SHA=<commit> bash scripts/device_sweeps.sh build test ncu t61 ...
 # with the commit written out here (the host's copy has no usable .git: a
 # $(git rev-parse) evaluated there recorded a stale commit once).
-# Stages: build test tiles quick pair compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad coop knobs big masks masksbig wide beam beambig beamcheck esvo session probe beyond beyondbig.
+# Stages: build test tiles quick pair compare sched spec flat autocheck autoall ncu ncuvol t61 t62 t65 scaled s2048 sizes sanitize t63 t64 place stability error fmad coop knobs big masks masksbig wide beam beambig beamcheck esvo session probe beyond beyondbig sass.
 # t62 needs a build with the caps: CAPS="0;32;40;48;64;96;128" B=/tmp/b3.
 # The build lives in $B (default /tmp/b2, outside the carried tree, so a warm
 # machine keeps it between calls); "build" is a no-op when it is up to date.
@@ -108,6 +108,23 @@ ncu)
     ncu -i "$W/ncu-$t.ncu-rep" --csv --page source --print-source sass > "$W/ncu-$t-sass.csv" 2>"$W/ncu-$t-sass.err"
     tar -czf "$OUT/ncu.tar.gz" -C "$W" $(cd "$W" && ls ncu-*.ncu-rep); pack
   done; done; done ;;
+sass)
+  # Issue 31 item 3: where a step's cycles go, per instruction. Per renderer (RENDERERS, default the
+  # reference, fullstack, stackless and esvo) the timed kernel of engine 512^2 (L3, angle 0) with Nsight's
+  # source counters: its SASS with per-instruction executions and stall samples (the source page), and
+  # the same kernel's SASS from the binary (cuobjdump; its name from the timed spec, KernelSpec<1,1,7,0,0,1>).
+  for r in ${RENDERERS:-reference fullstack stackless esvo}; do
+    timeout 60 ncu --kernel-name-base demangled -k 'regex:renderKernelCapped<' -c 1 --section SourceCounters \
+      --section WarpStateStats --import-source no -o "$W/sass-$r" -f "$O" render "$D/engine.nrrd" --iso 80 \
+      --renderer "$r" --device gpu --size 512x512 > "$W/sass-$r.log" 2>&1
+    echo "sass $r rc=$?"
+    ncu -i "$W/sass-$r.ncu-rep" --csv --page source --print-source sass > "$W/sass-$r.csv" 2> "$W/sass-$r.err" \
+      || ncu -i "$W/sass-$r.ncu-rep" --csv --page source > "$W/sass-$r.csv" 2>> "$W/sass-$r.err"
+    c=$(echo "$r" | sed -e 's/^./\U&/' -e 's/store$/Store/' -e 's/^Fullstack/FullStack/')Traversal
+    k="_ZN3oct3gpu18renderKernelCappedINS_${#c}${c}ENS_5SceneINS_13TexVolumeViewIhEENS_13TexOctreeViewIhEENS_10KernelSpecILNS_11CompositingE1ELNS_9IsoChoiceE1ELi7ELb0ELb0ELNS_11ShadeChoiceE1EEEEELi128EEEvT0_P6float4PyNS0_12WarpTimelineEj"
+    cuobjdump -sass -fun "$k" "$O" > "$W/sass-$r.sass" 2>&1; echo "cuobjdump $r rc=$? $(grep -c '/\*[0-9a-f]*\*/' "$W/sass-$r.sass") lines"
+    pack
+  done ;;
 probe)
   # Issue 31 item 1: every pixel of the 4 slowest warps of one timed launch traced alone with clock64 at
   # every event (octbench probe), then each of those warps traced again as one warp alone (its 32 rays side by
