@@ -57,17 +57,30 @@ struct GridRay {
 
     // The total order of events: along one axis the order the walk crosses
     // its planes in (the rank), otherwise by t, ties to the lower axis.
-    OCT_HOSTDEV bool before(const Event<T>& e, const Event<T>& f) const {
-        if (e.axis == f.axis && e.axis >= 0) return e.rank < f.rank;
-        return e.t < f.t || (e.t == f.t && e.axis < f.axis);
+    // Every operand is computed and combined with & and | (no short
+    // circuit), so the GPU decides by predicates: as && and || these were
+    // branches, each with its reconvergence point, five to a node box
+    // (issue 31: the SASS of 5c950f4, results/nvidia-h100-80gb-hbm3/sass/).
+    // The same truth table, so the same decisions.
+    OCT_HOSTDEV OCT_INLINE bool before(const Event<T>& e, const Event<T>& f) const {
+        const bool byRank = (e.axis == f.axis) & (e.axis >= 0);
+        const bool tFirst = (e.t < f.t) | ((e.t == f.t) & (e.axis < f.axis));
+        return byRank ? e.rank < f.rank : tFirst;
     }
-    OCT_HOSTDEV Event<T> later(const Event<T>& e, const Event<T>& f) const { return before(e, f) ? f : e; }
-    OCT_HOSTDEV Event<T> earlier(const Event<T>& e, const Event<T>& f) const { return before(f, e) ? f : e; }
+    OCT_HOSTDEV OCT_INLINE Event<T> later(const Event<T>& e, const Event<T>& f) const { return pick(before(e, f), f, e); }
+    OCT_HOSTDEV OCT_INLINE Event<T> earlier(const Event<T>& e, const Event<T>& f) const {
+        return pick(before(f, e), f, e);
+    }
+    // c ? x : y field by field: three selects, never a branch.
+    OCT_HOSTDEV static OCT_INLINE Event<T> pick(bool c, const Event<T>& x, const Event<T>& y) {
+        return {c ? x.t : y.t, c ? x.axis : y.axis, c ? x.rank : y.rank};
+    }
 
     // Has the walk crossed plane k of axis a by event e (e included)?
-    OCT_HOSTDEV bool crossed(int a, int k, const Event<T>& e) const {
-        if (step[a] == 0) return T(k) <= o[a];
-        return !before(e, plane(a, k));
+    OCT_HOSTDEV OCT_INLINE bool crossed(int a, int k, const Event<T>& e) const {
+        const bool parallel = step[a] == 0;  // no events: the half that holds o
+        const bool ahead = before(e, plane(a, k));
+        return parallel ? T(k) <= o[a] : !ahead;
     }
 
     // The plane through which the walk enters the cell range [lo, hi] of
@@ -77,18 +90,24 @@ struct GridRay {
 
     // The event at which the walk enters the box of cells [lo, hi] (clipped
     // by the data box): the latest of its entry planes and the data entry.
+    // (An axis without events has no plane: its t, computed anyway, is never
+    // picked. Selects, not branches, as in before.)
     OCT_HOSTDEV Event<T> boxEntry(Int3 lo, Int3 hi) const {
         Event<T> e = entry;
-        OCT_UNROLL for (int a = 0; a < 3; ++a)
-            if (step[a] != 0) e = later(e, plane(a, entryPlane(a, lo[a], hi[a])));
+        OCT_UNROLL for (int a = 0; a < 3; ++a) {
+            const Event<T> p = plane(a, entryPlane(a, lo[a], hi[a]));
+            e = pick((step[a] != 0) & before(e, p), p, e);
+        }
         return e;
     }
     // The event at which it leaves that box: the earliest exit plane, or the
     // data exit.
     OCT_HOSTDEV Event<T> boxExit(Int3 lo, Int3 hi) const {
         Event<T> e = exit;
-        OCT_UNROLL for (int a = 0; a < 3; ++a)
-            if (step[a] != 0) e = earlier(e, plane(a, exitPlane(a, lo[a], hi[a])));
+        OCT_UNROLL for (int a = 0; a < 3; ++a) {
+            const Event<T> p = plane(a, exitPlane(a, lo[a], hi[a]));
+            e = pick((step[a] != 0) & before(p, e), p, e);
+        }
         return e;
     }
 

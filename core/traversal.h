@@ -116,22 +116,20 @@ OCT_HOSTDEV int midPlaneCrossings(Ctx& ctx, const NodeGeometry<Ctx>& n, int axes
     OCT_UNROLL for (int a = 0; a < 3; ++a) {
         axes[a] = a;
         ev[a] = g.plane(a, n.mid[a]);
-        inside[a] = g.step[a] != 0 && g.before(n.entry, ev[a]) && g.before(ev[a], n.exit);
+        inside[a] = (g.step[a] != 0) & g.before(n.entry, ev[a]) & g.before(ev[a], n.exit);  // no short circuit
         if (g.step[a] != 0) ++ctx.counters.midPlaneTests;
     }
-    auto order = [&](int i, int j) {  // compare-exchange slots i < j
-        bool swap = inside[j] && (!inside[i] || g.before(ev[j], ev[i]));
-        if (swap) {
-            Event<T> e = ev[i];
-            ev[i] = ev[j];
-            ev[j] = e;
-            bool f = inside[i];
-            inside[i] = inside[j];
-            inside[j] = f;
-            int x = axes[i];
-            axes[i] = axes[j];
-            axes[j] = x;
-        }
+    auto order = [&](int i, int j) {  // compare-exchange slots i < j, by selects (core/grid.h: before)
+        const bool swap = inside[j] & (!inside[i] | g.before(ev[j], ev[i]));
+        const Event<T> ei = ev[i], ej = ev[j];
+        ev[i] = g.pick(swap, ej, ei);
+        ev[j] = g.pick(swap, ei, ej);
+        const bool fi = inside[i], fj = inside[j];
+        inside[i] = swap ? fj : fi;
+        inside[j] = swap ? fi : fj;
+        const int xi = axes[i], xj = axes[j];
+        axes[i] = swap ? xj : xi;
+        axes[j] = swap ? xi : xj;
     };
     order(0, 1);
     order(1, 2);

@@ -129,8 +129,8 @@ probe)
   # Issue 31 item 1: every pixel of the 4 slowest warps of one timed launch traced alone with clock64 at
   # every event (octbench probe), then each of those warps traced again as one warp alone (its 32 rays side by
   # side: the frame's warp against the warp alone against its slowest ray alone), every renderer that walks
-  # cells, masks off and on, blocks and spread, on the warp model's three volumes.
-  for v in engine:80 aneurism:80 bonsai:40; do for mk in off on; do for sc in blocks spread; do
+  # cells, masks off and on, blocks and spread, on the warp model's three volumes (PROBE_SETS, PROBE_MASKS narrow it).
+  for v in ${PROBE_SETS:-engine:80 aneurism:80 bonsai:40}; do for mk in ${PROBE_MASKS:-off on}; do for sc in blocks spread; do
     t=${v%%:*}-$sc-$mk
     timeout 60 "$O" probe "$D/${v%%:*}.nrrd" --iso ${v##*:} --renderer all --slowest 4 --schedule $sc --cell-masks $mk \
       --json "$W/probe-$t.json" > "$W/probe-$t.log" 2>&1

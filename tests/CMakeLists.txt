@@ -83,6 +83,9 @@ add_test(NAME ncu_summary COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/n
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME ncu_volumes COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/ncu_volumes_test.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# analysis/sass_profile.py (issue 31 item 3): the per-instruction profile of a timed kernel.
+add_test(NAME sass_profile COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sass_profile_test.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME compare_runs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs_test.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # analysis/renderer_table.py (issue 31 item 4): every renderer, masks off and on, side by side.
