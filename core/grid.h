@@ -214,10 +214,12 @@ struct GridWalker {
 
     // The earliest of the three axes' next events in the order of
     // GridRay::before: the smallest t, ties to the lower axis.
+    // (By selects, like GridRay::before: a walk that finds its next event
+    // while a fetch is in flight keeps both in one block of instructions.)
     OCT_HOSTDEV Event<T> nextEvent(const GridRay<T>& g) const {
-        int a = (tNext.x <= tNext.y && tNext.x <= tNext.z) ? 0 : (tNext.y <= tNext.z ? 1 : 2);
-        if (g.step[a] == 0) return {std::numeric_limits<T>::infinity(), 3, 0};  // no axis has events
-        return {tNext[a], a, g.rankOf(a, nextPlane(g, a))};
+        const int a = (tNext.x <= tNext.y) & (tNext.x <= tNext.z) ? 0 : (tNext.y <= tNext.z ? 1 : 2);
+        const Event<T> none{std::numeric_limits<T>::infinity(), 3, 0};  // no axis has events
+        return GridRay<T>::pick(g.step[a] == 0, none, {tNext[a], a, g.rankOf(a, nextPlane(g, a))});
     }
 
     // Steps into the cell behind event e (= nextEvent(g)); false when the

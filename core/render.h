@@ -193,11 +193,20 @@ struct RayContext {
     // With masks (core/cell_mask.h), a leaf's test is whether any of its
     // cells' bits is set: the tree's own test and its cells' corner tests
     // in one word, which the walk then reads again from the cache.
-    OCT_HOSTDEV bool mayContain(int level, Int3 c) const {
+    OCT_HOSTDEV bool mayContain(int level, Int3 c) const { return nodeHolds(level, c, readNode(level, c)); }
+
+    // mayContain in two halves, for a traversal that works while the node's
+    // texel is in flight: readNode reads the tree (always: a leaf that the
+    // masks decide reads it too, unused), nodeHolds decides, from the masks
+    // where they decide, and tells the observer. Together they are
+    // mayContain, whatever runs between them.
+    using NodeRange = MinMax<typename std::decay_t<decltype(SceneT::octree)>::Voxel>;
+    OCT_HOSTDEV NodeRange readNode(int level, Int3 c) const { return scene.octree.node(level, c); }
+    OCT_HOSTDEV bool nodeHolds(int level, Int3 c, const NodeRange& range) const {
         const CellMaskView& mask = scene.params.cellMask;
         const bool r = mask.enabled() && level == layout().depth - 1 && maskDecidesLeaves(layout())
                            ? mask.leafBits(c, layout().macroSize) != 0
-                           : scene.octree.mayContain(level, c, scene.params.iso);
+                           : holds(range, scene.params.iso);
         if (observer) observer->nodeTest(level, r);
         return r;
     }
@@ -371,9 +380,9 @@ private:
             uint32_t at = ~0u;
             uint64_t word = 0;
             for (;;) {
-                left = w.nextEvent(grid);
-                const uint32_t i = mask.wordIndex(w.cell);
+                const uint32_t i = mask.wordIndex(w.cell);  // the word first, as the corners below
                 if (i != at) at = i, word = mask.word(i);
+                left = w.nextEvent(grid);
                 if ((word >> CellMaskView::bitIndex(w.cell)) & 1u) {
                     if (!processCell(w.cell, scene.volume.cornerVoxels(w.cell), w.current, left)) return false;
                 } else {
@@ -384,8 +393,11 @@ private:
             }
         }
         for (;;) {
+            // The corners first: their texels are in flight while the next
+            // event is found (the same values in any order).
+            const auto voxels = scene.volume.cornerVoxels(w.cell);
             left = w.nextEvent(grid);
-            if (!processCell(w.cell, scene.volume.cornerVoxels(w.cell), w.current, left)) return false;
+            if (!processCell(w.cell, voxels, w.current, left)) return false;
             if (!w.advanceTo(grid, left)) return true;
         }
     }

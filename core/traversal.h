@@ -87,11 +87,11 @@ OCT_HOSTDEV Event<typename Ctx::Scalar> nodeExit(const Ctx& ctx, int level, Int3
 // The child of node (level, c) that the walk is in right after event e
 // (GetNodeFromT of 5.4.2, made exact: the mid-plane test is the event order,
 // not a point half-way between two t values).
+// childUnder finds it, childAt also counts its three mid-plane tests.
 template <typename Ctx, typename T>
-OCT_HOSTDEV Int3 childAt(Ctx& ctx, const NodeGeometry<Ctx>& n, Int3 c, const Event<T>& e) {
+OCT_HOSTDEV Int3 childUnder(const Ctx& ctx, const NodeGeometry<Ctx>& n, Int3 c, const Event<T>& e) {
     Int3 child;
     OCT_UNROLL for (int a = 0; a < 3; ++a) {
-        ++ctx.counters.midPlaneTests;
         bool crossed = ctx.grid.crossed(a, n.mid[a], e);
         // A negative direction starts in the upper half and crosses the
         // mid-plane downwards; a parallel axis is in the half holding o.
@@ -99,6 +99,11 @@ OCT_HOSTDEV Int3 childAt(Ctx& ctx, const NodeGeometry<Ctx>& n, Int3 c, const Eve
         child[a] = 2 * c[a] + (upper ? 1 : 0);
     }
     return child;
+}
+template <typename Ctx, typename T>
+OCT_HOSTDEV Int3 childAt(Ctx& ctx, const NodeGeometry<Ctx>& n, Int3 c, const Event<T>& e) {
+    ctx.counters.midPlaneTests += 3u;
+    return childUnder(ctx, n, c, e);
 }
 
 // The mid-planes the ray crosses strictly inside the node, in ray order:
@@ -108,7 +113,7 @@ OCT_HOSTDEV Int3 childAt(Ctx& ctx, const NodeGeometry<Ctx>& n, Int3 c, const Eve
 // order; the order is total, so the result is unique) keeps every index a
 // constant, so the events stay in GPU registers.
 template <typename Ctx>
-OCT_HOSTDEV int midPlaneCrossings(Ctx& ctx, const NodeGeometry<Ctx>& n, int axes[3]) {
+OCT_HOSTDEV int midPlaneOrder(const Ctx& ctx, const NodeGeometry<Ctx>& n, int axes[3]) {
     using T = typename Ctx::Scalar;
     const GridRay<T>& g = ctx.grid;
     Event<T> ev[3];
@@ -117,7 +122,6 @@ OCT_HOSTDEV int midPlaneCrossings(Ctx& ctx, const NodeGeometry<Ctx>& n, int axes
         axes[a] = a;
         ev[a] = g.plane(a, n.mid[a]);
         inside[a] = (g.step[a] != 0) & g.before(n.entry, ev[a]) & g.before(ev[a], n.exit);  // no short circuit
-        if (g.step[a] != 0) ++ctx.counters.midPlaneTests;
     }
     auto order = [&](int i, int j) {  // compare-exchange slots i < j, by selects (core/grid.h: before)
         const bool swap = inside[j] & (!inside[i] | g.before(ev[j], ev[i]));
@@ -137,6 +141,19 @@ OCT_HOSTDEV int midPlaneCrossings(Ctx& ctx, const NodeGeometry<Ctx>& n, int axes
     return (inside[0] ? 1 : 0) + (inside[1] ? 1 : 0) + (inside[2] ? 1 : 0);
 }
 
+// midPlaneOrder finds them, midPlaneCrossings also counts the tests (one per
+// axis with events).
+template <typename Ctx>
+OCT_HOSTDEV void countMidPlaneTests(Ctx& ctx) {
+    OCT_UNROLL for (int a = 0; a < 3; ++a)
+        if (ctx.grid.step[a] != 0) ++ctx.counters.midPlaneTests;
+}
+template <typename Ctx>
+OCT_HOSTDEV int midPlaneCrossings(Ctx& ctx, const NodeGeometry<Ctx>& n, int axes[3]) {
+    countMidPlaneTests(ctx);
+    return midPlaneOrder(ctx, n, axes);
+}
+
 // Called when a traversal descends into an inner node for the first time:
 // counts the nodes whose ray crosses only one child (4.4 estimates <= 20% on
 // average, up to 40% for some configurations).
@@ -154,15 +171,26 @@ namespace oct {
 // by the variants that locate children by event: starting from `child`,
 // skip empty children along the ray. On success the traversal stands on the
 // first non-empty child; otherwise e is the node's exit and false returns.
+// Each child's min/max test is in two halves (RayContext::readNode,
+// nodeHolds): while its texel is in flight, the walk finds where it would
+// leave the child and the child after it, used only if this one is empty.
 template <typename Ctx>
 OCT_HOSTDEV bool descendToFirstNonEmptyChild(Ctx& ctx, const NodeGeometry<Ctx>& n, NodeRef& node, Int3 child,
                                              Event<typename Ctx::Scalar>& e) {
     const int childLevel = node.level + 1;
     for (;;) {
-        if (tryChild(ctx, node, childLevel, child)) return true;
-        e = nodeExit(ctx, childLevel, child);
+        if (ctx.layout().isLeafLevel(childLevel)) ++ctx.counters.macroCellsVisited;  // tryChild's count
+        const auto range = ctx.readNode(childLevel, child);
+        const Event<typename Ctx::Scalar> out = nodeExit(ctx, childLevel, child);
+        const Int3 next = childUnder(ctx, n, node.c, out);
+        if (ctx.nodeHolds(childLevel, child, range)) {
+            node = {childLevel, child};
+            return true;
+        }
+        e = out;
         if (!ctx.grid.before(e, n.exit)) return false;
-        child = childAt(ctx, n, node.c, e);
+        ctx.counters.midPlaneTests += 3u;  // childAt's
+        child = next;
     }
 }
 

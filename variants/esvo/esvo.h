@@ -45,44 +45,47 @@ struct EsvoTraversal {
         using T = typename Ctx::Scalar;
         const OctreeLayout& l = ctx.layout();
         const int leafLevel = l.depth - 1;
-        NodeRef node{0, {0, 0, 0}};
+        NodeRef node{0, {0, 0, 0}};   // the root first
         Event<T> e = ctx.grid.entry;  // the event through which the walk entered `node`
         MacroCellRun<T> run;          // consecutive leaves share one cell walk
-        bool holds = startAtRoot(ctx, node);  // node's min/max test passed
-        if (!holds) return;
         for (IterationGuard guard(l);;) {
             if (guard.exhausted(ctx)) return;
-            if (holds && node.level != leafLevel) {  // PUSH
-                holds = push(ctx, node, e);
+            const auto range = ctx.readNode(node.level, node.c);
+            if (node.level != leafLevel) {
+                // An inner node's min/max test in two halves (RayContext::readNode,
+                // nodeHolds): while its texel is in flight, its box and the child
+                // under e are found for either move: PUSH takes the child,
+                // ADVANCE the box's exit.
+                const NodeGeometry<Ctx> n(ctx, node.level, node.c);
+                const Int3 child = childUnder(ctx, n, node.c, e);
+                if (ctx.nodeHolds(node.level, node.c, range)) {  // PUSH: into the child the walk is in after e
+                    ++ctx.counters.nodesEntered;
+                    int axes[3];
+                    noteChildCrossings(ctx, midPlaneCrossings(ctx, n, axes));  // counters only: the timed kernels drop it
+                    ctx.counters.midPlaneTests += 3u;                          // childUnder's
+                    node = {node.level + 1, child};
+                    continue;
+                }
+                if (!advance(ctx, node, e, n.exit)) return;  // ADVANCE, and POP where it leaves the parent
                 continue;
             }
-            if (holds && !ctx.walkMacroCellRun(run, node.c, e)) return;
-            if (!advance(ctx, node, e)) return;  // ADVANCE, and POP where it leaves the parent
-            holds = tryChild(ctx, node, node.level, node.c);
+            // A leaf: its cells if it holds the isovalue, then ADVANCE (its exit
+            // found after the walk: kept across it, the box spilled in ptxas).
+            ++ctx.counters.macroCellsVisited;  // tryChild's count
+            if (ctx.nodeHolds(node.level, node.c, range) && !ctx.walkMacroCellRun(run, node.c, e)) return;
+            if (!advance(ctx, node, e, nodeExit(ctx, node.level, node.c))) return;
         }
     }
 
 private:
-    // Descends into the child of inner node `node` that the walk is in right
-    // after e; whether it may hold the isovalue. node is that child either way.
-    template <typename Ctx>
-    OCT_HOSTDEV static bool push(Ctx& ctx, NodeRef& node, const Event<typename Ctx::Scalar>& e) {
-        ++ctx.counters.nodesEntered;
-        const NodeGeometry<Ctx> n(ctx, node.level, node.c);
-        int axes[3];
-        noteChildCrossings(ctx, midPlaneCrossings(ctx, n, axes));  // counters only: the timed kernels drop it
-        const Int3 child = childAt(ctx, n, node.c, e);
-        if (tryChild(ctx, node, node.level + 1, child)) return true;
-        node = {node.level + 1, child};
-        return false;
-    }
-
     // From `node` to the node the walk enters when it leaves it, e the event
     // of that: the neighbour across e's plane, as high up as it lies in
     // another parent. False when the walk leaves the data (or the root).
+    // exit: node's (nodeExit, its NodeGeometry's).
     template <typename Ctx>
-    OCT_HOSTDEV static bool advance(Ctx& ctx, NodeRef& node, Event<typename Ctx::Scalar>& e) {
-        e = nodeExit(ctx, node.level, node.c);
+    OCT_HOSTDEV static bool advance(Ctx& ctx, NodeRef& node, Event<typename Ctx::Scalar>& e,
+                                    const Event<typename Ctx::Scalar>& exit) {
+        e = exit;
         if (!ctx.grid.before(e, ctx.grid.exit)) return false;
         const int a = e.axis;  // 0..2: a plane event inside the data
         const int from = node.c[a], to = from + ctx.grid.step[a];

@@ -20,10 +20,15 @@ struct ReferenceTraversal {
         w.start(ctx.grid, ctx.grid.entry, Int3{0, 0, 0}, Int3{l.leaves.x - 1, l.leaves.y - 1, l.leaves.z - 1}, l.macroLevels - 1);
         // Consecutive non-empty macro cells share one cell walk.
         MacroCellRun<typename Ctx::Scalar> run;
-        do {
+        // The macro cell's min/max is in flight while the walk finds its next
+        // event (the cell walk leaves w alone, so the event is the same).
+        for (;;) {
             ++ctx.counters.macroCellsVisited;
-            if (ctx.mayContain(leaf, w.cell) && !ctx.walkMacroCellRun(run, w.cell, w.current)) return;
-        } while (w.advance(ctx.grid));
+            const auto range = ctx.readNode(leaf, w.cell);
+            const Event<typename Ctx::Scalar> next = w.nextEvent(ctx.grid);
+            if (ctx.nodeHolds(leaf, w.cell, range) && !ctx.walkMacroCellRun(run, w.cell, w.current)) return;
+            if (!w.advanceTo(ctx.grid, next)) return;
+        }
     }
 };
 
