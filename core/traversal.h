@@ -113,7 +113,7 @@ OCT_HOSTDEV Int3 childAt(Ctx& ctx, const NodeGeometry<Ctx>& n, Int3 c, const Eve
 // order; the order is total, so the result is unique) keeps every index a
 // constant, so the events stay in GPU registers.
 template <typename Ctx>
-OCT_HOSTDEV int midPlaneOrder(const Ctx& ctx, const NodeGeometry<Ctx>& n, int axes[3]) {
+OCT_HOSTDEV int midPlaneCrossings(Ctx& ctx, const NodeGeometry<Ctx>& n, int axes[3]) {
     using T = typename Ctx::Scalar;
     const GridRay<T>& g = ctx.grid;
     Event<T> ev[3];
@@ -122,6 +122,7 @@ OCT_HOSTDEV int midPlaneOrder(const Ctx& ctx, const NodeGeometry<Ctx>& n, int ax
         axes[a] = a;
         ev[a] = g.plane(a, n.mid[a]);
         inside[a] = (g.step[a] != 0) & g.before(n.entry, ev[a]) & g.before(ev[a], n.exit);  // no short circuit
+        if (g.step[a] != 0) ++ctx.counters.midPlaneTests;
     }
     auto order = [&](int i, int j) {  // compare-exchange slots i < j, by selects (core/grid.h: before)
         const bool swap = inside[j] & (!inside[i] | g.before(ev[j], ev[i]));
@@ -141,19 +142,6 @@ OCT_HOSTDEV int midPlaneOrder(const Ctx& ctx, const NodeGeometry<Ctx>& n, int ax
     return (inside[0] ? 1 : 0) + (inside[1] ? 1 : 0) + (inside[2] ? 1 : 0);
 }
 
-// midPlaneOrder finds them, midPlaneCrossings also counts the tests (one per
-// axis with events).
-template <typename Ctx>
-OCT_HOSTDEV void countMidPlaneTests(Ctx& ctx) {
-    OCT_UNROLL for (int a = 0; a < 3; ++a)
-        if (ctx.grid.step[a] != 0) ++ctx.counters.midPlaneTests;
-}
-template <typename Ctx>
-OCT_HOSTDEV int midPlaneCrossings(Ctx& ctx, const NodeGeometry<Ctx>& n, int axes[3]) {
-    countMidPlaneTests(ctx);
-    return midPlaneOrder(ctx, n, axes);
-}
-
 // Called when a traversal descends into an inner node for the first time:
 // counts the nodes whose ray crosses only one child (4.4 estimates <= 20% on
 // average, up to 40% for some configurations).
@@ -171,26 +159,15 @@ namespace oct {
 // by the variants that locate children by event: starting from `child`,
 // skip empty children along the ray. On success the traversal stands on the
 // first non-empty child; otherwise e is the node's exit and false returns.
-// Each child's min/max test is in two halves (RayContext::readNode,
-// nodeHolds): while its texel is in flight, the walk finds where it would
-// leave the child and the child after it, used only if this one is empty.
 template <typename Ctx>
 OCT_HOSTDEV bool descendToFirstNonEmptyChild(Ctx& ctx, const NodeGeometry<Ctx>& n, NodeRef& node, Int3 child,
                                              Event<typename Ctx::Scalar>& e) {
     const int childLevel = node.level + 1;
     for (;;) {
-        if (ctx.layout().isLeafLevel(childLevel)) ++ctx.counters.macroCellsVisited;  // tryChild's count
-        const auto range = ctx.readNode(childLevel, child);
-        const Event<typename Ctx::Scalar> out = nodeExit(ctx, childLevel, child);
-        const Int3 next = childUnder(ctx, n, node.c, out);
-        if (ctx.nodeHolds(childLevel, child, range)) {
-            node = {childLevel, child};
-            return true;
-        }
-        e = out;
+        if (tryChild(ctx, node, childLevel, child)) return true;
+        e = nodeExit(ctx, childLevel, child);
         if (!ctx.grid.before(e, n.exit)) return false;
-        ctx.counters.midPlaneTests += 3u;  // childAt's
-        child = next;
+        child = childAt(ctx, n, node.c, e);
     }
 }
 

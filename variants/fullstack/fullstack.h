@@ -35,30 +35,20 @@ struct FullStackTraversal {
                 node = {p.level(), p.coords()};
             }
             haveNode = false;
-            // The node's min/max test (a popped node is tested now), in two
-            // halves: while its texel is in flight, the node's children are
-            // found as if it held the isovalue (branch-free, core/grid.h;
-            // unused for a leaf or an empty node, and counted only for a node
-            // entered).
-            const bool leaf = l.isLeafLevel(node.level);
-            const auto read = ctx.readNode(node.level, node.c);
-            const NodeGeometry<Ctx> n(ctx, node.level, node.c);
-            int axes[3];
-            const int crossings = midPlaneOrder(ctx, n, axes);
-            Int3 children[4];
-            children[0] = childUnder(ctx, n, node.c, n.entry);
-            OCT_UNROLL for (int i = 0; i < 3; ++i)  // constant indices: children[] stays in registers
-                children[i + 1] = flipChild(children[i], axes[i]);
-            if (leaf) ++ctx.counters.macroCellsVisited;  // tryChild's count
-            if (!ctx.nodeHolds(node.level, node.c, read)) continue;
-            if (leaf) {
+            if (!tryChild(ctx, node, node.level, node.c)) continue;  // a popped node is tested now
+            if (l.isLeafLevel(node.level)) {
                 if (!ctx.walkMacroCellRun(run, node.c)) return;
                 continue;
             }
             ++ctx.counters.nodesEntered;
-            countMidPlaneTests(ctx);
+            NodeGeometry<Ctx> n(ctx, node.level, node.c);
+            int axes[3];
+            int crossings = midPlaneCrossings(ctx, n, axes);
             noteChildCrossings(ctx, crossings);
-            ctx.counters.midPlaneTests += 3u;  // childUnder's
+            Int3 children[4];
+            children[0] = childAt(ctx, n, node.c, n.entry);
+            OCT_UNROLL for (int i = 0; i < 3; ++i)  // constant indices: children[] stays in registers
+                children[i + 1] = flipChild(children[i], axes[i]);
             OCT_UNROLL for (int i = 3; i >= 1; --i)
                 if (i <= crossings) stack[top++] = PackedNode::pack(node.level + 1, children[i]);
             ctx.counters.pushes += uint32_t(crossings);
