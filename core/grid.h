@@ -59,8 +59,9 @@ struct GridRay {
     // its planes in (the rank), otherwise by t, ties to the lower axis.
     // Every operand is computed and combined with & and | (no short
     // circuit), so the GPU decides by predicates: as && and || these were
-    // branches, each with its reconvergence point, five to a node box
-    // (issue 31: the SASS of 5c950f4, results/nvidia-h100-80gb-hbm3/sass/).
+    // branches, each with its reconvergence point, six to a node box
+    // (issue 31: the SASS of e9fb122's kernels,
+    // results/nvidia-h100-80gb-hbm3/sass/ea6016d/).
     // The same truth table, so the same decisions.
     OCT_HOSTDEV OCT_INLINE bool before(const Event<T>& e, const Event<T>& f) const {
         const bool byRank = (e.axis == f.axis) & (e.axis >= 0);
