@@ -123,6 +123,7 @@ struct CoopRayContext : RayContext<T, SceneT> {
     // returns its first crossing; the context is left with none.
     OCT_HOSTDEV LeafOutcome<T> walkOne(Int3 m, const Event<T>& e) {
         Base::walkMacroCell(m, e);
+        this->finishHit();
         const LeafOutcome<T> o{this->anyHit, this->color, this->firstHit};
         this->anyHit = false;
         this->done = false;
@@ -179,6 +180,7 @@ OCT_HOSTDEV CoopResult<T> traceCoop(const SceneT& scene, const Ray<T>& r, uint32
     if (ctx.grid.hit) {
         Traversal::trace(ctx);
         if (lanes != nullptr && !ctx.done && lanes->pending()) lanes->flush(ctx);  // the last, partial batch
+        ctx.finishHit();  // the alone phase's crossing
     }
     out.deferred = ctx.deferred;
     out.pixel.color = ctx.color;

@@ -224,15 +224,18 @@ OCT_HOSTDEV OCT_INLINE bool provablyNoRoot(const Cubic<T>& f) {
     return (above || below) && M >= T(0x1p-100);
 }
 
-// The search itself: breakpoints, values, signs, refinement.
-template <int MaxRoots, typename T>
-OCT_HOSTDEV OCT_INLINE int exactRootsSearch(const Cubic<T>& f, T lo, T* roots) {
-    if (!(lo <= T(1))) return 0;  // also rejects NaN
+// The search itself: breakpoints, values, signs. Each root goes to the sink
+// in increasing order, as sink.exact(s) where f is zero (or touches) at the
+// breakpoint s, or as sink.bracket(a, b, fa, fb) for a piece whose end
+// values fa = f(a), fb = f(b) have strictly opposite signs (its one root is
+// refineRoot's); either returns true once the sink wants no more roots.
+template <typename T, typename Sink>
+OCT_HOSTDEV OCT_INLINE void searchRoots(const Cubic<T>& f, T lo, Sink& sink) {
+    if (!(lo <= T(1))) return;  // also rejects NaN
     lo = maxOf(lo, T(0));
     if (f.d3 == T(0) && f.d2 == T(0) && f.d1 == T(0)) {
-        if (f.d0 != T(0)) return 0;
-        roots[0] = lo;
-        return 1;
+        if (f.d0 == T(0)) sink.exact(lo);
+        return;
     }
     // Breakpoints lo, the extrema inside, 1, and f there, in scalars: the
     // loop below runs over all four slots (k < n guards them) and picks them
@@ -248,22 +251,36 @@ OCT_HOSTDEV OCT_INLINE int exactRootsSearch(const Cubic<T>& f, T lo, T* roots) {
     const auto F = [&](int k) { return pick4(k, F0, F1, F2, F3); };
     T tol = T(16) * IsoTraits<T>::eps() *
             (std::fabs(f.d3) + std::fabs(f.d2) + std::fabs(f.d1) + std::fabs(f.d0));
-    int count = 0;
     OCT_UNROLL for (int k = 0; k < 4; ++k) {
         if (k >= n) break;
         bool zero = F(k) == T(0);
         if (!zero && k > 0 && k + 1 < n && std::fabs(F(k)) <= tol)  // grazing touch, see the header
             zero = sameSign(F(k - 1), F(k)) && sameSign(F(k), F(k + 1));  // no root beside it
-        if (zero) {
-            storeRoot<MaxRoots>(roots, count++, b(k));
-            if (count == MaxRoots) return count;
-        }
-        if (k + 1 < n && oppositeSigns(F(k), F(k + 1))) {
-            storeRoot<MaxRoots>(roots, count++, refineRoot(f, b(k), b(k + 1), F(k), F(k + 1)));
-            if (count == MaxRoots) return count;
-        }
+        if (zero && sink.exact(b(k))) return;
+        if (k + 1 < n && oppositeSigns(F(k), F(k + 1)) && sink.bracket(b(k), b(k + 1), F(k), F(k + 1))) return;
     }
-    return count;
+}
+
+// searchRoots' sink that refines every root at once: up to MaxRoots of
+// them, stored through constant indices.
+template <int MaxRoots, typename T>
+struct RootList {
+    const Cubic<T>& f;
+    T* roots;
+    int count = 0;
+    OCT_HOSTDEV OCT_INLINE bool exact(T s) {
+        storeRoot<MaxRoots>(roots, count++, s);
+        return count == MaxRoots;
+    }
+    OCT_HOSTDEV OCT_INLINE bool bracket(T a, T b, T fa, T fb) { return exact(refineRoot(f, a, b, fa, fb)); }
+};
+
+// Up to MaxRoots roots of f on [lo, 1], increasing, refined.
+template <int MaxRoots, typename T>
+OCT_HOSTDEV OCT_INLINE int exactRootsSearch(const Cubic<T>& f, T lo, T* roots) {
+    RootList<MaxRoots, T> sink{f, roots};
+    searchRoots(f, lo, sink);
+    return sink.count;
 }
 
 // Up to MaxRoots roots of f on [lo, 1], increasing, by the rules above:
@@ -311,14 +328,46 @@ OCT_HOSTDEV OCT_INLINE Cubic<T> segmentCubic(const CellCorners<T>& c, Vec3<T> p0
                     gx * b.x + gy * b.y + gz * b.z, trilinear(c, a) - iso, trilinear(c, p1) - iso);
 }
 
+// The first root of f on [sBegin, 1] before its refinement: the decision
+// (hit) and what the root needs, so that an opaque ray can stop at the cell
+// and refine after its walk (core/render.h, RayContext::finishHit). Either
+// the root itself (refine false: a breakpoint where f is zero or touches,
+// root a) or a piece [a, b] whose end values fa, fb have strictly opposite
+// signs (refine true). root(f) is what the search would have returned then.
+template <typename T>
+struct IsoBracket {
+    bool hit = false;
+    bool refine = false;
+    T a = T(0), b = T(0), fa = T(0), fb = T(0);
+    OCT_HOSTDEV OCT_INLINE bool exact(T s) {
+        hit = true;
+        a = s;
+        return true;
+    }
+    OCT_HOSTDEV OCT_INLINE bool bracket(T lo, T hi, T flo, T fhi) {
+        hit = refine = true;
+        a = lo, b = hi, fa = flo, fb = fhi;
+        return true;
+    }
+    OCT_HOSTDEV OCT_INLINE T root(const Cubic<T>& f) const { return refine ? detail::refineRoot(f, a, b, fa, fb) : a; }
+    OCT_HOSTDEV OCT_INLINE IsoHit<T> hitOf(const Cubic<T>& f) const { return {hit, hit ? root(f) : T(0)}; }
+};
+
+// The exact test's first root in [sBegin, 1], unrefined: none when
+// provablyNoRoot says so, else the search's first.
+template <typename T>
+OCT_HOSTDEV OCT_INLINE IsoBracket<T> exactIsoBracket(const Cubic<T>& f, T sBegin = T(0)) {
+    IsoBracket<T> h;
+    if (!detail::provablyNoRoot(f)) detail::searchRoots(f, sBegin, h);
+    return h;
+}
+
 // First root in [sBegin, 1]. sBegin > 0 lets transparent compositing ask for
 // the next crossing; the interval is closed, so pass a value past the last
 // root (or use exactIsoRoots) to avoid finding a root exactly at sBegin twice.
 template <typename T>
 OCT_HOSTDEV OCT_INLINE IsoHit<T> exactIsoTest(const Cubic<T>& f, T sBegin = T(0)) {
-    T s = T(0);
-    bool hit = detail::exactRootsFrom<1>(f, sBegin, &s) == 1;
-    return {hit, s};
+    return exactIsoBracket(f, sBegin).hitOf(f);
 }
 
 // Every root in [0,1], increasing (at most 3 for a non-zero cubic).
@@ -330,14 +379,19 @@ OCT_HOSTDEV OCT_INLINE int exactIsoRoots(const Cubic<T>& f, T roots[3]) {
 // Neubauer (Marmitt et al. 2004): sign test on f(sBegin), f(1) only, then the
 // same refinement. Misses two crossings inside one cell by design.
 template <typename T>
-OCT_HOSTDEV OCT_INLINE IsoHit<T> linearIsoTest(const Cubic<T>& f, T sBegin = T(0)) {
-    if (!(sBegin <= T(1))) return {false, T(0)};
+OCT_HOSTDEV OCT_INLINE IsoBracket<T> linearIsoBracket(const Cubic<T>& f, T sBegin = T(0)) {
+    IsoBracket<T> h;
+    if (!(sBegin <= T(1))) return h;
     T lo = maxOf(sBegin, T(0));
     T f0 = f.at(lo), f1 = f.f1;
-    if (f0 == T(0)) return {true, lo};
-    if (f1 == T(0)) return {true, T(1)};
-    if (!detail::oppositeSigns(f0, f1)) return {false, T(0)};
-    return {true, detail::refineRoot(f, lo, T(1), f0, f1)};
+    if (f0 == T(0)) h.exact(lo);
+    else if (f1 == T(0)) h.exact(T(1));
+    else if (detail::oppositeSigns(f0, f1)) h.bracket(lo, T(1), f0, f1);
+    return h;
+}
+template <typename T>
+OCT_HOSTDEV OCT_INLINE IsoHit<T> linearIsoTest(const Cubic<T>& f, T sBegin = T(0)) {
+    return linearIsoBracket(f, sBegin).hitOf(f);
 }
 
 // 0 or 1 root; same signature as exactIsoRoots so callers can switch kinds.
@@ -349,8 +403,12 @@ OCT_HOSTDEV OCT_INLINE int linearIsoRoots(const Cubic<T>& f, T roots[3]) {
 }
 
 template <typename T>
+OCT_HOSTDEV OCT_INLINE IsoBracket<T> isoBracket(IsoTest kind, const Cubic<T>& f, T sBegin = T(0)) {
+    return kind == IsoTest::Exact ? exactIsoBracket(f, sBegin) : linearIsoBracket(f, sBegin);
+}
+template <typename T>
 OCT_HOSTDEV OCT_INLINE IsoHit<T> isoTest(IsoTest kind, const Cubic<T>& f, T sBegin = T(0)) {
-    return kind == IsoTest::Exact ? exactIsoTest(f, sBegin) : linearIsoTest(f, sBegin);
+    return isoBracket(kind, f, sBegin).hitOf(f);
 }
 
 template <typename T>

@@ -180,6 +180,15 @@ struct RayContext {
     BasicRayCounters<std::conditional_t<Spec::kCount, uint32_t, NoCount>> counters;
     Observer* observer = nullptr;
     int pixel = -1;  // y * width + x when rendering an image, else -1
+    // An opaque hit found and not yet finished (finishHit): its cubic, its
+    // bracket, and the segment's start and direction in cell coordinates.
+    struct PendingHit {
+        Cubic<T> f;
+        IsoBracket<T> bracket;
+        Vec3<T> q0, dq;
+    };
+    PendingHit hit{};
+    bool hitPending = false;
 
     // tStart: where the ray starts (core/beam.h; 0: at the eye).
     OCT_HOSTDEV RayContext(const SceneT& s, const Ray<T>& r, Observer* obs = nullptr, T tStart = T(0))
@@ -262,25 +271,38 @@ struct RayContext {
             if (a == out.axis) p1[a] = grid.step[a] > 0 ? T(1) : T(0);
         }
         Cubic<T> f = segmentCubic(k, p0, p1, iso);
-        T roots[3] = {};  // only [0, count) is read; set for the compiler's flow analysis
-        int count;
-        const bool opaque = Spec::opaque(p.alpha);
-        if (opaque) {  // opaque: the first crossing ends the ray
-            IsoHit<T> h = isoTest(Spec::isoTest(p.isoTest), f);
-            count = h.hit ? 1 : 0;
-            roots[0] = h.t;
-        } else {  // transparent: every crossing in the cell, front to back
-            count = isoRoots(Spec::isoTest(p.isoTest), f, roots);
+        if (Spec::opaque(p.alpha)) {  // opaque: the first crossing ends the ray
+            const IsoBracket<T> h = isoBracket(Spec::isoTest(p.isoTest), f);
+            if (observer) observer->cellTested(h.hit);
+            if (!h.hit) return true;
+            hit = PendingHit{f, h, cell + p0, p1 - p0};
+            hitPending = true;
+            done = true;
+            return false;
         }
+        // Transparent: every crossing in the cell, front to back.
+        T roots[3] = {};  // only [0, count) is read; set for the compiler's flow analysis
+        const int count = isoRoots(Spec::isoTest(p.isoTest), f, roots);
         if (observer) observer->cellTested(count > 0);
         OCT_UNROLL for (int i = 0; i < 3; ++i) {  // constant indices: roots[] stays in registers
             if (i >= count) break;
             // A crossing exactly on the face shared with the previous cell
             // was composited there (at s = 1; intervals are closed).
-            if (roots[i] == T(0) && tIn != grid.entry.t && !opaque) continue;
+            if (roots[i] == T(0) && tIn != grid.entry.t) continue;
             if (!shadeCrossing(cell + p0 + (p1 - p0) * roots[i])) return false;
         }
         return true;
+    }
+
+    // An opaque ray's crossing is decided in its cell (the bracket) and
+    // finished after the traversal (finishHit: the root's refinement and the
+    // shading), where a warp's lanes are together again: inside the walk,
+    // every lane that hits at another step would run them alone while the
+    // others wait. The same arithmetic on the same values, so the same pixel.
+    OCT_HOSTDEV void finishHit() {
+        if (!hitPending) return;
+        hitPending = false;
+        shadeCrossing(hit.q0 + hit.dq * hit.bracket.root(hit.f));
     }
 
     // Shades the isosurface crossing at q (cell coordinates) and composites
@@ -427,6 +449,7 @@ OCT_HOSTDEV PixelResult<T> traceRay(const SceneT& scene, const Ray<T>& r, Observ
     ctx.pixel = pixel;
     if (obs) obs->rayStart();
     if (ctx.grid.hit) Traversal::trace(ctx);
+    ctx.finishHit();
     RayCounters n{};
     if constexpr (SceneT::Spec::kCount) n = ctx.counters;
     return {ctx.color, ctx.anyHit, n, ctx.firstHit};

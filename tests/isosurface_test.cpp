@@ -678,6 +678,39 @@ TYPED_TEST(IsoTyped, IsoOutsideCornerRangeMisses) {
     }
 }
 
+// An opaque ray decides its hit by the bracket in the cell and refines the
+// root after its walk (core/render.h finishHit): the decision must be the
+// root list's, and the refined root its first root bit for bit, for every
+// kind of cell (exact zeros, touches, face points, random starts).
+TYPED_TEST(IsoTyped, BracketThenRootIsTheFirstRoot) {
+    using T = TypeParam;
+    std::mt19937_64 rng(53);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    int hits = 0, exactZeros = 0;
+    for (int n = 0; n < 40000; ++n) {
+        Case<T> k = randomCase<T>(rng, n % 4);
+        if (n % 7 == 6) k.iso = oct::trilinear(k.c, k.p0);  // f(0) is exactly zero: the root without refinement
+        Cubic<T> f = oct::segmentCubic(k.c, k.p0, k.p1, k.iso);
+        const T lo = n % 5 == 4 ? T(u(rng)) : T(0);
+        T roots[3] = {};
+        const int count = oct::detail::exactRootsFrom<3>(f, lo, roots);
+        const oct::IsoBracket<T> b = oct::exactIsoBracket(f, lo);
+        ASSERT_EQ(b.hit, count > 0) << "case " << n;
+        if (b.hit) {
+            const T r = b.root(f);
+            ASSERT_EQ(std::memcmp(&r, &roots[0], sizeof(T)), 0) << "case " << n;
+            ++hits;
+            exactZeros += b.refine ? 0 : 1;
+        }
+        const oct::IsoBracket<T> l = oct::linearIsoBracket(f, lo);
+        const IsoHit<T> lh = oct::linearIsoTest(f, lo);
+        ASSERT_EQ(l.hit, lh.hit);
+        if (l.hit) ASSERT_EQ(l.root(f), lh.t);
+    }
+    EXPECT_GT(hits, 20000);
+    EXPECT_GT(exactZeros, 1000);
+}
+
 TYPED_TEST(IsoTyped, NonFiniteInputsTerminateWithoutHit) {
     using T = TypeParam;
     T nan = std::numeric_limits<T>::quiet_NaN();

@@ -40,7 +40,7 @@ void forEachTraversal(F&& f) {
     forEachExactTraversal(f, Traversals{});
 }
 
-// Where the renderer shaded its first crossing: processCell() calls
+// Where the renderer shaded its first crossing: RayContext::shadeCrossing calls
 // scene.volume.gradient(q) with the hit point q in cell coordinates.
 struct ShadeRecord {
     bool has = false;

@@ -53,7 +53,7 @@ const char* probeKindName(char k) {
     case 'N': return "cell holds";
     case 't': return "exact test, no crossing";
     case 'T': return "exact test, crossing";
-    case 'H': return "shading and finish";
+    case 'H': return "shading and finish (opaque: after the root's refinement)";
     case 'X': return "finish, no hit";
     default: return "?";
     }
