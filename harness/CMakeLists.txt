@@ -5,15 +5,16 @@
 # bench/ (octbench-bench), commands/ (one file per subcommand); the shared
 # pieces (options, data directory, datasets, scenes, the backend seam) at
 # the top. In layers:
-#   octbench_harness  CPU rendering of every renderer, scenes, verification,
-#                     the sweep log, the data directory, the launch timeline's
+#   octbench_harness  CPU rendering of every renderer, scenes, the stability
+#                     registry, the sweep log, the data directory, the launch timeline's
 #                     summary
 #   octbench_backend  the GPU seam (backend.h): harness/gpu/ over the kernels
 #                     where nvcc was found, else the CPU-only stub
-#   octbench_app      options and the launch axes, results and the subcommands (commands/)
+#   octbench_app      options and the launch axes, Session, results, verification (over
+#                     Session) and the subcommands (commands/)
 #   octbench          main.cpp: the wiring; octbench-bench: bench/bench.cpp
 add_library(octbench_harness STATIC cpu/cpu_render.cpp check/error_metrics.cpp scenes.cpp record/sweep.cpp
-            check/verify.cpp data_dir.cpp check/stability.cpp check/stability_cases_rays.cpp
+            data_dir.cpp check/stability.cpp check/stability_cases_rays.cpp
             check/stability_cases_volumes.cpp check/stability_cases_masks.cpp record/tile_times.cpp
             record/probe_report.cpp)
 target_link_libraries(octbench_harness PUBLIC octbench_io octbench_core nlohmann_json::nlohmann_json Threads::Threads)
@@ -60,7 +61,7 @@ endif()
 add_library(octbench_app STATIC options.cpp launch_axes.cpp session.cpp record/results.cpp auto/auto_select.cpp
             commands/info.cpp commands/render.cpp commands/run.cpp commands/verify.cpp commands/sweep.cpp
             commands/resample.cpp commands/error.cpp commands/stability.cpp commands/steps.cpp
-            commands/probe.cpp check/stability_session.cpp)
+            commands/probe.cpp check/stability_session.cpp check/verify.cpp)
 add_dependencies(octbench_app octbench_git_info)
 target_link_libraries(octbench_app PUBLIC octbench_backend CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(octbench_app PRIVATE ${OCTBENCH_WARNINGS})

@@ -73,6 +73,13 @@ public:
         return f;
     }
 
+    PixelResult<float> trace(const RunSpec& run, const Ray<float>& ray, std::vector<Int3>& macroCells,
+                             std::vector<Int3>& holdingCells) const override {
+        macroCells.clear();
+        holdingCells.clear();
+        return mPv.traceRay(run.renderer, ray, run.params, &macroCells, &holdingCells);
+    }
+
     // The CPU counts every frame it times (the counting orbit is the timed one) and times them from the first:
     // the protocol's warm-up frames are the GPU's (clocks, caches), as they always were.
     RunResult orbit(const RunSpec& run) override {
@@ -143,6 +150,11 @@ public:
         refuse(prepare(run));
         refuseCameraBeam(run);
         return mSession->render(run.renderer, camera, run.params, run.launch);
+    }
+
+    PixelResult<float> trace(const RunSpec&, const Ray<float>&, std::vector<Int3>&, std::vector<Int3>&) const override {
+        refuse({"--device", "ray-by-ray macro-cell and holding-cell sequences are recorded on the CPU only"});
+        return {};
     }
 
     // The protocol in one call (measureFps): warm-up, the timed frames, then the counting pass.

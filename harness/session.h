@@ -7,8 +7,9 @@
 // the run's first frame with counters and fills a RunResult (the row's
 // numbers, harness/record/results.h runRow); orbit(run) runs the thesis' FPS
 // protocol (run.protocol: frames, step, warm-up, counting; the CPU counts
-// every frame and has no warm-up) and returns its RunResult. Both refuse a
-// run prepare refuses (std::invalid_argument).
+// every frame and has no warm-up) and returns its RunResult; trace(run, ray)
+// one ray with its macro-cell and holding-cell sequences (verify). Frames and
+// orbits refuse a run prepare refuses (std::invalid_argument).
 #pragma once
 
 #include "harness/run.h"
@@ -16,6 +17,7 @@
 #include <csignal>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace oct {
 
@@ -51,6 +53,14 @@ public:
     // harness/check/truth_scene.h rayCamera). Rays from the eye (no beam);
     // float rays on the CPU, one thread.
     virtual Frame frame(const RunSpec& run, const Camera& camera) = 0;
+    // One world ray of run's renderer and params (float, from the eye) with
+    // what `octbench verify` holds to the reference's: the non-empty macro
+    // cells it enters (wide: its bricks) and the cells whose cubic it builds,
+    // in order (both cleared first). For a run prepare has accepted; the
+    // CPU's is thread-safe. The GPU's session refuses (std::invalid_argument,
+    // --device): its frames record no sequences.
+    virtual PixelResult<float> trace(const RunSpec& run, const Ray<float>& ray, std::vector<Int3>& macroCells,
+                                     std::vector<Int3>& holdingCells) const = 0;
     // The GPU's session, for what only it does (tile timelines, the probe); null on the CPU.
     virtual GpuSession* gpu() = 0;
 };

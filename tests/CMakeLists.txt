@@ -16,6 +16,9 @@ foreach(t io_test isosurface_test octree_test grid_test render_test variants_tes
         probe_report_test beam_test)
   octbench_add_test(${t} ${t}.cpp)
 endforeach()
+# verify traces through Session (harness/check/verify.h).
+target_link_libraries(variants_test PRIVATE octbench_app)
+target_link_libraries(cell_mask_test PRIVATE octbench_app)
 octbench_add_test(resample_test resample_test.cpp)
 # Kernel specialisation (issue 10): specialised images equal the generic ones.
 octbench_add_test(spec_test spec_test.cpp)

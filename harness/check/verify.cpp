@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <memory>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
@@ -148,6 +149,13 @@ bool VerifyReport::clean() const {
 }
 
 VerifyReport verifyRays(const PreparedVolume& pv, const VerifyOptions& o) {
+    RunSpec base;
+    base.params = o.params;
+    const std::unique_ptr<Session> session = Session::open(Device::Cpu, pv, base);
+    return verifyRays(*session, pv, o);
+}
+
+VerifyReport verifyRays(Session& session, const PreparedVolume& pv, const VerifyOptions& o) {
     std::vector<RendererKind> kinds = o.kinds;
     if (kinds.empty())
         for (RendererKind k : kAllRenderers)
@@ -155,6 +163,18 @@ VerifyReport verifyRays(const PreparedVolume& pv, const VerifyOptions& o) {
     for (RendererKind k : kinds)
         if (needsOracleHints(k))
             throw std::invalid_argument(std::string(rendererName(k)) + " needs per-pixel hints: it cannot trace a lone ray");
+    // One run per renderer (the reference first), each prepared once.
+    auto runOf = [&](RendererKind k) {
+        RunSpec run;
+        run.renderer = k;
+        run.params = o.params;
+        if (const LaunchProblem p = session.prepare(run))
+            throw std::invalid_argument(std::string(p.flag) + ": " + rendererName(k) + ": " + p.reason);
+        return run;
+    };
+    const RunSpec refRun = runOf(kReferenceRenderer);
+    std::vector<RunSpec> runs;
+    for (RendererKind k : kinds) runs.push_back(runOf(k));
     const int threads = threadCount(o.threads);  // core/parallel.h
     VerifyReport report;
     report.rays = o.rays;
@@ -174,16 +194,13 @@ VerifyReport verifyRays(const PreparedVolume& pv, const VerifyOptions& o) {
         for (uint64_t i = uint64_t(begin); i < uint64_t(end); ++i) {
             Ray<float> ray = verificationRay(pv, o.seed, i);
             RayFamily family = RayFamily(i % uint64_t(RayFamily::kCount));
-            l.ref.clear();
-            l.refCells.clear();
-            PixelResult<float> r = pv.traceRay(kReferenceRenderer, ray, o.params, &l.ref, &l.refCells);
+            PixelResult<float> r = session.trace(refRun, ray, l.ref, l.refCells);
             l.part.hitRays += r.hit ? 1 : 0;
             l.part.macroCellsEntered += l.ref.size();
-            for (VariantReport& v : l.part.variants) {
-                l.got.clear();
-                l.gotCells.clear();
+            for (std::size_t k = 0; k < runs.size(); ++k) {
+                VariantReport& v = l.part.variants[k];
                 auto t0 = std::chrono::steady_clock::now();
-                PixelResult<float> g = pv.traceRay(v.kind, ray, o.params, &l.got, &l.gotCells);
+                PixelResult<float> g = session.trace(runs[k], ray, l.got, l.gotCells);
                 v.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
                 v.capHits += g.counters.capHits;
                 // Every exact renderer builds the cubics of the reference's cells, in its order; those

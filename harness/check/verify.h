@@ -6,6 +6,7 @@
 #pragma once
 
 #include "harness/cpu/cpu_render.h"
+#include "harness/session.h"
 
 #include <functional>
 #include <string>
@@ -57,6 +58,11 @@ struct VerifyOptions {
     std::function<void(uint64_t done, uint64_t total)> progress;  // optional
 };
 
+// The rays come from pv (its box, cells and tree), and every renderer traces
+// them through `session` (Session::trace: a CPU session of pv), one run per
+// renderer, each prepared once (a refused one throws std::invalid_argument).
+VerifyReport verifyRays(Session& session, const PreparedVolume& pv, const VerifyOptions& o);
+// The same through a CPU session of pv opened here.
 VerifyReport verifyRays(const PreparedVolume& pv, const VerifyOptions& o);
 
 }  // namespace oct
