@@ -202,6 +202,18 @@ def kinds(active):
     return need
 
 
+def iteration(active, costs, tally, cells=True):
+    """The cost of one lockstep iteration whose active lanes take the steps `active` (each kind of work once;
+    with `cells`, `lane` per lane that reads its corners); counts its kinds in tally."""
+    cost = 0
+    for k in kinds(active):
+        cost += costs[k]
+        tally[k] += 1
+    if cells:
+        cost += costs.get("lane", 0) * sum(1 for a in active if a in FETCHING)
+    return cost
+
+
 def flat(lanes, costs):
     """Cost and per-kind iteration counts of one warp, one loop."""
     lanes = [s for s in lanes if s]
@@ -210,11 +222,7 @@ def flat(lanes, costs):
         return costs["idle"], tally
     cost = costs["ray"]
     for j in range(max(len(s) for s in lanes)):
-        active = [s[j] for s in lanes if j < len(s)]
-        for k in kinds(active):
-            cost += costs[k]
-            tally[k] += 1
-        cost += costs.get("lane", 0) * sum(1 for a in active if a in FETCHING)
+        cost += iteration([s[j] for s in lanes if j < len(s)], costs, tally)
     return cost, tally
 
 
@@ -241,16 +249,10 @@ def nested(lanes, costs):
     cost = costs["ray"]
     for i in range(max(len(g) for g in lanes)):
         steps = [g[i] for g in lanes if i < len(g)]
-        for k in kinds(s for s, _ in steps):
-            cost += costs[k]
-            tally[k] += 1
+        cost += iteration([s for s, _ in steps], costs, tally, cells=False)
         walks = [cells for s, cells in steps if cells]
         for j in range(max((len(c) for c in walks), default=0)):
-            active = [c[j] for c in walks if j < len(c)]
-            for k in kinds(active):
-                cost += costs[k]
-                tally[k] += 1
-            cost += costs.get("lane", 0) * sum(1 for a in active if a in FETCHING)
+            cost += iteration([c[j] for c in walks if j < len(c)], costs, tally)
     return cost, tally
 
 
@@ -328,17 +330,13 @@ def coop(lanes, costs, budget):
     cost += costs["ray"]
     for i in range(max(len(p) for p in progs)):
         steps = [p[i] for p in progs if i < len(p)]
-        for k in kinds(s for s, _ in steps):
-            cost += costs[k]
-            tally[k] += 1
+        cost += iteration([s for s, _ in steps], costs, tally, cells=False)
         walks = [c for _, b in steps if b for c in b if c]
         if any(b for _, b in steps):
             cost += costs["share"]
             tally["share"] += 1
         for j in range(max((len(c) for c in walks), default=0)):
-            for k in kinds(c[j] for c in walks if j < len(c)):
-                cost += costs[k]
-                tally[k] += 1
+            cost += iteration([c[j] for c in walks if j < len(c)], costs, tally, cells=False)
     return cost, tally
 
 

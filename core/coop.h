@@ -110,13 +110,10 @@ struct CoopRayContext : RayContext<T, SceneT> {
         if (met++ == budget) return defer();
         return Base::walkMacroCellRun(run, m);
     }
-    OCT_HOSTDEV bool walkMacroCell(Int3 m, const Event<T>& e) {
+    template <typename... Entry>
+    OCT_HOSTDEV bool walkMacroCell(Int3 m, const Entry&... e) {
         MacroCellRun<T> alone;
-        return walkMacroCellRun(alone, m, e);
-    }
-    OCT_HOSTDEV bool walkMacroCell(Int3 m) {
-        MacroCellRun<T> alone;
-        return walkMacroCellRun(alone, m);
+        return walkMacroCellRun(alone, m, e...);
     }
 
     // Walks macro cell m from event e as a ray with no crossing yet, and

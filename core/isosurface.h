@@ -362,13 +362,12 @@ OCT_HOSTDEV OCT_INLINE IsoBracket<T> exactIsoBracket(const Cubic<T>& f, T sBegin
     return h;
 }
 
-// First root in [sBegin, 1]. sBegin > 0 lets transparent compositing ask for
-// the next crossing; the interval is closed, so pass a value past the last
-// root (or use exactIsoRoots) to avoid finding a root exactly at sBegin twice.
+// First root in [sBegin, 1], refined. sBegin > 0 lets transparent compositing
+// ask for the next crossing; the interval is closed, so pass a value past the
+// last root (or use exactIsoRoots) to avoid finding a root exactly at sBegin
+// twice.
 template <typename T>
-OCT_HOSTDEV OCT_INLINE IsoHit<T> exactIsoTest(const Cubic<T>& f, T sBegin = T(0)) {
-    return exactIsoBracket(f, sBegin).hitOf(f);
-}
+OCT_HOSTDEV OCT_INLINE IsoHit<T> exactIsoTest(const Cubic<T>& f, T sBegin = T(0)) { return exactIsoBracket(f, sBegin).hitOf(f); }
 
 // Every root in [0,1], increasing (at most 3 for a non-zero cubic).
 template <typename T>
@@ -390,9 +389,7 @@ OCT_HOSTDEV OCT_INLINE IsoBracket<T> linearIsoBracket(const Cubic<T>& f, T sBegi
     return h;
 }
 template <typename T>
-OCT_HOSTDEV OCT_INLINE IsoHit<T> linearIsoTest(const Cubic<T>& f, T sBegin = T(0)) {
-    return linearIsoBracket(f, sBegin).hitOf(f);
-}
+OCT_HOSTDEV OCT_INLINE IsoHit<T> linearIsoTest(const Cubic<T>& f, T sBegin = T(0)) { return linearIsoBracket(f, sBegin).hitOf(f); }
 
 // 0 or 1 root; same signature as exactIsoRoots so callers can switch kinds.
 template <typename T>

@@ -336,17 +336,14 @@ struct RayContext {
         return walkOn<false>(w, left);
     }
 
-    // The canonical cell walk inside macro cell m, entered at event e: the
-    // very cells the continuous DDA visits there (core/grid.h). False once
-    // the ray is finished.
-    OCT_HOSTDEV bool walkMacroCell(Int3 m, const Event<T>& e) {
+    // The canonical cell walk inside macro cell m, entered at event e (none:
+    // a traversal that reaches leaf m without an entry event): the very
+    // cells the continuous DDA visits there (core/grid.h). False once the ray
+    // is finished.
+    template <typename... Entry>
+    OCT_HOSTDEV bool walkMacroCell(Int3 m, const Entry&... e) {
         MacroCellRun<T> alone;
-        return walkMacroCellRun(alone, m, e);
-    }
-    // The same, for a traversal that reaches leaf m without an entry event.
-    OCT_HOSTDEV bool walkMacroCell(Int3 m) {
-        MacroCellRun<T> alone;
-        return walkMacroCellRun(alone, m);
+        return walkMacroCellRun(alone, m, e...);
     }
 
     // The cell walk of a run of macro cells the traversal enters one after
