@@ -28,8 +28,9 @@ figures for the exact kernels, to be replaced by measured ones):
 leaf=60 a leaf test with its walker's advance, node=200 an inner node's step,
 enter=120 entering a leaf's cell walk, cell=90 a cell step, exact=100 the
 exact test's cubic and no-root proof on top of a cell step (N), search=200
-the root search on top of that (extrema, four evaluations, refinement) at a
-hit ray's last N, ray=900 ray setup and shading for a warp with any step,
+the root search on top of that (extrema, four evaluations; the probe's T - t) at a
+hit ray's last N, ray=900 ray setup, and the hit's refinement and shading once the
+walk has ended (core/render.h finishHit; the probe's B + H), for a warp with any step,
 idle=100 a warp whose rays take none, lane=0 per lane of an iteration that
 reads its cell's corners (E, N: a warp's texel reads grow with its reading
 lanes; about 10 cycles on an H200, results/nvidia-h200/warps/), skip=30 a

@@ -82,7 +82,7 @@ OCT_HOSTDEV OCT_INLINE int coopGroupLanes(int deferred) {
 }
 
 // The context a traversal runs with in either phase. It hides RayContext's
-// macro-cell walks (the four overloads every traversal calls; trace is a
+// macro-cell walks (the overloads every traversal calls; trace is a
 // template on the context, so the traversal's code is unchanged): in the
 // alone phase (no lanes) each walks as usual until the budget is spent; in
 // the shared phase each hands its macro cell to the lanes. A traversal's
@@ -112,6 +112,7 @@ struct CoopRayContext : RayContext<T, SceneT> {
     }
     template <typename... Entry>
     OCT_HOSTDEV bool walkMacroCell(Int3 m, const Entry&... e) {
+        static_assert(sizeof...(Entry) <= 1, "walkMacroCell(m) or walkMacroCell(m, entry event)");
         MacroCellRun<T> alone;
         return walkMacroCellRun(alone, m, e...);
     }

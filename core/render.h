@@ -271,7 +271,9 @@ struct RayContext {
             if (a == out.axis) p1[a] = grid.step[a] > 0 ? T(1) : T(0);
         }
         Cubic<T> f = segmentCubic(k, p0, p1, iso);
-        if (Spec::opaque(p.alpha)) {  // opaque: the first crossing ends the ray
+        // Opaque: the first crossing ends the ray (alpha 1 composites to 1,
+        // at least ertAlpha, which validate keeps in (0, 1]).
+        if (Spec::opaque(p.alpha)) {
             const IsoBracket<T> h = isoBracket(Spec::isoTest(p.isoTest), f);
             if (observer) observer->cellTested(h.hit);
             if (!h.hit) return true;
@@ -342,6 +344,7 @@ struct RayContext {
     // is finished.
     template <typename... Entry>
     OCT_HOSTDEV bool walkMacroCell(Int3 m, const Entry&... e) {
+        static_assert(sizeof...(Entry) <= 1, "walkMacroCell(m) or walkMacroCell(m, entry event)");
         MacroCellRun<T> alone;
         return walkMacroCellRun(alone, m, e...);
     }

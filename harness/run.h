@@ -46,8 +46,12 @@ struct RunSpec {
 // cooperative mode, for this renderer and compositing), and the option that
 // asks for it; empty when it can. What depends on the device (the kernel's
 // threads per block, the tree cache's specialised kernel) the GPU layer
-// checks when it chooses the kernel.
+// checks when it chooses the kernel. The early-termination alpha is in
+// (0, 1]: an opaque crossing (alpha 1) then always ends its ray, which
+// core/render.h's processCell relies on when it finishes the hit after the walk.
 inline LaunchProblem validate(const RunSpec& run) {
+    if (!(run.params.ertAlpha > 0.0f && run.params.ertAlpha <= 1.0f))
+        return {"--compositing", "the early-termination alpha must be in (0, 1]"};
     return launchProblem(run.launch, isCooperative(run.renderer), run.params.alpha);
 }
 

@@ -14,6 +14,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -431,6 +433,11 @@ TEST(Validate, LaunchRulesNameTheirOption) {
               "");
     EXPECT_EQ(problem([](RunSpec& r) { r.launch.coopBudget = 0, r.launch.schedule = Schedule::Spread; }), "");
     EXPECT_EQ(problem([](RunSpec& r) { r.renderer = kDdaRenderer, r.launch.coopBudget = 2, r.params.alpha = 0.5f; }), "");
+    // The early-termination alpha in (0, 1]: an opaque crossing then ends its ray (core/render.h processCell).
+    EXPECT_EQ(problem([](RunSpec& r) { r.params.ertAlpha = 1.5f; }), "--compositing");
+    EXPECT_EQ(problem([](RunSpec& r) { r.params.ertAlpha = 0.0f; }), "--compositing");
+    EXPECT_EQ(problem([](RunSpec& r) { r.params.ertAlpha = std::nanf(""); }), "--compositing");
+    EXPECT_EQ(problem([](RunSpec& r) { r.params.ertAlpha = 1.0f; }), "");
     // The CLI's parser reports the same rule on the same option.
     GpuOptions g;
     g.launch["schedule"] = "spread";

@@ -163,6 +163,8 @@ VerifyReport verifyRays(Session& session, const PreparedVolume& pv, const Verify
     for (RendererKind k : kinds)
         if (needsOracleHints(k))
             throw std::invalid_argument(std::string(rendererName(k)) + " needs per-pixel hints: it cannot trace a lone ray");
+    if (session.device() != Device::Cpu)
+        throw std::invalid_argument("--device: verify traces its rays on the CPU (Session::trace)");
     // One run per renderer (the reference first), each prepared once.
     auto runOf = [&](RendererKind k) {
         RunSpec run;
