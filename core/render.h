@@ -180,15 +180,15 @@ struct RayContext {
     BasicRayCounters<std::conditional_t<Spec::kCount, uint32_t, NoCount>> counters;
     Observer* observer = nullptr;
     int pixel = -1;  // y * width + x when rendering an image, else -1
-    // An opaque hit found and not yet finished (finishHit): its cubic, its
-    // bracket, and the segment's start and direction in cell coordinates.
+    // An opaque hit found and not yet finished (finishHit; pending while
+    // bracket.hit): its cubic, its bracket, and the segment's start and
+    // direction in cell coordinates.
     struct PendingHit {
         Cubic<T> f;
         IsoBracket<T> bracket;
         Vec3<T> q0, dq;
     };
     PendingHit hit{};
-    bool hitPending = false;
 
     // tStart: where the ray starts (core/beam.h; 0: at the eye).
     OCT_HOSTDEV RayContext(const SceneT& s, const Ray<T>& r, Observer* obs = nullptr, T tStart = T(0))
@@ -278,7 +278,6 @@ struct RayContext {
             if (observer) observer->cellTested(h.hit);
             if (!h.hit) return true;
             hit = PendingHit{f, h, cell + p0, p1 - p0};
-            hitPending = true;
             done = true;
             return false;
         }
@@ -302,8 +301,8 @@ struct RayContext {
     // every lane that hits at another step would run them alone while the
     // others wait. The same arithmetic on the same values, so the same pixel.
     OCT_HOSTDEV void finishHit() {
-        if (!hitPending) return;
-        hitPending = false;
+        if (!hit.bracket.hit) return;
+        hit.bracket.hit = false;
         shadeCrossing(hit.q0 + hit.dq * hit.bracket.root(hit.f));
     }
 

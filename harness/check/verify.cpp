@@ -4,9 +4,9 @@
 
 #include <atomic>
 #include <chrono>
-#include <memory>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <random>
