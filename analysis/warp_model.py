@@ -22,6 +22,11 @@ branch runs once for all the lanes that take it). Two loop structures:
           while the other lanes wait (core/render.h before 86d7e50)
   flat    one loop: each iteration is the next step of every active lane,
           a traversal step or one cell (core/render.h since 86d7e50)
+  merged  the flat loop with one walker for both grids (the reference's
+          loop since it was merged, variants/reference/): an iteration's
+          leaf tests, cell steps and masked steps are one step of the same
+          code, so it pays the dearest of them, times 1 + mix (default
+          0.1: the fetches that differ) where more than one is present
 
 Costs, in instructions per lane-step kind (--costs; the defaults are rough
 figures for the exact kernels, to be replaced by measured ones):
@@ -35,7 +40,8 @@ idle=100 a warp whose rays take none, lane=0 per lane of an iteration that
 reads its cell's corners (E, N: a warp's texel reads grow with its reading
 lanes; about 10 cycles on an H200, results/nvidia-h200/warps/), skip=30 a
 masked cell step (e: the DDA step and a bit test; no fetch, so an iteration
-of e steps only waits on nothing). The search is charged at hits only
+of e steps only waits on nothing). mix=0.1 the merged model's surcharge on an iteration
+whose lanes take different step kinds. The search is charged at hits only
 because the proof (core/isosurface.h provablyNoRoot) rules out nearly every
 other cell: counted on the CPU at 13a22b8 (reference, 512x512, angle 0, the
 11 shared pairs), 28,567-161,648 exact tests per pair, of which every search
@@ -59,7 +65,7 @@ of two loop structures, and which warps are slowest and why.
 
 Printed per model: the slowest warp (its tile and how many iterations held
 each kind), the 99th percentile, the mean, the sum over warps, and the
-slowest lone ray (its own steps, no other lane); then flat / nested. With
+slowest lone ray (its own steps, no other lane); then flat / nested and merged / nested. With
 --timeline (a `render --tile-times` CSV of the same view and renderer: the
 persistent schedule's 8x4 tiles, or a blocks launch's warps with --tile
 16x2 for 16x16 blocks), the nested model's warp costs against the measured
@@ -98,7 +104,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from octbench_results import load_bench  # noqa: E402
 
 DEFAULT_COSTS = dict(leaf=60, node=200, enter=120, cell=90, exact=100, search=200, ray=900, idle=100, share=40,
-                     skip=30, lane=0)
+                     skip=30, lane=0, mix=0.1)
 FETCHING = set("EN") | {"H"}  # lane steps that read a cell's corners (`lane`: their cost per lane and iteration)
 TRAVERSAL = set("mMn")
 SEARCH = "H"  # internal: the hit cell of a hit ray (an N whose root search runs)
@@ -203,19 +209,29 @@ def kinds(active):
     return need
 
 
-def iteration(active, costs, tally, cells=True):
+STEP_KINDS = ("leaf", "cell", "skip")  # what the merged loop's one walker step is (see merged())
+
+
+def iteration(active, costs, tally, cells=True, merge=False):
     """The cost of one lockstep iteration whose active lanes take the steps `active` (each kind of work once;
-    with `cells`, `lane` per lane that reads its corners); counts its kinds in tally."""
+    with `cells`, `lane` per lane that reads its corners); counts its kinds in tally. With `merge`, the step
+    kinds present (STEP_KINDS) are one step: the dearest of them, times 1 + mix where more than one is present."""
     cost = 0
-    for k in kinds(active):
-        cost += costs[k]
+    need = kinds(active)
+    for k in need:
         tally[k] += 1
+        if not (merge and k in STEP_KINDS):
+            cost += costs[k]
+    if merge:
+        steps = [costs[k] for k in STEP_KINDS if k in need]
+        if steps:
+            cost += max(steps) * (1 + costs.get("mix", 0) if len(steps) > 1 else 1)
     if cells:
         cost += costs.get("lane", 0) * sum(1 for a in active if a in FETCHING)
     return cost
 
 
-def flat(lanes, costs):
+def flat(lanes, costs, merge=False):
     """Cost and per-kind iteration counts of one warp, one loop."""
     lanes = [s for s in lanes if s]
     tally = dict.fromkeys(KINDS, 0)
@@ -223,8 +239,14 @@ def flat(lanes, costs):
         return costs["idle"], tally
     cost = costs["ray"]
     for j in range(max(len(s) for s in lanes)):
-        cost += iteration([s[j] for s in lanes if j < len(s)], costs, tally)
+        cost += iteration([s[j] for s in lanes if j < len(s)], costs, tally, merge=merge)
     return cost, tally
+
+
+def merged(lanes, costs):
+    """The flat loop with one walker for every grid (variants/reference/ since this model): a lane's leaf test and
+    another's cell step are one step of the same code, whose fetches differ."""
+    return flat(lanes, costs, merge=True)
 
 
 def split(steps):
@@ -758,7 +780,7 @@ def main(argv=None):
                                                        "spread lanes" if tw == 0 else "%dx%d" % (tw, th),
                                                        ",".join("%s=%g" % kv for kv in costs.items())))
     res = {}
-    for name, model in (("nested", nested), ("flat", flat)):
+    for name, model in (("nested", nested), ("flat", flat), ("merged", merged)):
         r = res[name] = summary(rays, w, h, tw, th, model, costs)
         print("%-6s slowest warp %9.0f at tile (%d, %d) [its slowest lane alone %.0f; iterations with %s], "
               "p99 %.0f, mean %.0f, sum %.0f; slowest lone ray %.0f" %
@@ -766,14 +788,15 @@ def main(argv=None):
                ", ".join("%s %d" % kv for kv in r["tally"].items()), r["p99"], r["mean"], r["sum"], r["lone"]))
     if a.probe:
         measured_max = measured_longest(a.measured, a.steps) if a.measured else None
-        for name in ("nested", "flat"):
+        for name in ("nested", "flat", "merged"):
             print("%-6s slowest warp %.0f cycles = %.1f us at %.2f GHz (probe costs)%s" %
                   (name, res[name]["max"], res[name]["max"] / (a.clock * 1e3), a.clock,
                    "; the frame's longest warp %.0f cycles (%s): model / measured - 1 = %+.3f" %
                    (measured_max, a.measured, res[name]["max"] / measured_max - 1) if measured_max else ""))
-    print("flat / nested: slowest warp %.3f, p99 %.3f, sum %.3f" %
-          (res["flat"]["max"] / res["nested"]["max"], res["flat"]["p99"] / res["nested"]["p99"],
-           res["flat"]["sum"] / res["nested"]["sum"]))
+    for name in ("flat", "merged"):
+        print("%s / nested: slowest warp %.3f, p99 %.3f, sum %.3f" %
+              (name, res[name]["max"] / res["nested"]["max"], res[name]["p99"] / res["nested"]["p99"],
+               res[name]["sum"] / res["nested"]["sum"]))
     for b in budgets:
         r = summary(rays, w, h, tw, th, lambda lanes, c: coop(lanes, c, b), costs)
         late = sum(1 for s in rays.values() if alone_prefix(s, b)[1])

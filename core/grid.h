@@ -196,13 +196,10 @@ struct GridWalker {
     Vec3<T> tNext;     // t of each axis' next plane; +inf on an axis without events
 
     OCT_HOSTDEV void start(const GridRay<T>& g, const Event<T>& e, Int3 lo_, Int3 hi_, int shift_) {
-        lo = lo_;
-        hi = hi_;
-        shift = shift_;
         current = e;
-        OCT_UNROLL for (int a = 0; a < 3; ++a) cell[a] = g.cellAt(a, e, lo[a], hi[a], shift);
-        OCT_UNROLL for (int a = 0; a < 3; ++a)
-            tNext[a] = g.step[a] != 0 ? g.planeT(a, nextPlane(g, a)) : std::numeric_limits<T>::infinity();
+        Int3 c;
+        OCT_UNROLL for (int a = 0; a < 3; ++a) c[a] = g.cellAt(a, e, lo_[a], hi_[a], shift_);
+        moveTo(g, c, lo_, hi_, shift_);
     }
 
     // The plane through which the walk leaves `cell` along axis a.
@@ -236,6 +233,20 @@ struct GridWalker {
         return true;
     }
     OCT_HOSTDEV bool advance(const GridRay<T>& g) { return advanceTo(g, nextEvent(g)); }
+
+    // Puts the walker on cell c_ of a grid of 2^shift_-wide cells with
+    // index range [lo_, hi_], keeping the event through which it was entered
+    // (current): every tNext from the planes of c_ by the formula start uses,
+    // so the state start(g, current, lo_, hi_, shift_) sets where c_ is the
+    // cell it finds there (the caller knows it is).
+    OCT_HOSTDEV void moveTo(const GridRay<T>& g, Int3 c_, Int3 lo_, Int3 hi_, int shift_) {
+        cell = c_;
+        lo = lo_;
+        hi = hi_;
+        shift = shift_;
+        OCT_UNROLL for (int a = 0; a < 3; ++a)
+            tNext[a] = g.step[a] != 0 ? g.planeT(a, nextPlane(g, a)) : std::numeric_limits<T>::infinity();
+    }
 
     // Makes [lo_, hi_] the walk's range and steps into the cell behind event
     // e (= nextEvent(g), which left the old range): the state start(g, e,

@@ -164,6 +164,18 @@ struct MacroCellRun {
     bool live = false;
 };
 
+// What a traversal that walks a non-empty macro cell's cells in its own loop
+// (the reference) does there (RayContext::enterMacroCell): walk them, go on
+// past the macro cell without walking it (the cooperative mode's shared
+// phase hands it to the lanes, core/coop.h), or stop: the ray is finished.
+enum class MacroCellEntry { kWalk, kPass, kStop };
+
+// The occupancy mask's word a masked cell walk read last (core/cell_mask.h).
+struct MaskCursor {
+    uint32_t at = ~0u;
+    uint64_t word = 0;
+};
+
 template <typename T, typename SceneT, typename Observer = NullObserver>
 struct RayContext {
     using Scalar = T;
@@ -325,6 +337,30 @@ struct RayContext {
         return true;
     }
 
+    // A traversal's entry into non-empty macro cell m at event e, where its
+    // own loop walks m's cells (MacroCellEntry): counted and observed as
+    // walkMacroCellRun does.
+    OCT_HOSTDEV MacroCellEntry enterMacroCell(Int3 m, const Event<T>& /*e*/) {
+        ++counters.macroCellsEntered;
+        if (observer) observer->macroCell(m);
+        return MacroCellEntry::kWalk;
+    }
+
+    // Whether cell c's bit is set in the scene's masks, its brick's word
+    // read where it is not the cursor's already.
+    OCT_HOSTDEV bool maskBit(MaskCursor& k, Int3 c) const {
+        const CellMaskView& mask = scene.params.cellMask;
+        const uint32_t i = mask.wordIndex(c);
+        if (i != k.at) k.at = i, k.word = mask.word(i);
+        return (k.word >> CellMaskView::bitIndex(c)) & 1u;
+    }
+    // A cell whose bit is clear, stepped over without reading its corners
+    // (the decision processCell would make).
+    OCT_HOSTDEV void maskedCell(Int3 c) {
+        ++counters.cellsStepped;
+        if (observer) observer->maskedCell(c);
+    }
+
     // The canonical cell walk over the cells [lo, hi] (data cells: inside
     // [0, cells - 1], as GridWalker's kCells requires), entered at event e:
     // the very cells the continuous DDA visits there (core/grid.h), each
@@ -369,8 +405,7 @@ struct RayContext {
 private:
     // lo, hi: m's cells (nodeCells).
     OCT_HOSTDEV bool walkMacroCellRun(MacroCellRun<T>& run, Int3 m, const Event<T>& e, Int3 lo, Int3 hi) {
-        ++counters.macroCellsEntered;
-        if (observer) observer->macroCell(m);
+        RayContext::enterMacroCell(m, e);
         const Event<T>& left = run.left;
         const bool onward = run.live && left.t == e.t && left.axis == e.axis && left.rank == e.rank &&
                             run.w.stepInto(grid, left, lo, hi);
@@ -396,19 +431,15 @@ private:
     // the skipped steps shorten them.
     template <bool kMasked>
     OCT_HOSTDEV bool walkOn(GridWalker<T, true>& w, Event<T>& left) {
-        const CellMaskView& mask = scene.params.cellMask;
-        if (kMasked && mask.enabled()) {
-            uint32_t at = ~0u;
-            uint64_t word = 0;
+        if (kMasked && scene.params.cellMask.enabled()) {
+            MaskCursor cursor;
             for (;;) {
-                const uint32_t i = mask.wordIndex(w.cell);  // the word first, as the corners below
-                if (i != at) at = i, word = mask.word(i);
+                const bool set = maskBit(cursor, w.cell);  // the word first, as the corners below
                 left = w.nextEvent(grid);
-                if ((word >> CellMaskView::bitIndex(w.cell)) & 1u) {
+                if (set) {
                     if (!processCell(w.cell, scene.volume.cornerVoxels(w.cell), w.current, left)) return false;
                 } else {
-                    ++counters.cellsStepped;
-                    if (observer) observer->maskedCell(w.cell);
+                    maskedCell(w.cell);
                 }
                 if (!w.advanceTo(grid, left)) return true;
             }

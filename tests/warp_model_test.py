@@ -73,6 +73,16 @@ class WarpModel(unittest.TestCase):
         self.assertEqual(s["lanes_max"], C["ray"] + leaf_enter + nonempty + C["cell"])  # "MNE" alone
         self.assertEqual(s["lone"], s["lanes_max"])
 
+    def test_merged_by_hand(self):
+        # merged: one walker step for every grid, so {M, N} pays the dearer of leaf and cell, times 1 + mix.
+        row0 = ["mME", "MNE"] + [""] * 30
+        mixed = max(C["leaf"], C["cell"]) * (1 + C["mix"])
+        want = C["ray"] + (C["leaf"] + C["enter"]) + (mixed + C["enter"] + C["exact"]) + C["cell"]
+        self.assertAlmostEqual(wm.merged(row0, C)[0], want)
+        self.assertEqual(wm.merged(row0, C)[1], wm.flat(row0, C)[1])  # the same iterations, kinds counted alike
+        self.assertEqual(wm.merged(row0, dict(C, mix=0))[0], want - max(C["leaf"], C["cell"]) * C["mix"])
+        self.assertEqual(wm.merged(["EEN"], C)[0], wm.flat(["EEN"], C)[0])  # one kind of step: as flat
+
     def test_lane_cost(self):
         # lane: per lane of an iteration that reads corners (E, N, the hit's cell), in both loop models.
         c = dict(C, lane=7)
@@ -195,6 +205,7 @@ class WarpModel(unittest.TestCase):
         self.assertIn("3 warps of 32x1", text)
         self.assertIn("exact=0", text)
         self.assertIn("flat / nested: slowest warp", text)
+        self.assertIn("merged / nested: slowest warp", text)
 
     def test_timeline(self):
         # Measured durations proportional to the model's costs: both correlations 1;

@@ -83,8 +83,7 @@ struct WideTraversal {
                 if (set) {
                     if (!ctx.processCell(w.cell, ctx.scene.volume.cornerVoxels(w.cell), w.current, e)) return;
                 } else {
-                    ++ctx.counters.cellsStepped;
-                    if (ctx.observer) ctx.observer->maskedCell(w.cell);
+                    ctx.maskedCell(w.cell);
                 }
             }
             if (!advance(ctx, m, w, k, node, word, e)) return;
@@ -114,14 +113,10 @@ private:
             if (k == m.levels - 1) return false;
             ++ctx.counters.upMoves;
             ++k;
-            w.cell = node;  // the walker now stands on the node it left, one level up
+            const Int3 left = node;  // the walker now stands on the node it left, one level up
             node = parentOf(node, 2);
             word = m.nodeWord(k, node);
-            w.lo = {4 * node.x, 4 * node.y, 4 * node.z};
-            w.hi = childHi(m, g, k, node);
-            w.shift = 2 * k;
-            OCT_UNROLL for (int a = 0; a < 3; ++a)
-                w.tNext.set(a, g.step[a] != 0 ? g.planeT(a, w.nextPlane(g, a)) : std::numeric_limits<T>::infinity());
+            w.moveTo(g, left, Int3{4 * node.x, 4 * node.y, 4 * node.z}, childHi(m, g, k, node), 2 * k);
             e = w.nextEvent(g);
         }
         return true;
