@@ -353,6 +353,24 @@ struct IsoBracket {
     OCT_HOSTDEV OCT_INLINE IsoHit<T> hitOf(const Cubic<T>& f) const { return {hit, hit ? root(f) : T(0)}; }
 };
 
+// Whether both tests find a crossing of f in [0, 1], known without running
+// them: f's values at the segment's ends, the search's first and last
+// breakpoint values (at(0), f1), have strictly opposite signs, f is not
+// constant (the search's constant case looks at d0 alone), and sum |d_i| is
+// far from overflow, so every breakpoint value the search computes (Horner's
+// partial sums are bounded by it, times a few ulps) is finite and has a
+// sign or is zero. Then the search meets a zero (exact) before the sign
+// changes or brackets the first piece where it does: exactIsoBracket(f).hit
+// and linearIsoBracket(f).hit are true (tests/isosurface_test.cpp). An
+// opaque ray's walk stops at such a cell and leaves the search to finishHit
+// (core/render.h), where the lanes are together.
+template <typename T>
+OCT_HOSTDEV OCT_INLINE bool certainCrossing(const Cubic<T>& f) {
+    const T S = std::fabs(f.d3) + std::fabs(f.d2) + std::fabs(f.d1) + std::fabs(f.d0);
+    const bool varies = (f.d3 != T(0)) | (f.d2 != T(0)) | (f.d1 != T(0));
+    return detail::oppositeSigns(f.at(T(0)), f.f1) & varies & (S < T(0x1p100));
+}
+
 // The exact test's first root in [sBegin, 1], unrefined: none when
 // provablyNoRoot says so, else the search's first.
 template <typename T>

@@ -193,11 +193,13 @@ struct RayContext {
     Observer* observer = nullptr;
     int pixel = -1;  // y * width + x when rendering an image, else -1
     // An opaque hit found and not yet finished (finishHit; pending while
-    // bracket.hit): its cubic, its bracket, and the segment's start and
-    // direction in cell coordinates.
+    // bracket.hit): its cubic, its bracket (unless `search`: the cell's
+    // crossing is certain and its search left to finishHit), and the
+    // segment's start and direction in cell coordinates.
     struct PendingHit {
         Cubic<T> f;
         IsoBracket<T> bracket;
+        bool search;
         Vec3<T> q0, dq;
     };
     PendingHit hit{};
@@ -285,11 +287,16 @@ struct RayContext {
         Cubic<T> f = segmentCubic(k, p0, p1, iso);
         // Opaque: the first crossing ends the ray (alpha 1 composites to 1,
         // at least ertAlpha, which validate keeps in (0, 1]).
+        // A crossing that is certain from f's ends (certainCrossing) ends the
+        // ray at once, its search left to finishHit with the rest.
         if (Spec::opaque(p.alpha)) {
-            const IsoBracket<T> h = isoBracket(Spec::isoTest(p.isoTest), f);
+            const bool certain = certainCrossing(f);
+            IsoBracket<T> h;
+            h.hit = true;
+            if (!certain) h = isoBracket(Spec::isoTest(p.isoTest), f);
             if (observer) observer->cellTested(h.hit);
             if (!h.hit) return true;
-            hit = PendingHit{f, h, cell + p0, p1 - p0};
+            hit = PendingHit{f, h, certain, cell + p0, p1 - p0};
             done = true;
             return false;
         }
@@ -315,7 +322,8 @@ struct RayContext {
     OCT_HOSTDEV void finishHit() {
         if (!hit.bracket.hit) return;
         hit.bracket.hit = false;
-        shadeCrossing(hit.q0 + hit.dq * hit.bracket.root(hit.f));
+        const IsoBracket<T> b = hit.search ? isoBracket(Spec::isoTest(scene.params.isoTest), hit.f) : hit.bracket;
+        shadeCrossing(hit.q0 + hit.dq * b.root(hit.f));
     }
 
     // Shades the isosurface crossing at q (cell coordinates) and composites

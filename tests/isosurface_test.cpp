@@ -686,7 +686,7 @@ TYPED_TEST(IsoTyped, BracketThenRootIsTheFirstRoot) {
     using T = TypeParam;
     std::mt19937_64 rng(53);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    int hits = 0, exactZeros = 0;
+    int hits = 0, exactZeros = 0, certain = 0;
     for (int n = 0; n < 40000; ++n) {
         Case<T> k = randomCase<T>(rng, n % 4);
         if (n % 7 == 6) k.iso = oct::trilinear(k.c, k.p0);  // f(0) is exactly zero: the root without refinement
@@ -702,6 +702,11 @@ TYPED_TEST(IsoTyped, BracketThenRootIsTheFirstRoot) {
             ++hits;
             exactZeros += b.refine ? 0 : 1;
         }
+        if (lo == T(0) && oct::certainCrossing(f)) {  // the walk's shortcut: both tests hit
+            ASSERT_TRUE(b.hit) << "case " << n;
+            ASSERT_TRUE(oct::linearIsoBracket(f).hit) << "case " << n;
+            ++certain;
+        }
         const oct::IsoBracket<T> l = oct::linearIsoBracket(f, lo);
         const IsoHit<T> lh = oct::linearIsoTest(f, lo);
         ASSERT_EQ(l.hit, lh.hit);
@@ -709,6 +714,23 @@ TYPED_TEST(IsoTyped, BracketThenRootIsTheFirstRoot) {
     }
     EXPECT_GT(hits, 20000);
     EXPECT_GT(exactZeros, 1000);
+    EXPECT_GT(certain, 10000);
+}
+
+// What certainCrossing leaves out, where the ends' signs alone would lie: a
+// constant cubic whose f1 (the field computed at the far end) has the other
+// sign, where the search looks at d0 alone and finds nothing, and
+// coefficients so large that a breakpoint value could overflow.
+TYPED_TEST(IsoTyped, CertainCrossingLeavesOutConstantAndHugeCubics) {
+    using T = TypeParam;
+    const Cubic<T> flat{0, 0, 0, T(1), T(-1)};
+    EXPECT_FALSE(oct::certainCrossing(flat));
+    EXPECT_FALSE(oct::exactIsoBracket(flat).hit);
+    EXPECT_TRUE(oct::certainCrossing(Cubic<T>{0, 0, T(-2), T(1)}));
+    const T big = T(0x1p99);
+    EXPECT_FALSE(oct::certainCrossing(Cubic<T>{big, big, -big, T(1), T(-1)}));
+    EXPECT_FALSE(oct::certainCrossing(Cubic<T>{0, 0, std::numeric_limits<T>::infinity(), T(1), T(-1)}));
+    EXPECT_FALSE(oct::certainCrossing(Cubic<T>{0, 0, T(-2), T(1), std::numeric_limits<T>::quiet_NaN()}));
 }
 
 TYPED_TEST(IsoTyped, NonFiniteInputsTerminateWithoutHit) {
