@@ -34,7 +34,8 @@ leaf=60 a leaf test with its walker's advance, node=200 an inner node's step,
 enter=120 entering a leaf's cell walk, cell=90 a cell step, exact=100 the
 exact test's cubic and no-root proof on top of a cell step (N), search=200
 the root search on top of that (extrema, four evaluations; the probe's T - t) at a
-hit ray's last N, ray=900 ray setup, and the hit's refinement and shading once the
+hit ray's last N (since 303f5a4 a crossing certain from its cell's ends leaves its search to the walk's end,
+core/render.h finishHit, so the probe puts it in H and this cost falls to what the uncertain hits still pay), ray=900 ray setup, and the hit's refinement and shading once the
 walk has ended (core/render.h finishHit; the probe's B + H), for a warp with any step,
 idle=100 a warp whose rays take none, lane=0 per lane of an iteration that
 reads its cell's corners (E, N: a warp's texel reads grow with its reading

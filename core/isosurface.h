@@ -357,9 +357,10 @@ struct IsoBracket {
 // them: f's values at the segment's ends, the search's first and last
 // breakpoint values (at(0), f1), have strictly opposite signs, f is not
 // constant (the search's constant case looks at d0 alone), and sum |d_i| is
-// far from overflow, so every breakpoint value the search computes (Horner's
-// partial sums are bounded by it, times a few ulps) is finite and has a
-// sign or is zero. Then the search meets a zero (exact) before the sign
+// far from overflow, so every breakpoint value the search computes inside
+// (0, 1) (Horner's partial sums are bounded by it, times a few ulps) is
+// finite and has a sign or is zero (f1, the field at the far end, may be
+// infinite: it still has a sign). Then the search meets a zero (exact) before the sign
 // changes or brackets the first piece where it does: exactIsoBracket(f).hit
 // and linearIsoBracket(f).hit are true (tests/isosurface_test.cpp). An
 // opaque ray's walk stops at such a cell and leaves the search to finishHit

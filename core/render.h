@@ -314,8 +314,9 @@ struct RayContext {
         return true;
     }
 
-    // An opaque ray's crossing is decided in its cell (the bracket) and
-    // finished after the traversal (finishHit: the root's refinement and the
+    // An opaque ray's crossing is decided in its cell (the bracket, or only
+    // that there is one: certainCrossing) and finished after the traversal
+    // (finishHit: the search where it was left, the root's refinement and the
     // shading), where a warp's lanes are together again: inside the walk,
     // every lane that hits at another step would run them alone while the
     // others wait. The same arithmetic on the same values, so the same pixel.

@@ -731,6 +731,14 @@ TYPED_TEST(IsoTyped, CertainCrossingLeavesOutConstantAndHugeCubics) {
     EXPECT_FALSE(oct::certainCrossing(Cubic<T>{big, big, -big, T(1), T(-1)}));
     EXPECT_FALSE(oct::certainCrossing(Cubic<T>{0, 0, std::numeric_limits<T>::infinity(), T(1), T(-1)}));
     EXPECT_FALSE(oct::certainCrossing(Cubic<T>{0, 0, T(-2), T(1), std::numeric_limits<T>::quiet_NaN()}));
+    const Cubic<T> zeros{T(-0.0), T(-0.0), T(-0.0), T(1), T(-1)};  // -0.0 is constant too
+    EXPECT_FALSE(oct::certainCrossing(zeros));
+    EXPECT_FALSE(oct::exactIsoBracket(zeros).hit);
+    // A far end at -inf (float voxels near the top of the range) still has a sign: both tests hit.
+    const Cubic<T> far{0, T(1), T(-3), T(1), -std::numeric_limits<T>::infinity()};
+    EXPECT_TRUE(oct::certainCrossing(far));
+    EXPECT_TRUE(oct::exactIsoBracket(far).hit);
+    EXPECT_TRUE(oct::linearIsoBracket(far).hit);
 }
 
 TYPED_TEST(IsoTyped, NonFiniteInputsTerminateWithoutHit) {
