@@ -82,9 +82,8 @@ OCT_HOSTDEV OCT_INLINE int coopGroupLanes(int deferred) {
 }
 
 // The context a traversal runs with in either phase. It hides RayContext's
-// macro-cell walks (the overloads every traversal calls, and enterMacroCell
-// for the one that walks the cells in its own loop; trace is a template on
-// the context, so the traversal's code is unchanged): in the
+// macro-cell walks (the overloads every traversal calls; trace is a
+// template on the context, so the traversal's code is unchanged): in the
 // alone phase (no lanes) each walks as usual until the budget is spent; in
 // the shared phase each hands its macro cell to the lanes. A traversal's
 // own decisions never read what a walk found, only whether the ray goes on.
@@ -116,12 +115,6 @@ struct CoopRayContext : RayContext<T, SceneT> {
         static_assert(sizeof...(Entry) <= 1, "walkMacroCell(m) or walkMacroCell(m, entry event)");
         MacroCellRun<T> alone;
         return walkMacroCellRun(alone, m, e...);
-    }
-    // The same decisions for a traversal that walks the cells in its own loop.
-    OCT_HOSTDEV MacroCellEntry enterMacroCell(Int3 m, const Event<T>& e) {
-        if (lanes != nullptr) return share(m, e) ? MacroCellEntry::kPass : MacroCellEntry::kStop;
-        if (met++ == budget) return defer(), MacroCellEntry::kStop;
-        return Base::enterMacroCell(m, e);
     }
 
     // Walks macro cell m from event e as a ray with no crossing yet, and

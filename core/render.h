@@ -164,12 +164,6 @@ struct MacroCellRun {
     bool live = false;
 };
 
-// What a traversal that walks a non-empty macro cell's cells in its own loop
-// (the reference) does there (RayContext::enterMacroCell): walk them, go on
-// past the macro cell without walking it (the cooperative mode's shared
-// phase hands it to the lanes, core/coop.h), or stop: the ray is finished.
-enum class MacroCellEntry { kWalk, kPass, kStop };
-
 // The occupancy mask's word a masked cell walk read last (core/cell_mask.h).
 struct MaskCursor {
     uint32_t at = ~0u;
@@ -346,15 +340,6 @@ struct RayContext {
         return true;
     }
 
-    // A traversal's entry into non-empty macro cell m at event e, where its
-    // own loop walks m's cells (MacroCellEntry): counted and observed as
-    // walkMacroCellRun does.
-    OCT_HOSTDEV MacroCellEntry enterMacroCell(Int3 m, const Event<T>& /*e*/) {
-        ++counters.macroCellsEntered;
-        if (observer) observer->macroCell(m);
-        return MacroCellEntry::kWalk;
-    }
-
     // Whether cell c's bit is set in the scene's masks, its brick's word
     // read where it is not the cursor's already.
     OCT_HOSTDEV bool maskBit(MaskCursor& k, Int3 c) const {
@@ -414,7 +399,8 @@ struct RayContext {
 private:
     // lo, hi: m's cells (nodeCells).
     OCT_HOSTDEV bool walkMacroCellRun(MacroCellRun<T>& run, Int3 m, const Event<T>& e, Int3 lo, Int3 hi) {
-        RayContext::enterMacroCell(m, e);
+        ++counters.macroCellsEntered;
+        if (observer) observer->macroCell(m);
         const Event<T>& left = run.left;
         const bool onward = run.live && left.t == e.t && left.axis == e.axis && left.rank == e.rank &&
                             run.w.stepInto(grid, left, lo, hi);

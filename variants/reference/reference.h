@@ -2,21 +2,12 @@
 // along the ray, skips those whose [min, max] excludes the isovalue, and
 // walks the others cell by cell. It touches only the octree's leaves, so it
 // is the oracle every octree traversal must match macro cell for macro cell.
-//
-// One loop, one walker for both grids (NanoVDB's HDDA has this shape): each
-// iteration is one step of the walker, over a macro cell (its min/max test)
-// or over a cell of the macro cell it is in (processCell), so that the lanes
-// of a warp that are on different grids share the step (the event and the
-// advance) instead of waiting for each other's loop: as two nested loops,
-// a lane that walks the cells of a non-empty macro cell made every lane that
-// skips macro cells wait for its whole walk, and the other way round.
-// The same cells with the same events as the nested walk (core/grid.h: both
-// grids have the same planes and events): the walker descends into a
-// non-empty macro cell at the event that entered it (GridWalker::start, or,
-// when that is the event that left the previous macro cell walked, the cell
-// across it, the state start would set: RayContext::walkMacroCellRun's run),
-// and the event that leaves the macro cell's last cell is the macro walker's
-// next event, through which it goes on at the macro level.
+// One loop with one walker for both grids (NanoVDB's HDDA shape, 84f2ae8:
+// each iteration a macro cell's test or one cell's step, so that lanes on
+// different grids would share the step) measured 0.84 of this nested walk
+// (geomean, 0.71-0.98; H200, one call): its slowest warps grew by 21-31%, as
+// if the lanes on each grid ran their iterations apart (the flat model),
+// not together (results/nvidia-h200/baseline/certain-303f5a4/).
 #pragma once
 
 #include "core/render.h"
@@ -29,67 +20,20 @@ struct ReferenceTraversal {
 
     template <typename Ctx>
     OCT_HOSTDEV static void trace(Ctx& ctx) {
-        using T = typename Ctx::Scalar;
-        const GridRay<T>& g = ctx.grid;
         const OctreeLayout& l = ctx.layout();
-        const int leaf = l.depth - 1, macroShift = l.macroLevels - 1;
-        const Int3 top{l.leaves.x - 1, l.leaves.y - 1, l.leaves.z - 1};
-        const bool masked = ctx.scene.params.cellMask.enabled();
-        GridWalker<T> w;
-        w.start(g, g.entry, Int3{0, 0, 0}, top, macroShift);
-        bool inCells = false;  // the walker's cells are the cells of macro cell m (else macro cells)
-        Int3 m{0, 0, 0};
-        // The cell behind the event that left the last macro cell walked, and
-        // whether the walker's macro cell was entered through that event.
-        Int3 across{0, 0, 0};
-        bool onward = false;
-        MaskCursor cursor;
+        const int leaf = l.depth - 1;
+        GridWalker<typename Ctx::Scalar> w;
+        w.start(ctx.grid, ctx.grid.entry, Int3{0, 0, 0}, Int3{l.leaves.x - 1, l.leaves.y - 1, l.leaves.z - 1}, l.macroLevels - 1);
+        // Consecutive non-empty macro cells share one cell walk.
+        MacroCellRun<typename Ctx::Scalar> run;
+        // The macro cell's min/max is in flight while the walk finds its next
+        // event (the cell walk leaves w alone, so the event is the same).
         for (;;) {
-            // What the step decides on, in flight while the next event is found.
-            typename Ctx::NodeRange range{};
-            decltype(ctx.scene.volume.cornerVoxels(w.cell)) voxels{};
-            if (!inCells)
-                range = ctx.readNode(leaf, w.cell);
-            else if (!masked)
-                voxels = ctx.scene.volume.cornerVoxels(w.cell);
-            const Event<T> next = w.nextEvent(g);
-            if (inCells) {
-                if (!masked) {
-                    if (!ctx.processCell(w.cell, voxels, w.current, next)) return;
-                } else if (ctx.maskBit(cursor, w.cell)) {
-                    if (!ctx.processCell(w.cell, ctx.scene.volume.cornerVoxels(w.cell), w.current, next)) return;
-                } else {
-                    ctx.maskedCell(w.cell);
-                }
-            } else {
-                ++ctx.counters.macroCellsVisited;
-                if (ctx.nodeHolds(leaf, w.cell, range)) {
-                    const MacroCellEntry entry = ctx.enterMacroCell(w.cell, w.current);
-                    if (entry == MacroCellEntry::kStop) return;
-                    if (entry == MacroCellEntry::kWalk) {  // down: the first cell is this iteration's
-                        m = w.cell;
-                        Int3 lo, hi;
-                        ctx.nodeCells(leaf, m, lo, hi);
-                        if (onward)
-                            w.moveTo(g, across, lo, hi, 0);
-                        else
-                            w.start(g, w.current, lo, hi, 0);
-                        inCells = true;
-                        continue;
-                    }
-                }
-                onward = false;
-            }
-            if (!w.advanceTo(g, next)) {  // left m's cells (or the data): up, and across the same event
-                if (!inCells || next.axis > 2) return;
-                const Int3 last = w.cell;  // (const: a run-time index by selects, not local memory)
-                across = last;
-                across.set(next.axis, last[next.axis] + g.step[next.axis]);
-                w.moveTo(g, m, Int3{0, 0, 0}, top, macroShift);
-                inCells = false;
-                if (!w.advanceTo(g, next)) return;
-                onward = true;
-            }
+            ++ctx.counters.macroCellsVisited;
+            const auto range = ctx.readNode(leaf, w.cell);
+            const Event<typename Ctx::Scalar> next = w.nextEvent(ctx.grid);
+            if (ctx.nodeHolds(leaf, w.cell, range) && !ctx.walkMacroCellRun(run, w.cell, w.current)) return;
+            if (!w.advanceTo(ctx.grid, next)) return;
         }
     }
 };
