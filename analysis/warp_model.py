@@ -22,11 +22,14 @@ branch runs once for all the lanes that take it). Two loop structures:
           while the other lanes wait (core/render.h before 86d7e50)
   flat    one loop: each iteration is the next step of every active lane,
           a traversal step or one cell (core/render.h since 86d7e50)
-  merged  the flat loop with one walker for both grids (the reference's
-          loop since it was merged, variants/reference/): an iteration's
-          leaf tests, cell steps and masked steps are one step of the same
-          code, so it pays the dearest of them, times 1 + mix (default
-          0.1: the fetches that differ) where more than one is present
+  merged  the flat loop with one walker for both grids (84f2ae8's
+          reference): an iteration's leaf tests, cell steps and masked
+          steps are one step of the same code, so it pays the dearest of
+          them, times 1 + mix (default 0.1: the fetches that differ) where
+          more than one is present. That loop measured 0.84 of the nested
+          one and was reverted; its longest warps matched the flat model
+          (results/nvidia-h200/baseline/certain-303f5a4/): the GPU did not
+          run the lanes' different steps together
 
 Costs, in instructions per lane-step kind (--costs; the defaults are rough
 figures for the exact kernels, to be replaced by measured ones):
@@ -245,7 +248,7 @@ def flat(lanes, costs, merge=False):
 
 
 def merged(lanes, costs):
-    """The flat loop with one walker for every grid (variants/reference/ since this model): a lane's leaf test and
+    """The flat loop with one walker for every grid (84f2ae8's reference, reverted): a lane's leaf test and
     another's cell step are one step of the same code, whose fetches differ."""
     return flat(lanes, costs, merge=True)
 
