@@ -164,12 +164,6 @@ struct MacroCellRun {
     bool live = false;
 };
 
-// The occupancy mask's word a masked cell walk read last (core/cell_mask.h).
-struct MaskCursor {
-    uint32_t at = ~0u;
-    uint64_t word = 0;
-};
-
 template <typename T, typename SceneT, typename Observer = NullObserver>
 struct RayContext {
     using Scalar = T;
@@ -285,9 +279,7 @@ struct RayContext {
         // ray at once, its search left to finishHit with the rest.
         if (Spec::opaque(p.alpha)) {
             const bool certain = certainCrossing(f);
-            IsoBracket<T> h;
-            h.hit = true;
-            if (!certain) h = isoBracket(Spec::isoTest(p.isoTest), f);
+            const IsoBracket<T> h = certain ? IsoBracket<T>{true} : isoBracket(Spec::isoTest(p.isoTest), f);
             if (observer) observer->cellTested(h.hit);
             if (!h.hit) return true;
             hit = PendingHit{f, h, certain, cell + p0, p1 - p0};
@@ -340,14 +332,6 @@ struct RayContext {
         return true;
     }
 
-    // Whether cell c's bit is set in the scene's masks, its brick's word
-    // read where it is not the cursor's already.
-    OCT_HOSTDEV bool maskBit(MaskCursor& k, Int3 c) const {
-        const CellMaskView& mask = scene.params.cellMask;
-        const uint32_t i = mask.wordIndex(c);
-        if (i != k.at) k.at = i, k.word = mask.word(i);
-        return (k.word >> CellMaskView::bitIndex(c)) & 1u;
-    }
     // A cell whose bit is clear, stepped over without reading its corners
     // (the decision processCell would make).
     OCT_HOSTDEV void maskedCell(Int3 c) {
@@ -426,12 +410,15 @@ private:
     // the skipped steps shorten them.
     template <bool kMasked>
     OCT_HOSTDEV bool walkOn(GridWalker<T, true>& w, Event<T>& left) {
-        if (kMasked && scene.params.cellMask.enabled()) {
-            MaskCursor cursor;
+        const CellMaskView& mask = scene.params.cellMask;
+        if (kMasked && mask.enabled()) {
+            uint32_t at = ~0u;
+            uint64_t word = 0;
             for (;;) {
-                const bool set = maskBit(cursor, w.cell);  // the word first, as the corners below
+                const uint32_t i = mask.wordIndex(w.cell);  // the word first, as the corners below
+                if (i != at) at = i, word = mask.word(i);
                 left = w.nextEvent(grid);
-                if (set) {
+                if ((word >> CellMaskView::bitIndex(w.cell)) & 1u) {
                     if (!processCell(w.cell, scene.volume.cornerVoxels(w.cell), w.current, left)) return false;
                 } else {
                     maskedCell(w.cell);
